@@ -1,0 +1,39 @@
+# Two commands on a fresh clone:  make run   and   make test
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+WCSPH  := $(VENV)/bin/wcsph
+STAMP  := $(VENV)/.installed
+PYTHON ?= python3
+
+.PHONY: venv run test bench validate schema clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## run the default deck (the paper's dam break) into runs/dam_break_martin_moyce/
+run: $(STAMP)
+	$(WCSPH) run decks/dam_break_martin_moyce.toml --force
+
+## the test suite (about 10 minutes on 2 cores, numba compile included)
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
+bench: $(STAMP)
+	$(PY) -m wcsph.bench
+
+## validation at the paper's resolution: CSV + PNG + numbers under validation/
+validate: $(STAMP)
+	$(PY) -m wcsph.validation.dambreak --out validation
+
+## the deck JSON Schema shipped for editors
+schema: $(STAMP)
+	$(WCSPH) schema --out wcsph/schema/deck.schema.json
+
+clean:
+	rm -rf runs validation bench .pytest_cache

@@ -1,0 +1,57 @@
+import copy
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import wcsph  # noqa: F401  (threading policy before numba)
+from wcsph.deck_load import read_toml, validate
+
+ROOT = Path(__file__).resolve().parent.parent
+DECKS = ROOT / "decks"
+WCSPH = [sys.executable, "-m", "wcsph.cli"]
+
+
+@pytest.fixture
+def dam_data():
+    """The shipped dam-break deck as a dict (mutable copy)."""
+    return copy.deepcopy(read_toml(DECKS / "dam_break_martin_moyce.toml"))
+
+
+def tank_deck(dx=0.01, width=0.2, depth=0.1, **sets):
+    """A still-water tank: a fluid block filling a tank of the given width."""
+    data = {
+        "name": "tank",
+        "particles": {"dx": dx},
+        "fluid": [{"kind": "block", "x": [0.0, width], "y": [0.0, depth]}],
+        "boundaries": {"walls": [{"kind": "tank", "x": [0.0, width], "y": [0.0, 1.5 * depth]}]},
+        "time": {"t_end": 0.5},
+        "output": {"every": 0.1},
+    }
+    return validate(data, [f"{k}={v}" for k, v in sets.items()])
+
+
+def perturbed_lattice(n=12, dx=0.01, jitter=0.2, seed=0, walls=True):
+    """Particles on a jittered lattice with random velocities and densities (for kernel twins)."""
+    rng = np.random.default_rng(seed)
+    g = (np.arange(n) + 0.5) * dx
+    x, y = np.meshgrid(g, g)
+    x = x.ravel() + rng.uniform(-jitter, jitter, n * n) * dx
+    y = y.ravel() + rng.uniform(-jitter, jitter, n * n) * dx
+    kind = np.zeros(n * n, np.int8)
+    if walls:
+        kind[y < 2 * dx] = 1
+    u = rng.normal(0, 0.3, n * n)
+    v = rng.normal(0, 0.3, n * n)
+    u[kind == 1] = 0.0
+    v[kind == 1] = 0.0
+    rho = 1000.0 * (1 + rng.uniform(-0.01, 0.02, n * n))
+    m = rho * dx * dx
+    return dict(x=x, y=y, u=u, v=v, rho=rho, m=m, kind=kind, id=np.arange(n * n))
+
+
+def env_threads(n):
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(n))
+    return env

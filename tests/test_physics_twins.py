@@ -1,0 +1,138 @@
+"""Every physics kernel against its brute-force NumPy twin; conservation of the pair terms."""
+import numpy as np
+import pytest
+
+from tests import twins
+from tests.conftest import perturbed_lattice
+from wcsph.kernels import KERNELS
+from wcsph.neighbors import Grid, NeighborSearch
+from wcsph.physics import filters
+from wcsph.physics.eos import density_from_pressure, tait, tait_B
+from wcsph.rhs import rates
+from wcsph.timestep import step_limit
+
+DX = 0.01
+RHO0, GAMMA, C0 = 1000.0, 7.0, 12.0
+B = tait_B(C0, RHO0, GAMMA)
+
+
+def _setup(h, walls=True, seed=0):
+    f = perturbed_lattice(n=14, dx=DX, seed=seed, walls=walls)
+    ns = NeighborSearch(Grid.covering(-0.05, 0.2, -0.05, 0.2, 2.2 * h), len(f["x"]), 2.2 * h, columns=64)
+    ns.sort(f["x"], f["y"])  # only to fill cell/start; particles are kept in this order below
+    perm = ns.perm.copy()
+    f = {k: np.ascontiguousarray(v[perm]) for k, v in f.items()}
+    ns.build(f["x"], f["y"])
+    return f, ns
+
+
+def _numba_rates(f, ns, h, kernel, alpha, eps, g):
+    n = len(f["x"])
+    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
+    tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
+    out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
+    rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
+          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1],
+          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"])
+    return out, p, c
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("alpha,eps", [(0.3, 0.5), (0.0, 0.0), (1.0, 0.2)])
+def test_rates_match_twin(kernel, alpha, eps):
+    h = 1.3 * DX
+    f, ns = _setup(h)
+    got, _, _ = _numba_rates(f, ns, h, kernel, alpha, eps, (0.0, -9.81))
+    want = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, alpha,
+                       0.01 * h * h, eps, (0.0, -9.81), RHO0, B, GAMMA, C0)
+    for key in want:
+        scale = np.abs(want[key]).max() + 1e-30
+        assert np.abs(got[key] - want[key]).max() <= 1e-10 * scale, key
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_pair_terms_conserve_momentum_and_mass(kernel):
+    # all fluid, no gravity: sum_a m_a du_a/dt = 0; XSPH keeps sum m (xu - u) = 0; continuity: sum of m drho/rho...
+    h = 1.3 * DX
+    f, ns = _setup(h, walls=False, seed=3)
+    got, _, _ = _numba_rates(f, ns, h, kernel, 0.5, 0.5, (0.0, 0.0))
+    m = f["m"]
+    typical = np.sum(m * np.abs(got["ax"]))
+    assert abs(np.sum(m * got["ax"])) < 1e-12 * typical
+    assert abs(np.sum(m * got["ay"])) < 1e-12 * np.sum(m * np.abs(got["ay"]))
+    assert abs(np.sum(m * (got["xu"] - f["u"]))) < 1e-12 * np.sum(m * np.abs(got["xu"] - f["u"]))
+
+
+def test_eos_and_inverse():
+    rho = np.linspace(990, 1030, 50)
+    p, c, pr2 = np.empty(50), np.empty(50), np.empty(50)
+    tait(rho, RHO0, B, GAMMA, C0, p, c, pr2)
+    assert np.allclose(p, B * ((rho / RHO0) ** GAMMA - 1), rtol=1e-13)
+    assert np.allclose(c, C0 * (rho / RHO0) ** 3, rtol=1e-13)
+    assert np.allclose(pr2, p / rho**2, rtol=1e-13)
+    assert np.allclose(density_from_pressure(p, RHO0, B, GAMMA), rho, rtol=1e-13)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_filters_match_twins(kernel):
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=4)
+    n = len(f["x"])
+    out, fb = np.empty(n), np.zeros(n, np.int8)
+    filters.shepard(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out)
+    assert np.allclose(out, twins.shepard(f["x"], f["y"], f["rho"], f["m"], f["kind"], h, kernel), rtol=1e-12)
+    filters.mls(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out, fb)
+    assert fb.sum() == 0
+    assert np.allclose(out, twins.mls(f["x"], f["y"], f["rho"], f["m"], f["kind"], h, kernel), rtol=1e-10)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_mls_reproduces_a_linear_field(kernel):
+    h = 1.3 * DX
+    f, ns = _setup(h, walls=False, seed=5)
+    rho = 1000.0 + 300.0 * f["x"] - 200.0 * f["y"]    # linear density field, irregular particles
+    m = rho * DX * DX * np.random.default_rng(2).uniform(0.8, 1.2, len(rho))  # volumes vary too
+    out, fb = np.empty(len(rho)), np.zeros(len(rho), np.int8)
+    filters.mls(f["x"], f["y"], rho, m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out, fb)
+    ok = fb == 0
+    assert ok.sum() > 0.9 * len(rho)
+    assert np.abs(out[ok] - rho[ok]).max() < 1e-9 * rho.max()
+    # Shepard keeps a constant field exactly, but not a linear one at the edges
+    filters.shepard(f["x"], f["y"], np.full_like(rho, 1000.0), m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out)
+    assert np.allclose(out, 1000.0, rtol=1e-13)
+
+
+def test_mls_falls_back_to_shepard_when_singular():
+    # particles on one line: the moment matrix is singular in y
+    h = 0.013
+    x = np.arange(10) * 0.01
+    y = np.zeros(10)
+    kind = np.zeros(10, np.int8)
+    rho = np.full(10, 1000.0)
+    m = rho * 1e-4
+    ns = NeighborSearch(Grid.covering(-0.05, 0.15, -0.05, 0.05, 2.2 * h), 10, 2.2 * h, columns=16)
+    ns.sort(x, y)
+    ns.build(x, y)
+    out, fb = np.empty(10), np.zeros(10, np.int8)
+    filters.mls(x, y, rho, m, kind, ns.nbr, ns.nn, h, 0, out, fb)
+    assert fb.all()
+    assert np.allclose(out, twins.shepard(x, y, rho, m, kind, h, "cubic_spline"), rtol=1e-12)
+
+
+@pytest.mark.parametrize("criterion", [0, 1])
+def test_step_limit_matches_twin(criterion):
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=6)
+    got, p, c = _numba_rates(f, ns, h, "cubic_spline", 0.3, 0.5, (0.0, -9.81))
+    dt, which, who, umax = step_limit(got["ax"], got["ay"], f["u"], f["v"], got["xu"], got["xv"], c, got["vsig"],
+                                      f["kind"], h, 0.2, criterion)
+    fl = f["kind"] == 0
+    if criterion == 0:
+        t_f = np.sqrt(h / np.hypot(got["ax"], got["ay"])[fl]).min()
+        t_c = (h / (c + got["vsig"]))[fl].min()
+    else:
+        t_f = np.inf
+        t_c = (h / (c + np.hypot(f["u"], f["v"])))[fl].min()
+    assert dt == pytest.approx(0.2 * min(t_f, t_c), rel=1e-13)
+    assert umax == pytest.approx(np.hypot(got["xu"], got["xv"])[fl].max(), rel=1e-13)
+    assert f["kind"][who] == 0

@@ -1,0 +1,88 @@
+"""Brute-force O(N^2) NumPy twins of the numba kernels: readable, slow, independent.
+
+They share no code with wcsph's kernels: formulas are written again from the
+docstrings / the paper, so a slip in one is caught by the other.
+"""
+import numpy as np
+
+SIG_CUBIC = 10.0 / (7.0 * np.pi)
+SIG_WENDLAND = 7.0 / (4.0 * np.pi)
+
+
+def kernel_W(kind, r, h):
+    q = np.asarray(r, float) / h
+    if kind == "cubic_spline":
+        w = np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+        return SIG_CUBIC / h**2 * w
+    w = np.where(q < 2, (1 - q / 2) ** 4 * (2 * q + 1), 0.0)
+    return SIG_WENDLAND / h**2 * w
+
+
+def kernel_dWdr(kind, r, h):
+    q = np.asarray(r, float) / h
+    if kind == "cubic_spline":
+        d = np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0))
+        return SIG_CUBIC / h**3 * d
+    d = np.where(q < 2, -5 * q * (1 - q / 2) ** 3, 0.0)
+    return SIG_WENDLAND / h**3 * d
+
+
+def pairs(x, y, radius):
+    """All ordered pairs (a, b), a != b, closer than radius."""
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    r = np.hypot(dx, dy)
+    mask = (r < radius) & ~np.eye(len(x), dtype=bool)
+    return dx, dy, r, mask
+
+
+def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gamma, c0):
+    """Continuity, momentum (pressure + Monaghan AV + gravity), XSPH, max |mu| of the paper."""
+    p = B * ((rho / rho0) ** gamma - 1)
+    c = c0 * (rho / rho0) ** ((gamma - 1) / 2)
+    dx, dy, r, mask = pairs(x, y, 2 * h)
+    rs = np.where(mask, r, 1.0)
+    dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
+    gx, gy = dW * dx / rs, dW * dy / rs                  # grad_a W_ab
+    W = np.where(mask, kernel_W(kernel, rs, h), 0.0)
+    dux = u[:, None] - u[None, :]
+    duy = v[:, None] - v[None, :]
+    vdotr = dux * dx + duy * dy
+    drho = np.sum(m[None, :] * (dux * gx + duy * gy), axis=1)
+    mu = h * vdotr / (r**2 + eta2)
+    rho_ab = 0.5 * (rho[:, None] + rho[None, :])
+    c_ab = 0.5 * (c[:, None] + c[None, :])
+    Pi = np.where(vdotr < 0, -alpha * c_ab * mu / rho_ab, 0.0)
+    coef = p[:, None] / rho[:, None] ** 2 + p[None, :] / rho[None, :] ** 2 + Pi
+    ax = -np.sum(m[None, :] * coef * gx, axis=1) + g[0]
+    ay = -np.sum(m[None, :] * coef * gy, axis=1) + g[1]
+    fluid_b = (kind == 0)[None, :]
+    xs = eps * np.sum(np.where(fluid_b, m[None, :] / rho_ab * W, 0.0) * -dux, axis=1)
+    ys = eps * np.sum(np.where(fluid_b, m[None, :] / rho_ab * W, 0.0) * -duy, axis=1)
+    vsig = np.max(np.where(mask, np.abs(mu), 0.0), axis=1)
+    wall = kind != 0
+    ax[wall] = 0.0
+    ay[wall] = 0.0
+    xu = np.where(wall, u, u + xs)
+    xv = np.where(wall, v, v + ys)
+    return dict(drho=drho, ax=ax, ay=ay, xu=xu, xv=xv, vsig=np.where(wall, 0.0, vsig))
+
+
+def shepard(x, y, rho, m, kind, h, kernel):
+    dx, dy, r, mask = pairs(x, y, 2 * h)
+    W = np.where(mask | np.eye(len(x), dtype=bool), kernel_W(kernel, r, h), 0.0)
+    new = (W @ m) / (W @ (m / rho))
+    return np.where(kind == 0, new, rho)
+
+
+def mls(x, y, rho, m, kind, h, kernel):
+    dx, dy, r, mask = pairs(x, y, 2 * h)
+    W = np.where(mask | np.eye(len(x), dtype=bool), kernel_W(kernel, r, h), 0.0)
+    V = m / rho
+    out = rho.copy()
+    for a in np.flatnonzero(kind == 0):
+        P = np.stack([np.ones(len(x)), dx[a], dy[a]])          # basis at x_ab
+        A = (P * (W[a] * V)) @ P.T
+        beta = np.linalg.solve(A, [1.0, 0.0, 0.0])
+        out[a] = np.sum(m * (beta @ P) * W[a])
+    return out

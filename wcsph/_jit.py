@@ -1,0 +1,42 @@
+"""The one jit policy of the project.
+
+Threading: on a shared laptop another process often holds one of the cores.
+With OpenMP's default busy-wait a static ``prange`` split then spins on the
+descheduled thread (a 20k-particle step went from 3.5 ms to 49 ms in
+``PERFORMANCE.md``).  We therefore ask for the passive wait policy and prefer
+the OpenMP layer, falling back to numba's own workqueue (which never spins).
+Both are set only if the user has not chosen otherwise, and must be set before
+numba creates its thread pool, i.e. before the first parallel call.
+
+Every kernel is compiled with ``cache=True`` (a second run does not recompile)
+and without ``fastmath`` so that results do not depend on the thread count.
+"""
+import os
+
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue tbb")
+
+import numba  # noqa: E402
+
+_OPTIONS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+
+
+def njit(fn=None, *, parallel=False, inline="never"):
+    """``numba.njit`` with the project's options; ``parallel`` for prange kernels."""
+
+    def wrap(f):
+        return numba.njit(parallel=parallel, inline=inline, **_OPTIONS)(f)
+
+    return wrap(fn) if fn is not None else wrap
+
+
+prange = numba.prange
+
+
+def threading_info():
+    """(threading layer, thread count) actually in use; call after a parallel kernel ran."""
+    try:
+        layer = numba.threading_layer()
+    except ValueError:
+        layer = "not started"
+    return layer, numba.get_num_threads()

@@ -1,0 +1,154 @@
+"""The ``wcsph`` command line.
+
+    wcsph run DECK [--set key.path=value ...] [--out DIR] [--force] [--quiet]
+    wcsph check DECK [--set ...]
+    wcsph schema [--out FILE]
+
+Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
+unstable, 1 anything else.  Errors are one clear message, never a traceback
+(set WCSPH_DEBUG=1 to see one).
+"""
+import json
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from wcsph.errors import DeckError, InstabilityError
+
+SET_HELP = "override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal)"
+
+
+def _fail(message, code):
+    click.echo(message, err=True)
+    sys.exit(code)
+
+
+def _guard(fn):
+    """Turn the project's exceptions into messages and exit codes."""
+
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except DeckError as e:
+            _fail("deck error:\n" + "\n".join("  " + line for line in e.render().splitlines()), 2)
+        except InstabilityError as e:
+            _fail(f"error: run {e}", 3)
+        except KeyboardInterrupt:
+            _fail("interrupted", 130)
+        except SystemExit:
+            raise
+        except Exception as e:  # noqa: BLE001 - the promise is: no traceback, exit 1
+            if os.environ.get("WCSPH_DEBUG"):
+                raise
+            _fail(f"error: {type(e).__name__}: {e}", 1)
+
+    wrapper.__name__ = fn.__name__
+    wrapper.__doc__ = fn.__doc__
+    return wrapper
+
+
+@click.group()
+@click.version_option(package_name="wcsph")
+def main():
+    """wcsph: 2D weakly-compressible SPH for dam breaks and coastal waves."""
+
+
+def _load(deck_path, sets):
+    from wcsph.deck_load import load_deck
+
+    return load_deck(deck_path, sets)
+
+
+def _prepare_out(out, deck, force):
+    from wcsph.simulation import OWN_FILES
+
+    out.mkdir(parents=True, exist_ok=True)
+    ours = [out / f for f in OWN_FILES if (out / f).exists()]
+    if ours and not force:
+        _fail(f"error: {out} holds an earlier run ({ours[0].name}); use --force to replace it "
+              f"or --out to choose another folder", 1)
+    if force:
+        for path in ours + sorted(out.glob("particles_*.vtu")) + [out / f"{g.name}.csv" for g in deck.gauges]:
+            if path.exists():
+                path.unlink()
+    probe = out / ".wcsph-write-test"
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        _fail(f"error: cannot write into {out}: {e.strerror}", 1)
+
+
+@main.command()
+@click.argument("deck", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), help="output folder [runs/<deck name>/]")
+@click.option("--force", is_flag=True, help="replace an earlier run in the output folder")
+@click.option("--quiet", is_flag=True, help="print nothing but errors")
+@click.option("--progress", type=click.Choice(["auto", "bar", "plain"]), default="auto",
+              help="progress display [auto: a bar on a terminal, a line per frame otherwise]")
+@_guard
+def run(deck, sets, out, force, quiet, progress):
+    """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
+    from wcsph.progress import Reporter
+    from wcsph.scene import build
+    from wcsph.simulation import run as run_scene
+
+    d = _load(deck, sets)
+    scene = build(d)
+    out = out or Path("runs") / d.name
+    _prepare_out(out, d, force)
+    reporter = Reporter("quiet" if quiet else progress)
+    run_scene(scene, out, reporter)
+
+
+@main.command()
+@click.argument("deck", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@_guard
+def check(deck, sets):
+    """Validate DECK and print what a run would be, without running it."""
+    from wcsph.scene import build
+
+    d = _load(deck, sets)
+    scene = build(d)
+    k = scene.derived
+    rows = [
+        ("deck", d.name),
+        ("particles", f"{k.n_particles:,} ({k.n_fluid:,} fluid, {k.n_boundary:,} boundary)"),
+        ("dx", f"{k.dx:.6g} m"),
+        ("h", f"{k.h:.6g} m (h/dx = {k.h / k.dx:.3g})"),
+        ("v_max", f"{k.v_max:.6g} m/s"),
+        ("c0", f"{k.c0:.6g} m/s ({d.physics.eos.coef:g} v_max)"),
+        ("B", f"{k.B:.6g} Pa"),
+        ("mass", f"{k.mass_fluid:.6g} kg/m (fluid particle, rho0 dx^2)"),
+        ("first dt", f"{k.dt0:.4g} s (CFL {d.time.cfl:g}, {d.time.dt_criterion})"),
+        ("steps", f"~{k.steps_estimate:,} to t_end = {d.time.t_end:g} s"),
+        ("frames", f"{int(d.time.t_end / d.output.every) + 1} (every {d.output.every:g} s)"
+                   + ("" if d.output.enabled else ", output disabled")),
+        ("domain", "x {:.4g}..{:.4g}, y {:.4g}..{:.4g} m".format(*k.domain)),
+    ]
+    for key, value in rows:
+        click.echo(f"{key:>10}: {value}")
+    for w in scene.warnings:
+        click.echo(f"warning: {w}", err=True)
+
+
+@main.command()
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), help="write to FILE instead of stdout")
+@_guard
+def schema(out):
+    """Print the JSON Schema of a deck (for editors: completion and checking)."""
+    from wcsph.deck import Deck
+
+    text = json.dumps(Deck.model_json_schema(), indent=2) + "\n"
+    if out:
+        out.write_text(text)
+    else:
+        click.echo(text, nl=False)
+
+
+if __name__ == "__main__":
+    main()

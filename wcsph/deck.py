@@ -1,0 +1,172 @@
+"""The TOML deck schema (pydantic v2).
+
+A deck is data: it is validated at load, unknown keys are errors with a
+did-you-mean, every choice is a ``kind = "..."`` string resolved through a
+discriminated union, and no value is ever evaluated as code.  Units are SI.
+``wcsph schema`` writes the JSON Schema of this model for editors.
+
+Cross-checks that need several keys at once (h/dx, c0 against 10 v_max, fluid
+inside the tank, output interval against t_end, memory) live in
+:mod:`wcsph.deck_checks`; the derived constants in :mod:`wcsph.scene`.
+"""
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import BaseModel, ConfigDict, Field, Strict
+
+Float = Annotated[float, Strict()]
+Pos = Annotated[float, Strict(), Field(gt=0)]
+NonNeg = Annotated[float, Strict(), Field(ge=0)]
+Int = Annotated[int, Strict()]
+Pair = Annotated[list[Float], Field(min_length=2, max_length=2)]
+Text = Annotated[str, Strict()]
+Bool = Annotated[bool, Strict()]
+
+
+class Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+# --- particles -------------------------------------------------------------------------------
+class Particles(Model):
+    """Particle lattice and the fluid's reference density."""
+
+    dx: Pos = Field(description="lattice spacing dx = dz [m]")
+    h_over_dx: Annotated[float, Strict(), Field(ge=1.0, le=2.5)] = Field(
+        1.3, description="smoothing length h = h_over_dx * dx (SPHysics: 0.92*sqrt(2) = 1.30)")
+    rho0: Pos = Field(1000.0, description="reference density rho0 [kg/m^3]")
+
+
+class Block(Model):
+    """A rectangle of fluid particles on the dx lattice, cell-centred: x in [x0, x1], y in [y0, y1]."""
+
+    kind: Literal["block"]
+    x: Pair = Field(description="[x0, x1] [m]")
+    y: Pair = Field(description="[y0, y1] [m]; y1 is the free surface")
+    hydrostatic: Bool = Field(True, description="initial density from rho0 g (y1 - y) through inverse Tait")
+
+
+# --- boundaries ------------------------------------------------------------------------------
+class Tank(Model):
+    """A closed rectangular tank, open at the top: floor at y0, side walls from y0 to y1 at x0 and x1."""
+
+    kind: Literal["tank"]
+    x: Pair = Field(description="[x0, x1] inner faces of the side walls [m]")
+    y: Pair = Field(description="[y0, y1] floor and top of the side walls [m]")
+
+
+class Polyline(Model):
+    """A wall along a polyline; the fluid lies on its left when walking the points in order."""
+
+    kind: Literal["polyline"]
+    points: Annotated[list[Pair], Field(min_length=2)] = Field(description="[[x, y], ...] [m]")
+
+
+Wall = Annotated[Union[Tank, Polyline], Field(discriminator="kind")]
+
+
+class Boundaries(Model):
+    """Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007)."""
+
+    layers: Annotated[int, Strict(), Field(ge=1, le=6)] = Field(2, description="number of particle layers")
+    layout: Literal["staggered", "lattice"] = Field(
+        "staggered", description="staggered: layers dx/2 apart, shifted dx/2 (the paper); lattice: dx apart")
+    clamp_density: Bool = Field(True, description="keep boundary density >= rho0 (SPHysics 2D)")
+    walls: Annotated[list[Wall], Field(min_length=1)]
+
+
+# --- physics ---------------------------------------------------------------------------------
+class Kernel(Model):
+    kind: Literal["cubic_spline", "wendland_c2"] = "cubic_spline"
+
+
+class Tait(Model):
+    """Tait EOS; c0 = coef * v_max, v_max = sqrt(|g| H_ref) unless given."""
+
+    kind: Literal["tait"] = "tait"
+    gamma: Annotated[float, Strict(), Field(ge=1.0, le=15.0)] = 7.0
+    coef: Annotated[float, Strict(), Field(gt=0.0, le=100.0)] = Field(10.0, description="c0 / v_max (paper: 10 to 40)")
+    v_max: Optional[Pos] = Field(None, description="[m/s]; default sqrt(|g| * fluid height)")
+
+
+class NoViscosity(Model):
+    kind: Literal["none"]
+
+
+class Artificial(Model):
+    """Monaghan (1992) artificial viscosity."""
+
+    kind: Literal["artificial"]
+    alpha: Annotated[float, Strict(), Field(ge=0.0, le=5.0)] = Field(0.3, description="the paper: 0.3")
+    eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
+
+
+Viscosity = Annotated[Union[Artificial, NoViscosity], Field(discriminator="kind")]
+
+
+class XSPH(Model):
+    epsilon: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(0.5, description="0 switches XSPH off")
+
+
+class DensityFilter(Model):
+    kind: Literal["none", "shepard", "mls"] = "mls"
+    every: Annotated[int, Strict(), Field(ge=1)] = Field(30, description="apply every N steps")
+
+
+class Physics(Model):
+    gravity: Pair = Field([0.0, -9.81], description="[gx, gy] [m/s^2]")
+    kernel: Kernel = Kernel()
+    eos: Tait = Tait()
+    viscosity: Viscosity = Artificial(kind="artificial")
+    xsph: XSPH = XSPH()
+    density_filter: DensityFilter = DensityFilter()
+
+
+# --- time, output, checks --------------------------------------------------------------------
+class Time(Model):
+    t_end: Pos = Field(description="physical end time [s]")
+    cfl: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(0.2, description="CFL coefficient")
+    dt_criterion: Literal["monaghan", "courant"] = "monaghan"
+    integrator: Literal["predictor_corrector"] = "predictor_corrector"
+    dt_floor: Annotated[float, Strict(), Field(gt=0.0, lt=1.0)] = Field(
+        1e-3, description="stop if dt < dt_floor * (first-step estimate)")
+    max_steps: Annotated[int, Strict(), Field(ge=1)] = Field(50_000_000, description="hard cap on steps")
+
+
+class Output(Model):
+    every: Pos = Field(description="physical time between frames [s]")
+    enabled: Bool = Field(True, description="false: no VTU frames (benchmarks)")
+
+
+class Checks(Model):
+    rho_band: Pair = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
+
+
+class Domain(Model):
+    x: Pair
+    y: Pair
+
+
+class SurgeFront(Model):
+    """Leading edge of the fluid: max x of fluid particles + dx/2, written as CSV."""
+
+    kind: Literal["surge_front"]
+    name: Text = "surge_front"
+    every: Pos = Field(description="physical time between samples [s]")
+
+
+Gauge = Annotated[Union[SurgeFront], Field(discriminator="kind")]
+
+
+class Deck(Model):
+    name: Text
+    description: Text = ""
+    particles: Particles
+    fluid: Annotated[list[Block], Field(min_length=1)]
+    boundaries: Boundaries
+    physics: Physics = Physics()
+    time: Time
+    output: Output
+    checks: Checks = Checks()
+    domain: Optional[Domain] = None
+    gauges: list[Gauge] = []
+    derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")

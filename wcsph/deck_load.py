@@ -1,0 +1,187 @@
+"""Read a TOML deck, apply ``--set key.path=value`` overrides, validate.
+
+Every failure becomes a :class:`DeckError` whose lines name the key path, the
+value and what is allowed, with the nearest valid key for a misspelling.
+Override values are parsed as TOML literals (``0.002``, ``true``,
+``"mls"``, ``[0.0, 1.0]``); a bare word is taken as a string.  Nothing is
+ever evaluated as code.
+"""
+import difflib
+import re
+import typing
+from pathlib import Path
+
+from pydantic import BaseModel, ValidationError
+
+from wcsph.deck import Deck
+from wcsph.errors import MISSING, DeckError
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])?$")
+
+
+def parse_value(text):
+    """A TOML literal, or the bare text as a string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def _tokens(path):
+    out = []
+    for part in path.split("."):
+        if not _KEY.match(part):
+            raise DeckError((path, MISSING, "an override key must look like table.key or list[0].key"))
+        m = re.match(r"^(\w+)\[(\d+)\]$", part)
+        if m:
+            out += [m.group(1), int(m.group(2))]
+        else:
+            out.append(part)
+    return out
+
+
+def apply_override(data, path, value):
+    """Set ``data[a][b]...`` = value for the dotted ``path``, creating tables as needed."""
+    toks = _tokens(path)
+    node = data
+    for i, tok in enumerate(toks[:-1]):
+        nxt = toks[i + 1]
+        if isinstance(tok, int):
+            if not isinstance(node, list) or tok >= len(node):
+                raise DeckError((path, value, f"index {tok} does not exist in the deck"))
+            node = node[tok]
+            continue
+        if not isinstance(node, dict):
+            raise DeckError((path, value, f"'{tok}' is not inside a table"))
+        if tok not in node:
+            node[tok] = [] if isinstance(nxt, int) else {}
+        node = node[tok]
+    last = toks[-1]
+    if isinstance(last, int):
+        if not isinstance(node, list) or last >= len(node):
+            raise DeckError((path, value, f"index {last} does not exist in the deck"))
+        node[last] = value
+    elif isinstance(node, dict):
+        node[last] = value
+    else:
+        raise DeckError((path, value, f"'{last}' is not inside a table"))
+
+
+def read_toml(path):
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise DeckError((str(path), MISSING, "deck file not found")) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise DeckError((str(path), MISSING, f"cannot read the deck: {e}")) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise DeckError((str(path), MISSING, f"not valid TOML: {e}")) from None
+
+
+def load_deck(path, overrides=()):
+    """Deck from a TOML file with ``key.path=value`` overrides applied."""
+    data = read_toml(path)
+    return validate(data, overrides)
+
+
+def validate(data, overrides=()):
+    for item in overrides:
+        if "=" not in item:
+            raise DeckError((item, MISSING, "--set takes key.path=value"))
+        key, text = item.split("=", 1)
+        apply_override(data, key.strip(), parse_value(text.strip()))
+    try:
+        return Deck.model_validate(data)
+    except ValidationError as exc:
+        raise DeckError(_problems(exc)) from None
+
+
+# --- error rendering ---------------------------------------------------------------------------
+def _unwrap(tp):
+    """Strip Annotated/Optional; return (origin, args)."""
+    while typing.get_origin(tp) is typing.Annotated:
+        tp = typing.get_args(tp)[0]
+    return tp
+
+
+def _members(tp):
+    tp = _unwrap(tp)
+    if typing.get_origin(tp) is typing.Union:
+        return [m for a in typing.get_args(tp) for m in _members(a)]
+    return [tp]
+
+
+def _walk(loc):
+    """Follow ``loc`` through the schema; return (clean path, model at the end or None, tags)."""
+    node = Deck
+    parts = []
+    i = 0
+    while i < len(loc):
+        tok = loc[i]
+        i += 1
+        members = _members(node) if node is not None else []
+        if isinstance(tok, int):
+            parts.append(f"[{tok}]")
+            inner = None
+            for m in members:
+                if typing.get_origin(m) is list:
+                    inner = typing.get_args(m)[0]
+            node = inner
+            continue
+        models = [m for m in members if isinstance(m, type) and issubclass(m, BaseModel)]
+        tagged = [m for m in models if "kind" in m.model_fields and tok in typing.get_args(
+            _unwrap(m.model_fields["kind"].annotation))]
+        if len(models) > 1 and tagged:  # a discriminator tag in the loc, not a key
+            node = tagged[0]
+            continue
+        model = models[0] if models else None
+        parts.append(("." if parts else "") + str(tok))
+        node = model.model_fields[tok].annotation if model is not None and tok in model.model_fields else None
+    models = [m for m in _members(node)] if node is not None else []
+    models = [m for m in models if isinstance(m, type) and issubclass(m, BaseModel)]
+    parent = None
+    return "".join(parts), (models[0] if len(models) == 1 else parent)
+
+
+def _parent_model(loc):
+    _, model = _walk(loc[:-1])
+    return model
+
+
+def _problems(exc):
+    out = []
+    for err in exc.errors(include_url=False):
+        loc = err["loc"]
+        path, _ = _walk(loc)
+        kind = err["type"]
+        value = err.get("input", MISSING)
+        if kind == "extra_forbidden":
+            parent = _parent_model(loc)
+            allowed = sorted(parent.model_fields) if parent else []
+            hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
+            msg = "unknown key"
+            if hint:
+                msg += f" (did you mean '{hint[0]}'?)"
+            if allowed:
+                msg += f"; allowed here: {', '.join(allowed)}"
+            out.append((path, value, msg))
+        elif kind == "missing":
+            out.append((path, MISSING, "required key is missing"))
+        elif kind in ("union_tag_invalid", "union_tag_not_found"):
+            ctx = err.get("ctx", {})
+            tags = ctx.get("expected_tags", "")
+            tag = ctx.get("tag", value if not isinstance(value, dict) else value.get("kind", MISSING))
+            out.append((path + ".kind", tag, f"kind must be one of {tags}"))
+        elif kind == "literal_error":
+            out.append((path, value, f"must be one of {err.get('ctx', {}).get('expected', '')}"))
+        else:
+            out.append((path, value, err["msg"][0].lower() + err["msg"][1:]))
+    return out

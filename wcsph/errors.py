@@ -1,0 +1,44 @@
+"""Errors the CLI turns into exit codes and one-line messages (never tracebacks)."""
+
+
+class DeckError(Exception):
+    """A deck is invalid.  Exit code 2.  ``problems`` is a list of (key path, value, what is allowed)."""
+
+    exit_code = 2
+
+    def __init__(self, problems):
+        if isinstance(problems, tuple):
+            problems = [problems]
+        self.problems = list(problems)
+        super().__init__(self.render())
+
+    def render(self):
+        lines = []
+        for path, value, allowed in self.problems:
+            shown = "(missing)" if value is _MISSING else repr(value)
+            if isinstance(shown, str) and len(shown) > 80:
+                shown = shown[:77] + "..."
+            lines.append(f"{path or '<deck>'} = {shown}: {allowed}")
+        return "\n".join(lines)
+
+
+class _Missing:
+    def __repr__(self):
+        return "(missing)"
+
+
+_MISSING = _Missing()
+MISSING = _MISSING
+
+
+class InstabilityError(Exception):
+    """The run became unstable; exit code 3.  The driver has written the last good frame."""
+
+    exit_code = 3
+
+    def __init__(self, step, time, particle, quantity, value, detail=""):
+        self.step, self.time, self.particle, self.quantity, self.value = step, time, particle, quantity, value
+        msg = f"unstable at step {step}, t = {time:.6g} s: particle {particle}, {quantity} = {value!r}"
+        if detail:
+            msg += f" ({detail})"
+        super().__init__(msg)

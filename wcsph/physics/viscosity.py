@@ -1,0 +1,25 @@
+"""Artificial viscosity (Monaghan 1992), as used by the paper and SPHysics 2D.
+
+    Pi_ab = -alpha c_ab mu_ab / rho_ab    if u_ab . r_ab < 0, else 0     [m^2/s^2 / (kg/m^3) ... enters like P/rho^2]
+    mu_ab = h u_ab . r_ab / (r_ab^2 + eta^2),  eta^2 = 0.01 h^2          [m/s]
+    c_ab = (c_a + c_b)/2,  rho_ab = (rho_a + rho_b)/2
+
+The paper takes alpha = 0.3 for the dam break.  ``mu_ab`` is also the
+viscous-diffusion speed of the Monaghan time-step criterion.
+"""
+from wcsph._jit import njit
+
+#: deck ``physics.viscosity.kind`` -> internal id
+VISCOSITY = {"none": 0, "artificial": 1}
+
+
+@njit(inline="always")
+def mu_ab(h, vdotr, r2, eta2):
+    """mu_ab = h u_ab.r_ab / (r_ab^2 + eta^2)  [m/s]."""
+    return h * vdotr / (r2 + eta2)
+
+
+@njit(inline="always")
+def monaghan_pi(alpha, mu, c_a, c_b, inv_rho_ab):
+    """Pi_ab of Monaghan (1992) for an approaching pair (u_ab.r_ab < 0; the caller checks)."""
+    return -alpha * 0.5 * (c_a + c_b) * mu * inv_rho_ab

@@ -1,0 +1,106 @@
+"""The right-hand side: one fused, gather-form pair loop.
+
+For particle a and its neighbours b within 2h (Monaghan 1992; Gomez-Gesteira
+et al. 2012), the loop sums, in this order:
+
+    continuity   d rho_a/dt = sum_b m_b u_ab . grad_a W_ab                      [kg/m^3/s]
+    momentum     d u_a/dt   = - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab
+    viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``)
+    gravity      + g                                                          [m/s^2]
+    XSPH         d r_a/dt = u_a + eps sum_b (m_b/rho_ab) (u_b - u_a) W_ab      [m/s]
+
+Every term that is switched off (alpha = 0, eps = 0) is a loop-invariant
+branch and costs nothing.  Boundary particles (kind != 0) get continuity only:
+their acceleration is zero and their position rate is their own (prescribed)
+velocity, as dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al.
+2007) require.
+
+Gather form: each particle writes only its own entries, so the loop is
+race-free under ``prange`` and bit-identical for any thread count.
+``vsig[a] = max_b |mu_ab|`` feeds the viscous time-step criterion.
+"""
+import math
+
+from wcsph._jit import njit, prange
+from wcsph.kernels import kernel_wf
+from wcsph.physics.viscosity import monaghan_pi
+
+FLUID = 0
+WALL = 1
+PADDLE = 2
+
+
+@njit(parallel=True)
+def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
+          h, kernel, alpha, eta2, eps, gx, gy,
+          ax, ay, drho, xu, xv, vsig):
+    """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass."""
+    n = x.shape[0]
+    support2 = 4.0 * h * h
+    inv_h = 1.0 / h
+    use_av = alpha > 0.0
+    use_xsph = eps > 0.0
+    for a in prange(n):
+        xa = x[a]
+        ya = y[a]
+        ua = u[a]
+        va = v[a]
+        rhoa = rho[a]
+        ca = c[a]
+        pa_r2 = pr2[a]
+        fluid = kind[a] == FLUID
+        d_rho = 0.0
+        fx = 0.0
+        fy = 0.0
+        sx = 0.0
+        sy = 0.0
+        mu_num = 0.0
+        mu_den = 1.0
+        for k in range(nn[a]):
+            b = nbr[a, k]
+            dx = xa - x[b]
+            dy = ya - y[b]
+            r2 = dx * dx + dy * dy
+            if r2 >= support2:
+                continue
+            q = math.sqrt(r2) * inv_h
+            w, f = kernel_wf(kernel, q, h)      # W_ab and grad_a W_ab = f * r_ab
+            dux = ua - u[b]
+            duy = va - v[b]
+            vdotr = dux * dx + duy * dy
+            mb = m[b]
+            # continuity
+            d_rho += mb * vdotr * f
+            if fluid:
+                # pressure gradient
+                coef = pa_r2 + pr2[b]
+                # |mu_ab| = h |u_ab.r_ab| / (r_ab^2 + eta^2): track its max as a fraction
+                # (num/den) so that no division is spent on the time-step criterion
+                den = r2 + eta2
+                if abs(vdotr) * mu_den > mu_num * den:
+                    mu_num = abs(vdotr)
+                    mu_den = den
+                # artificial viscosity, approaching pairs only
+                if use_av and vdotr < 0.0:
+                    mu = h * vdotr / den
+                    coef += monaghan_pi(alpha, mu, ca, c[b], 2.0 / (rhoa + rho[b]))
+                fx -= mb * coef * f * dx
+                fy -= mb * coef * f * dy
+                # XSPH, over fluid neighbours
+                if use_xsph and kind[b] == FLUID:
+                    wx = mb * w * 2.0 / (rhoa + rho[b])
+                    sx -= wx * dux
+                    sy -= wx * duy
+        drho[a] = d_rho
+        vsig[a] = h * mu_num / mu_den
+        if fluid:
+            # gravity
+            ax[a] = fx + gx
+            ay[a] = fy + gy
+            xu[a] = ua + eps * sx
+            xv[a] = va + eps * sy
+        else:
+            ax[a] = 0.0
+            ay[a] = 0.0
+            xu[a] = ua
+            xv[a] = va

@@ -1,0 +1,235 @@
+"""Scene assembly: the only place a deck becomes a run.
+
+``derive`` computes every derived constant once (h, v_max, c0, B, eta^2, the
+cell size, the first time step, the particle counts) and ``cross_check``
+rejects inconsistent decks before any particle is made.  ``build`` makes the
+particles; ``resolved`` is the deck with its defaults and the derived
+constants made explicit, which wcsph writes as ``resolved.toml``.
+"""
+import math
+import os
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from wcsph import geometry
+from wcsph.deck import Deck, Polyline, Tank
+from wcsph.errors import DeckError
+from wcsph.kernels import KERNELS
+from wcsph.physics.eos import density_from_pressure, tait_B
+from wcsph.state import State
+from wcsph.timestep import first_step_estimate
+
+#: neighbour-list skin as a fraction of h (covers the motion between the two RHS of a step)
+SKIN = 0.4
+#: bytes per particle we plan for (state, scratch, neighbour list), for the memory guard
+BYTES_PER_PARTICLE = 700
+
+
+@dataclass
+class Derived:
+    dx: float
+    h: float
+    rho0: float
+    gamma: float
+    gx: float
+    gy: float
+    h_ref: float
+    v_max: float
+    c0: float
+    B: float
+    eta2: float
+    cell: float
+    skin: float
+    dt0: float
+    steps_estimate: int
+    n_fluid: int
+    n_boundary: int
+    n_particles: int
+    mass_fluid: float
+    domain: list = field(default_factory=list)
+
+    @property
+    def g(self):
+        return math.hypot(self.gx, self.gy)
+
+
+def _polylines(deck):
+    lines = []
+    for w in deck.boundaries.walls:
+        lines.append(geometry.tank_polyline(w.x, w.y) if isinstance(w, Tank) else np.asarray(w.points, float))
+    return lines
+
+
+def _block_count(b, dx):
+    return int(round((b.x[1] - b.x[0]) / dx)) * int(round((b.y[1] - b.y[0]) / dx))
+
+
+def _wall_count_estimate(deck, dx):
+    s = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
+    n = 0
+    for line in _polylines(deck):
+        length = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
+        n += int(length / dx + len(line)) * deck.boundaries.layers
+    return n, s
+
+
+def derive(deck: Deck) -> Derived:
+    p = deck.particles
+    dx, rho0 = p.dx, p.rho0
+    h = p.h_over_dx * dx
+    gx, gy = deck.physics.gravity
+    g = math.hypot(gx, gy)
+    eos = deck.physics.eos
+    y_low = min(b.y[0] for b in deck.fluid)
+    y_top = max(b.y[1] for b in deck.fluid)
+    h_ref = y_top - y_low
+    if eos.v_max is not None:
+        v_max = eos.v_max
+    else:
+        if g == 0.0:
+            raise DeckError(("physics.eos.v_max", None, "needed when gravity is zero (v_max = sqrt(g H) is then 0)"))
+        v_max = math.sqrt(g * h_ref)
+    c0 = eos.coef * v_max
+    B = tait_B(c0, rho0, eos.gamma)
+    visc = deck.physics.viscosity
+    eta2 = getattr(visc, "eta2", 0.01) * h * h
+    skin = SKIN * h
+    dt0 = first_step_estimate(h, c0, g, deck.time.cfl, deck.time.dt_criterion)
+    n_fluid = sum(_block_count(b, dx) for b in deck.fluid)
+    n_wall, _ = _wall_count_estimate(deck, dx)
+    return Derived(
+        dx=dx, h=h, rho0=rho0, gamma=eos.gamma, gx=gx, gy=gy, h_ref=h_ref, v_max=v_max, c0=c0, B=B,
+        eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
+        steps_estimate=int(math.ceil(deck.time.t_end / dt0)), n_fluid=n_fluid, n_boundary=n_wall,
+        n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
+    )
+
+
+def _domain(deck, h):
+    if deck.domain is not None:
+        return [*deck.domain.x, *deck.domain.y]
+    lines = _polylines(deck)
+    x0, x1, y0, y1 = geometry.segments_bbox(lines)
+    fy = max(b.y[1] for b in deck.fluid)
+    pad = 4.0 * h + deck.boundaries.layers * deck.particles.dx
+    top = max(y1, fy)
+    return [x0 - pad, x1 + pad, y0 - pad, top + max(0.5 * (top - y0), 4 * h)]
+
+
+def _available_memory():
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def cross_check(deck: Deck, d: Derived):
+    """Errors for inconsistent decks; returns a list of warnings."""
+    problems, warnings = [], []
+    dx = d.dx
+    for i, b in enumerate(deck.fluid):
+        for ax in ("x", "y"):
+            lo, hi = getattr(b, ax)
+            if hi - lo < dx:
+                problems.append((f"fluid[{i}].{ax}", [lo, hi], f"must span at least one dx = {dx:g} m with {ax}0 < {ax}1"))
+    for i, w in enumerate(deck.boundaries.walls):
+        if isinstance(w, Tank):
+            for ax in ("x", "y"):
+                lo, hi = getattr(w, ax)
+                if hi - lo < 2 * dx:
+                    problems.append((f"boundaries.walls[{i}].{ax}", [lo, hi], f"needs {ax}0 < {ax}1 by at least 2 dx"))
+        elif isinstance(w, Polyline):
+            seg = np.linalg.norm(np.diff(np.asarray(w.points, float), axis=0), axis=1)
+            if np.any(seg < dx):
+                problems.append((f"boundaries.walls[{i}].points", w.points, f"segments must be at least dx = {dx:g} m long"))
+    tanks = [w for w in deck.boundaries.walls if isinstance(w, Tank)]
+    xmin, xmax, ymin, ymax = d.domain
+    tol = 1e-9 + 1e-6 * dx
+    for i, b in enumerate(deck.fluid):
+        if tanks:
+            inside = any(b.x[0] >= t.x[0] - tol and b.x[1] <= t.x[1] + tol and b.y[0] >= t.y[0] - tol
+                         for t in tanks)
+            if not inside:
+                spans = "; ".join(f"x in {t.x}, y >= {t.y[0]}" for t in tanks)
+                problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside a tank ({spans})"))
+        elif not (xmin <= b.x[0] and b.x[1] <= xmax and ymin <= b.y[0] and b.y[1] <= ymax):
+            problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside the domain {d.domain}"))
+    if deck.domain is not None:
+        x0, x1, y0, y1 = geometry.segments_bbox(_polylines(deck))
+        if xmin >= xmax or ymin >= ymax:
+            problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
+        elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
+            problems.append(("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
+    if deck.output.every > deck.time.t_end:
+        problems.append(("output.every", deck.output.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
+    for i, gauge in enumerate(deck.gauges):
+        if gauge.every > deck.time.t_end:
+            problems.append((f"gauges[{i}].every", gauge.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
+    names = [g.name for g in deck.gauges]
+    for i, name in enumerate(names):
+        if names.index(name) != i:
+            problems.append((f"gauges[{i}].name", name, "gauge names must be unique"))
+    lo, hi = deck.checks.rho_band
+    if not lo < 1.0 < hi:
+        problems.append(("checks.rho_band", [lo, hi], "needs lo < 1 < hi (multiples of rho0)"))
+    if deck.physics.eos.coef < 1.0:
+        problems.append(("physics.eos.coef", deck.physics.eos.coef, "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)"))
+    elif deck.physics.eos.coef < 10.0:
+        warnings.append(f"physics.eos.coef = {deck.physics.eos.coef:g}: c0 < 10 v_max, density varies by more than 1 %")
+    ncell = (xmax - xmin) * (ymax - ymin) / d.cell ** 2
+    if ncell > 5e7:
+        problems.append(("particles.dx", dx, f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain"))
+    need = d.n_particles * BYTES_PER_PARTICLE
+    avail = _available_memory()
+    if avail is not None and need > 0.7 * avail:
+        problems.append(("particles.dx", dx, f"about {d.n_particles:,} particles need ~{need / 2**30:.1f} GiB; "
+                         f"{avail / 2**30:.1f} GiB are free: coarsen dx"))
+    if problems:
+        raise DeckError(problems)
+    return warnings
+
+
+@dataclass
+class Scene:
+    deck: Deck
+    derived: Derived
+    state: State
+    warnings: list
+
+
+def build(deck: Deck) -> Scene:
+    d = derive(deck)
+    warnings = cross_check(deck, d)
+    dx, rho0, g = d.dx, d.rho0, d.g
+    xs, ys, rhos, vols, kinds = [], [], [], [], []
+    for b in deck.fluid:
+        x, y = geometry.block_points(b.x, b.y, dx)
+        p = rho0 * g * (b.y[1] - y) if b.hydrostatic else np.zeros_like(y)
+        xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
+        vols.append(np.full(x.shape, dx * dx)), kinds.append(np.zeros(x.shape, np.int8))
+    for line in _polylines(deck):
+        x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout)
+        p = np.zeros_like(y)
+        for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
+            near = geometry.distance_to_rect(x, y, b.x, b.y) < 4 * d.h
+            if b.hydrostatic:
+                p = np.where(near, np.maximum(p, rho0 * g * (b.y[1] - y)), p)
+        xs.append(x), ys.append(y), rhos.append(density_from_pressure(np.maximum(p, 0.0), rho0, d.B, d.gamma))
+        vols.append(area), kinds.append(np.ones(x.shape, np.int8))
+    x, y, rho, vol = (np.concatenate(a) for a in (xs, ys, rhos, vols))
+    kind = np.concatenate(kinds)
+    n = x.shape[0]
+    state = State(x=x, y=y, u=np.zeros(n), v=np.zeros(n), rho=rho, m=rho * vol, kind=kind, id=np.arange(n))
+    d.n_fluid = int(np.count_nonzero(kind == 0))
+    d.n_boundary = n - d.n_fluid
+    d.n_particles = n
+    return Scene(deck, d, state, warnings)
+
+
+def resolved(deck: Deck, d: Derived) -> dict:
+    """The deck with defaults and derived constants explicit (TOML-ready: no None)."""
+    data = deck.model_dump(mode="python", exclude_none=True)
+    data["derived"] = {k: v for k, v in asdict(d).items()}
+    data["derived"]["kernel_id"] = KERNELS[deck.physics.kernel.kind]
+    return data

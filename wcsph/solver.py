@@ -1,0 +1,143 @@
+"""One predictor-corrector step of the WCSPH equations on the particle state.
+
+The step, in the order it runs:
+  1. when the particles may have moved more than half the skin since the last
+     build (a Verlet list): bin, counting-sort and permute the particles, build
+     the neighbour list;
+  2. every N steps, the density filter (MLS or Shepard) on fluid particles;
+  3. RHS at level n; dt from those rates (Monaghan or Courant criterion);
+  4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
+     n+1 (+ EOS), boundary densities clamped to >= rho0.
+The list stays valid while every particle has moved less than skin/2 since it
+was built: ``moved`` bounds that motion by the sum of dt * max|U| per step.
+Kernels never see the deck: ``Solver`` unpacks it into scalars once.
+"""
+import numpy as np
+
+from wcsph.errors import InstabilityError
+from wcsph.integrators import advance, finish
+from wcsph.kernels import KERNELS
+from wcsph.neighbors import Grid, NeighborSearch, gather
+from wcsph.physics import filters
+from wcsph.physics.eos import tait
+from wcsph.rhs import rates
+from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
+
+LIMITER_NAMES = LIMITERS
+
+
+class Solver:
+    def __init__(self, scene):
+        deck, d = scene.deck, scene.derived
+        self.state = scene.state
+        self.d = d
+        ph = deck.physics
+        self.h = d.h
+        self.kernel = KERNELS[ph.kernel.kind]
+        self.alpha = getattr(ph.viscosity, "alpha", 0.0)
+        self.eta2 = d.eta2
+        self.eps = ph.xsph.epsilon
+        self.gx, self.gy = d.gx, d.gy
+        self.rho0, self.B, self.gamma, self.c0 = d.rho0, d.B, d.gamma, d.c0
+        self.filter = ph.density_filter.kind
+        self.filter_every = ph.density_filter.every
+        self.clamp = deck.boundaries.clamp_density
+        self.cfl = deck.time.cfl
+        self.criterion = CRITERIA[deck.time.dt_criterion]
+        self.dt_min = deck.time.dt_floor * d.dt0
+        xmin, xmax, ymin, ymax = d.domain
+        grid = Grid.covering(xmin, xmax, ymin, ymax, d.cell)
+        self.search = NeighborSearch(grid, self.state.n, d.cell, columns=self._columns(deck))
+        self.step_no = 0
+        self.t = 0.0
+        self.dt = 0.0
+        self.limiter_counts = dict.fromkeys(LIMITER_NAMES[:2], 0)
+        self.moved = np.inf          # bound on the motion since the last list build [m]
+        self.expect = 0.0            # motion expected in the next step [m]
+        self.rebuilds = 0
+        self.filter_fallbacks = 0
+
+    @staticmethod
+    def _columns(deck):
+        r = 2.0 * deck.particles.h_over_dx * 1.1
+        per_layer = 2 if deck.boundaries.layout == "staggered" else 1
+        return int(np.pi * r * r * 1.3 * per_layer) + 8
+
+    def _eos(self):
+        s = self.state
+        tait(s.rho, self.rho0, self.B, self.gamma, self.c0, s.p, s.c, s.pr2)
+
+    def _rates(self):
+        s, ns = self.state, self.search
+        rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
+              self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
+              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig)
+
+    def _advance(self, half_dt):
+        """Every field from level n by half_dt times its current rate, then the EOS."""
+        s = self.state
+        advance(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.xu, s.xv, s.ax, s.ay, s.drho, half_dt, s.kind,
+                self.clamp, self.rho0, self.B, self.gamma, self.c0, s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+
+    def _finish(self):
+        s = self.state
+        finish(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.kind, self.clamp, self.rho0, self.B, self.gamma, self.c0,
+               s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+
+    def apply_filter(self):
+        s, ns = self.state, self.search
+        if self.filter == "mls":
+            filters.mls(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, s.tmp, s.fallback)
+            self.filter_fallbacks += int(s.fallback.sum())
+        else:
+            filters.shepard(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, s.tmp)
+        s.rho[:] = s.tmp
+        self._eos()
+
+    def prepare(self):
+        """Sort by cell, build the neighbour list, EOS (scratch is not permuted)."""
+        s = self.state
+        perm = self.search.sort(s.x, s.y)
+        s.permute(perm, gather)
+        self.search.build(s.x, s.y)
+        self._eos()
+        self.moved = 0.0
+        self.rebuilds += 1
+
+    def step(self):
+        s = self.state
+        half_skin = 0.5 * self.d.skin
+        if self.moved + self.expect >= half_skin:
+            self.prepare()
+        if self.filter != "none" and self.step_no > 0 and self.step_no % self.filter_every == 0:
+            self.apply_filter()
+        s.save_level()
+        self._rates()
+        dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
+                                          self.h, self.cfl, self.criterion)
+        if self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
+            self.prepare()
+            s.save_level()
+            self._rates()
+            dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
+                                              self.h, self.cfl, self.criterion)
+        if not dt >= self.dt_min:
+            pid = int(s.id[who]) if who >= 0 else -1
+            raise InstabilityError(self.step_no, self.t, pid, "time step dt", float(dt),
+                                   f"below the floor {self.dt_min:.3g} s = time.dt_floor x first dt; "
+                                   f"limited by the {LIMITER_NAMES[which]} criterion")
+        self.limiter_counts[LIMITER_NAMES[which]] += 1
+        half = 0.5 * dt
+        self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
+        self._rates()                            # RHS at n + 1/2
+        self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
+        self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
+        umax_half = max_rate(s.xu, s.xv)
+        self.moved += dt * umax_half
+        self.expect = 1.5 * dt * max(umax, umax_half)
+        self.dt = dt
+        self.t += dt
+        self.step_no += 1
+        return dt
+
+

@@ -1,0 +1,80 @@
+"""Structure-of-arrays particle state.
+
+``FIELDS`` is the one list of persistent per-particle fields: the cell sort
+permutes exactly these, output and checkpoints write exactly these.  All other
+arrays (pressure, rates, level-n copies) are scratch recomputed every step.
+"""
+import numpy as np
+
+#: (name, dtype) of every persistent field, in one place
+FIELDS = (
+    ("x", np.float64),      # position [m]
+    ("y", np.float64),
+    ("u", np.float64),      # velocity [m/s]
+    ("v", np.float64),
+    ("rho", np.float64),    # density [kg/m^3]
+    ("m", np.float64),      # mass [kg per m of span]
+    ("kind", np.int8),      # 0 fluid, 1 wall, 2 paddle
+    ("id", np.int64),       # stable particle id (order of creation)
+)
+FIELD_NAMES = tuple(name for name, _ in FIELDS)
+
+#: scratch arrays (float64), one per name
+SCRATCH = ("p", "c", "pr2", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
+
+
+class State:
+    """Particle arrays of one run, preallocated once; ``permute`` reorders by a sort."""
+
+    def __init__(self, **fields):
+        n = len(fields["x"])
+        missing = set(FIELD_NAMES) - set(fields)
+        if missing:
+            raise ValueError(f"missing fields: {sorted(missing)}")
+        for name, dtype in FIELDS:
+            arr = np.ascontiguousarray(fields[name], dtype=dtype)
+            if arr.shape != (n,):
+                raise ValueError(f"field {name} has shape {arr.shape}, expected ({n},)")
+            setattr(self, name, arr)
+        self._spare = {name: np.empty(n, dtype) for name, dtype in FIELDS}
+        for name in SCRATCH:
+            setattr(self, name, np.zeros(n))
+        self.fallback = np.zeros(n, np.int8)
+
+    @property
+    def n(self):
+        return self.x.shape[0]
+
+    @property
+    def n_fluid(self):
+        return int(np.count_nonzero(self.kind == 0))
+
+    def permute(self, perm, gather):
+        """Apply ``perm`` (new[k] = old[perm[k]]) to every persistent field."""
+        for name, _ in FIELDS:
+            old = getattr(self, name)
+            new = self._spare[name]
+            gather(old, perm, new)
+            setattr(self, name, new)
+            self._spare[name] = old
+
+    def save_level(self):
+        """Copy the level-n fields needed by the predictor-corrector."""
+        self.x0[:] = self.x
+        self.y0[:] = self.y
+        self.u0[:] = self.u
+        self.v0[:] = self.v
+        self.rho_n[:] = self.rho
+
+    def by_id(self, level_n=False):
+        """Persistent fields (or their level-n copies) ordered by particle id, for output."""
+        order = np.argsort(self.id, kind="stable")
+        src = {name: getattr(self, name) for name in FIELD_NAMES}
+        if level_n:
+            src.update(x=self.x0, y=self.y0, u=self.u0, v=self.v0, rho=self.rho_n)
+        return {name: arr[order] for name, arr in src.items()}
+
+    def nbytes(self):
+        total = sum(getattr(self, n).nbytes for n in FIELD_NAMES) + sum(a.nbytes for a in self._spare.values())
+        total += sum(getattr(self, n).nbytes for n in SCRATCH) + self.fallback.nbytes
+        return total

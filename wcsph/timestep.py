@@ -1,0 +1,73 @@
+"""Variable time step.
+
+``monaghan`` (SPHysics 2D; Monaghan & Kos 1999):
+    dt = CFL * min(dt_f, dt_cv),  dt_f = min_a sqrt(h / |f_a|),
+    dt_cv = min_a h / (c_a + max_b |h u_ab.r_ab / (r_ab^2 + eta^2)|)
+``courant`` (the paper's written form, dt <= C dx / V_max, with the sound speed
+included so that it is an acoustic limit):
+    dt = CFL * h / max_a (c_a + |u_a|)
+
+Both are reduced over fluid particles.  ``step_limit`` returns the step, the
+criterion that limited it (0 force, 1 viscous/acoustic) and the particle.
+"""
+import math
+
+import numpy as np
+
+from wcsph._jit import njit
+
+#: deck ``time.dt_criterion`` -> internal id
+CRITERIA = {"monaghan": 0, "courant": 1}
+LIMITERS = ("force", "acoustic")
+
+
+@njit
+def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion):
+    """(dt, limiter, particle index, max position rate |U|) over fluid particles."""
+    umax2 = 0.0
+    dt_f = np.inf
+    dt_c = np.inf
+    i_f = -1
+    i_c = -1
+    for a in range(ax.shape[0]):
+        if kind[a] != 0:
+            continue
+        s = xu[a] * xu[a] + xv[a] * xv[a]
+        if s > umax2:
+            umax2 = s
+        if criterion == 0:
+            f = math.sqrt(ax[a] * ax[a] + ay[a] * ay[a])
+            if f > 0.0:
+                t = math.sqrt(h / f)
+                if t < dt_f:
+                    dt_f = t
+                    i_f = a
+            t = h / (c[a] + vsig[a])
+        else:
+            t = h / (c[a] + math.sqrt(u[a] * u[a] + v[a] * v[a]))
+        if t < dt_c:
+            dt_c = t
+            i_c = a
+    if dt_f < dt_c:
+        return cfl * dt_f, 0, i_f, math.sqrt(umax2)
+    return cfl * dt_c, 1, i_c, math.sqrt(umax2)
+
+
+def first_step_estimate(h, c0, g, cfl, criterion):
+    """dt of the first step for a fluid at rest: only gravity and the sound speed act."""
+    t_c = h / c0
+    if criterion == "monaghan" and g > 0:
+        return cfl * min(math.sqrt(h / g), t_c)
+    return cfl * t_c
+
+
+
+@njit
+def max_rate(xu, xv):
+    """max_a |(xu, xv)_a|: bounds how far any particle moved in a step per unit dt."""
+    big = 0.0
+    for a in range(xu.shape[0]):
+        s = xu[a] * xu[a] + xv[a] * xv[a]
+        if s > big:
+            big = s
+    return math.sqrt(big)

@@ -1,0 +1,1 @@
+"""Scoring runs against experiments and analytic solutions."""

@@ -1,0 +1,68 @@
+"""Compile (or load from numba's cache) every kernel before the timed loop.
+
+A tiny scene of the same option kinds as the real one runs a few steps with
+the filter on, which touches every kernel with the real argument types.  The
+time this takes is the run's ``compile_s``; whether numba had to compile
+(cache misses) is reported so a first run can say so.
+"""
+import time
+
+import numba
+
+from wcsph.deck_load import validate
+from wcsph.scene import build
+from wcsph.solver import Solver
+
+
+def _dispatchers():
+    import wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep  # noqa
+    import wcsph.physics.eos, wcsph.physics.filters  # noqa
+    mods = [wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep,
+            wcsph.physics.eos, wcsph.physics.filters]
+    out = []
+    for m in mods:
+        for v in vars(m).values():
+            if isinstance(v, numba.core.registry.CPUDispatcher) and v not in out:
+                out.append(v)
+    return out
+
+
+def cache_misses():
+    return sum(sum(d.stats.cache_misses.values()) for d in _dispatchers())
+
+
+def tiny_deck(deck):
+    """A 6 x 6 fluid block in a small tank with the deck's physics and options."""
+    data = deck.model_dump(mode="python", exclude_none=True)
+    dx = 0.01
+    data.update(
+        particles=dict(data["particles"], dx=dx),
+        fluid=[{"kind": "block", "x": [0.0, 6 * dx], "y": [0.0, 6 * dx], "hydrostatic": True}],
+        boundaries=dict(data["boundaries"], walls=[{"kind": "tank", "x": [0.0, 10 * dx], "y": [0.0, 10 * dx]}]),
+        time=dict(data["time"], t_end=1.0),
+        output=dict(data["output"], every=1.0),
+        gauges=[],
+        domain=None,
+    )
+    data.pop("domain")
+    data.pop("derived", None)
+    data["physics"]["density_filter"] = dict(data["physics"]["density_filter"], every=1)
+    data["physics"]["eos"].pop("v_max", None)
+    return validate(data)
+
+
+def warm_up(deck, steps=2):
+    """Run the tiny scene; returns (seconds, compiled: bool)."""
+    from wcsph.checks import first_bad
+    from wcsph.gauges import _max_fluid_x
+
+    before = cache_misses()
+    t0 = time.perf_counter()
+    solver = Solver(build(tiny_deck(deck)))
+    for _ in range(steps):
+        solver.step()
+    s = solver.state
+    first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, -1.0, 1.0, -1.0, 1.0, 0.0, 1e9)
+    _max_fluid_x(s.x, s.kind)
+    s.by_id()
+    return time.perf_counter() - t0, cache_misses() > before
