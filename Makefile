@@ -27,9 +27,9 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m wcsph.bench
 
-## validation at the paper's resolution: CSV + PNG + numbers under validation/
+## validation at the paper's resolution (and a/dx = 20, 33, 100): CSV, PNG, JSON under docs/validation/
 validate: $(STAMP)
-	$(PY) -m wcsph.validation.dambreak --out validation
+	$(PY) -m wcsph.validation.dambreak
 
 ## the deck JSON Schema shipped for editors
 schema: $(STAMP)

@@ -38,7 +38,7 @@ def test_misspelt_key_inside_a_list_of_tagged_tables(dam_data):
 
 
 @pytest.mark.parametrize("override,key,fragment", [
-    ("particles.dx=-0.01", "particles.dx", "greater than 0"),
+    ("particles.dx=-0.01", "particles.dx", "greater than or equal to 0.000001"),
     ("particles.dx=nan", "particles.dx", "finite"),
     ("particles.dx=inf", "particles.dx", "finite"),
     ('particles.dx="small"', "particles.dx", "valid number"),
@@ -50,13 +50,13 @@ def test_misspelt_key_inside_a_list_of_tagged_tables(dam_data):
     ("physics.density_filter.every=2.5", "physics.density_filter.every", "valid integer"),
     ("boundaries.layers=true", "boundaries.layers", "valid integer"),
     ("output.every=1.0", "output.every", "<= time.t_end"),
-    ("time.cfl=0", "time.cfl", "greater than 0"),
+    ("time.cfl=0", "time.cfl", "greater than or equal to 0.001"),
     ("fluid[0].x=[0.0, 0.3]", "fluid[0]", "inside a tank"),
     ("fluid[0].y=[0.0]", "fluid[0].y", "at least 2"),
     ("checks.rho_band=[1.1, 1.2]", "checks.rho_band", "lo < 1 < hi"),
     ("physics.eos.coef=0.5", "physics.eos.coef", "c0 must exceed v_max"),
     ("fluid[3].x=[0.0, 1.0]", "fluid[3].x", "index 3 does not exist"),
-    ("particles.dx=1e-6", "particles.dx", "GiB"),
+    ("particles.dx=2e-6", "particles.dx", "GiB"),
 ])
 def test_bad_values_name_key_value_and_rule(dam_data, override, key, fragment):
     msg = _msg(dam_data, [override])

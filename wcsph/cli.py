@@ -5,7 +5,8 @@
     wcsph schema [--out FILE]
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
-unstable, 1 anything else.  Errors are one clear message, never a traceback
+unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file
+could not be written (disk full, no permission), 1 anything else.  Errors are one clear message, never a traceback
 (set WCSPH_DEBUG=1 to see one).
 """
 import json
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import click
 
-from wcsph.errors import DeckError, InstabilityError
+from wcsph.errors import DeckError, InstabilityError, Interrupted
 
 SET_HELP = "override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal)"
 
@@ -35,8 +36,13 @@ def _guard(fn):
             _fail("deck error:\n" + "\n".join("  " + line for line in e.render().splitlines()), 2)
         except InstabilityError as e:
             _fail(f"error: run {e}", 3)
+        except Interrupted as e:
+            _fail(f"interrupted: {e}", 4)
         except KeyboardInterrupt:
             _fail("interrupted", 130)
+        except OSError as e:
+            where = f" {e.filename}" if e.filename else ""
+            _fail(f"error: cannot write{where}: {e.strerror or e}; the last checkpoint is intact", 5)
         except SystemExit:
             raise
         except Exception as e:  # noqa: BLE001 - the promise is: no traceback, exit 1
@@ -61,11 +67,18 @@ def _load(deck_path, sets):
     return load_deck(deck_path, sets)
 
 
-def _prepare_out(out, deck, force):
+def _prepare_out(out, deck, force, resume):
     from wcsph.simulation import OWN_FILES
 
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        _fail(f"error: cannot create {out}: {e.strerror}", 5)
     ours = [out / f for f in OWN_FILES if (out / f).exists()]
+    if resume:
+        if not (out / "checkpoint.npz").exists():
+            _fail(f"error: --resume {out}: no checkpoint.npz there", 2)
+        return
     if ours and not force:
         _fail(f"error: {out} holds an earlier run ({ours[0].name}); use --force to replace it "
               f"or --out to choose another folder", 1)
@@ -78,7 +91,7 @@ def _prepare_out(out, deck, force):
         probe.write_text("")
         probe.unlink()
     except OSError as e:
-        _fail(f"error: cannot write into {out}: {e.strerror}", 1)
+        _fail(f"error: cannot write into {out}: {e.strerror}", 5)
 
 
 @main.command()
@@ -86,11 +99,13 @@ def _prepare_out(out, deck, force):
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), help="output folder [runs/<deck name>/]")
 @click.option("--force", is_flag=True, help="replace an earlier run in the output folder")
+@click.option("--resume", type=click.Path(file_okay=False, path_type=Path), default=None, metavar="DIR",
+              help="continue the run in DIR from its checkpoint (time.t_end may be extended with --set)")
 @click.option("--quiet", is_flag=True, help="print nothing but errors")
 @click.option("--progress", type=click.Choice(["auto", "bar", "plain"]), default="auto",
               help="progress display [auto: a bar on a terminal, a line per frame otherwise]")
 @_guard
-def run(deck, sets, out, force, quiet, progress):
+def run(deck, sets, out, force, resume, quiet, progress):
     """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
     from wcsph.progress import Reporter
     from wcsph.scene import build
@@ -98,10 +113,12 @@ def run(deck, sets, out, force, quiet, progress):
 
     d = _load(deck, sets)
     scene = build(d)
-    out = out or Path("runs") / d.name
-    _prepare_out(out, d, force)
+    if resume and out and Path(out) != Path(resume):
+        _fail("error: --resume DIR writes into DIR; leave out --out", 2)
+    out = resume or out or Path("runs") / d.name
+    _prepare_out(out, d, force, resume is not None)
     reporter = Reporter("quiet" if quiet else progress)
-    run_scene(scene, out, reporter)
+    run_scene(scene, out, reporter, resume=resume is not None)
 
 
 @main.command()

@@ -11,13 +11,22 @@ inside the tank, output interval against t_end, memory) live in
 """
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, Strict
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
 
 Float = Annotated[float, Strict()]
 Pos = Annotated[float, Strict(), Field(gt=0)]
 NonNeg = Annotated[float, Strict(), Field(ge=0)]
 Int = Annotated[int, Strict()]
 Pair = Annotated[list[Float], Field(min_length=2, max_length=2)]
+
+
+def _ordered(v):
+    if not v[0] < v[1]:
+        raise ValueError("needs [lo, hi] with lo < hi")
+    return v
+
+
+Span = Annotated[Pair, AfterValidator(_ordered)]
 Text = Annotated[str, Strict()]
 Bool = Annotated[bool, Strict()]
 
@@ -30,7 +39,8 @@ class Model(BaseModel):
 class Particles(Model):
     """Particle lattice and the fluid's reference density."""
 
-    dx: Pos = Field(description="lattice spacing dx = dz [m]")
+    dx: Annotated[float, Strict(), Field(ge=1e-6, le=100.0)] = Field(
+        description="lattice spacing dx = dz [m], 1e-6 to 100")
     h_over_dx: Annotated[float, Strict(), Field(ge=1.0, le=2.5)] = Field(
         1.3, description="smoothing length h = h_over_dx * dx (SPHysics: 0.92*sqrt(2) = 1.30)")
     rho0: Pos = Field(1000.0, description="reference density rho0 [kg/m^3]")
@@ -40,8 +50,8 @@ class Block(Model):
     """A rectangle of fluid particles on the dx lattice, cell-centred: x in [x0, x1], y in [y0, y1]."""
 
     kind: Literal["block"]
-    x: Pair = Field(description="[x0, x1] [m]")
-    y: Pair = Field(description="[y0, y1] [m]; y1 is the free surface")
+    x: Span = Field(description="[x0, x1] [m]")
+    y: Span = Field(description="[y0, y1] [m]; y1 is the free surface")
     hydrostatic: Bool = Field(True, description="initial density from rho0 g (y1 - y) through inverse Tait")
 
 
@@ -50,8 +60,8 @@ class Tank(Model):
     """A closed rectangular tank, open at the top: floor at y0, side walls from y0 to y1 at x0 and x1."""
 
     kind: Literal["tank"]
-    x: Pair = Field(description="[x0, x1] inner faces of the side walls [m]")
-    y: Pair = Field(description="[y0, y1] floor and top of the side walls [m]")
+    x: Span = Field(description="[x0, x1] inner faces of the side walls [m]")
+    y: Span = Field(description="[y0, y1] floor and top of the side walls [m]")
 
 
 class Polyline(Model):
@@ -124,7 +134,7 @@ class Physics(Model):
 # --- time, output, checks --------------------------------------------------------------------
 class Time(Model):
     t_end: Pos = Field(description="physical end time [s]")
-    cfl: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(0.2, description="CFL coefficient")
+    cfl: Annotated[float, Strict(), Field(ge=1e-3, le=10.0)] = Field(0.2, description="CFL coefficient, 0.001 to 10")
     dt_criterion: Literal["monaghan", "courant"] = "monaghan"
     integrator: Literal["predictor_corrector"] = "predictor_corrector"
     dt_floor: Annotated[float, Strict(), Field(gt=0.0, lt=1.0)] = Field(
@@ -137,13 +147,20 @@ class Output(Model):
     enabled: Bool = Field(True, description="false: no VTU frames (benchmarks)")
 
 
+class Checkpoint(Model):
+    """Restart files (``checkpoint.npz``): every N frames, at the end, and on SIGINT / SIGTERM."""
+
+    every_frames: Annotated[int, Strict(), Field(ge=0)] = Field(
+        10, description="write a checkpoint every N frames (0: only at the end and on a signal)")
+
+
 class Checks(Model):
-    rho_band: Pair = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
+    rho_band: Span = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
 
 
 class Domain(Model):
-    x: Pair
-    y: Pair
+    x: Span
+    y: Span
 
 
 class SurgeFront(Model):
@@ -167,6 +184,7 @@ class Deck(Model):
     time: Time
     output: Output
     checks: Checks = Checks()
+    checkpoint: Checkpoint = Checkpoint()
     domain: Optional[Domain] = None
     gauges: list[Gauge] = []
     derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")

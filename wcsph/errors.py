@@ -36,9 +36,23 @@ class InstabilityError(Exception):
 
     exit_code = 3
 
-    def __init__(self, step, time, particle, quantity, value, detail=""):
+    def __init__(self, step, time, particle, quantity, value, detail="", t_last_good=None):
         self.step, self.time, self.particle, self.quantity, self.value = step, time, particle, quantity, value
+        self.t_last_good = t_last_good
         msg = f"unstable at step {step}, t = {time:.6g} s: particle {particle}, {quantity} = {value!r}"
         if detail:
             msg += f" ({detail})"
         super().__init__(msg)
+
+
+class Interrupted(Exception):
+    """SIGINT / SIGTERM: the step was finished, a frame and a checkpoint written.  Exit code 4."""
+
+    exit_code = 4
+
+    def __init__(self, signum):
+        import signal
+
+        self.signum = signum
+        name = signal.Signals(signum).name
+        super().__init__(f"stopped by {name} after finishing the step; checkpoint written, continue with --resume")

@@ -7,6 +7,8 @@ the line being written and the file only ever grows.  Gauge kinds live in
 """
 import numpy as np
 
+from wcsph.io import atomic
+
 from wcsph._jit import njit
 
 
@@ -39,12 +41,31 @@ GAUGES = {"surge_front": SurgeFront}
 
 
 class GaugeFile:
-    """One gauge and its CSV; ``due(t)`` says whether a sample is owed at time t."""
+    """One gauge and its CSV; ``due(t)`` says whether a sample is owed at time t.
 
-    def __init__(self, gauge, path):
+    On resume the file keeps its rows up to the checkpoint time (later ones,
+    written before a crash, would be duplicated) and is appended to.
+    """
+
+    def __init__(self, gauge, path, resume_t=None, next_t=0.0):
         self.gauge = gauge
         self.path = path
-        self.next_t = 0.0
+        self.next_t = next_t
+        if resume_t is not None and path.exists():
+            keep = []
+            for line in path.read_text(encoding="utf-8").splitlines(keepends=True):
+                if not line.endswith("\n"):
+                    continue  # a partial last line, cut by a crash
+                try:
+                    t = float(line.split(",", 1)[0])
+                except ValueError:
+                    keep.append(line)  # '#' lines and the header row
+                    continue
+                if t <= resume_t * (1.0 + 1e-8) + 1e-12:  # rows carry 9 significant digits
+                    keep.append(line)
+            atomic.write_text(path, "".join(keep))
+            self.f = open(path, "a", encoding="utf-8")
+            return
         self.f = open(path, "w", encoding="utf-8")
         self.f.write(f"# wcsph gauge '{gauge.name}': {gauge.describe}\n")
         self.f.write("# units: " + ", ".join(f"{c} [{u}]" for c, u in zip(gauge.columns, gauge.units)) + "\n")
@@ -65,5 +86,7 @@ class GaugeFile:
         self.f.close()
 
 
-def make_gauges(deck, derived, out_dir):
-    return [GaugeFile(GAUGES[spec.kind](spec, derived), out_dir / f"{spec.name}.csv") for spec in deck.gauges]
+def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None):
+    next_t = next_t or {}
+    return [GaugeFile(GAUGES[spec.kind](spec, derived), out_dir / f"{spec.name}.csv", resume_t,
+                      next_t.get(spec.name, 0.0)) for spec in deck.gauges]

@@ -56,7 +56,8 @@ class Reporter:
 
     def frame(self, index, t, step, dt, limiter, mps):
         if self.mode == "plain":
-            print(f"frame {index:5d}  t = {t:.6f} s  step {step:8d}  dt = {dt:.3e} s ({limiter})  "
+            label = f"frame {index:5d}" if index is not None else "t" + " " * 10
+            print(f"{label}  t = {t:.6f} s  step {step:8d}  dt = {dt:.3e} s ({limiter})  "
                   f"{mps:.2f} M particle-steps/s", file=self.stream, flush=True)
 
     def stop(self):

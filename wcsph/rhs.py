@@ -23,7 +23,7 @@ import math
 
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_wf
-from wcsph.physics.viscosity import monaghan_pi
+from wcsph.physics.viscosity import monaghan_pi, mu_ab
 
 FLUID = 0
 WALL = 1
@@ -38,7 +38,6 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
     n = x.shape[0]
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
-    use_av = alpha > 0.0
     use_xsph = eps > 0.0
     for a in prange(n):
         xa = x[a]
@@ -54,8 +53,7 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
         fy = 0.0
         sx = 0.0
         sy = 0.0
-        mu_num = 0.0
-        mu_den = 1.0
+        mu_max = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
             dx = xa - x[b]
@@ -74,25 +72,21 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
             if fluid:
                 # pressure gradient
                 coef = pa_r2 + pr2[b]
-                # |mu_ab| = h |u_ab.r_ab| / (r_ab^2 + eta^2): track its max as a fraction
-                # (num/den) so that no division is spent on the time-step criterion
-                den = r2 + eta2
-                if abs(vdotr) * mu_den > mu_num * den:
-                    mu_num = abs(vdotr)
-                    mu_den = den
-                # artificial viscosity, approaching pairs only
-                if use_av and vdotr < 0.0:
-                    mu = h * vdotr / den
-                    coef += monaghan_pi(alpha, mu, ca, c[b], 2.0 / (rhoa + rho[b]))
+                # artificial viscosity: Pi_ab acts on approaching pairs (mu_ab < 0); written
+                # with min() rather than a branch, which mispredicts half the time in a flow
+                mu = mu_ab(h, vdotr, r2, eta2)
+                mu_max = max(mu_max, abs(mu))
+                inv_rho_ab = 2.0 / (rhoa + rho[b])
+                coef += monaghan_pi(alpha, min(mu, 0.0), ca, c[b], inv_rho_ab)
                 fx -= mb * coef * f * dx
                 fy -= mb * coef * f * dy
                 # XSPH, over fluid neighbours
                 if use_xsph and kind[b] == FLUID:
-                    wx = mb * w * 2.0 / (rhoa + rho[b])
+                    wx = mb * w * inv_rho_ab
                     sx -= wx * dux
                     sy -= wx * duy
         drho[a] = d_rho
-        vsig[a] = h * mu_num / mu_den
+        vsig[a] = mu_max
         if fluid:
             # gravity
             ax[a] = fx + gx

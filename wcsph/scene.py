@@ -61,8 +61,13 @@ def _polylines(deck):
     return lines
 
 
+#: counts are capped here so absurd decks get a message, not an overflow
+_COUNT_CAP = 10**15
+
+
 def _block_count(b, dx):
-    return int(round((b.x[1] - b.x[0]) / dx)) * int(round((b.y[1] - b.y[0]) / dx))
+    n = round((b.x[1] - b.x[0]) / dx) * round((b.y[1] - b.y[0]) / dx)
+    return int(min(n, _COUNT_CAP))
 
 
 def _wall_count_estimate(deck, dx):
@@ -70,8 +75,8 @@ def _wall_count_estimate(deck, dx):
     n = 0
     for line in _polylines(deck):
         length = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
-        n += int(length / dx + len(line)) * deck.boundaries.layers
-    return n, s
+        n += min(length / dx + len(line), _COUNT_CAP) * deck.boundaries.layers
+    return int(min(n, _COUNT_CAP)), s
 
 
 def derive(deck: Deck) -> Derived:
@@ -101,7 +106,7 @@ def derive(deck: Deck) -> Derived:
     return Derived(
         dx=dx, h=h, rho0=rho0, gamma=eos.gamma, gx=gx, gy=gy, h_ref=h_ref, v_max=v_max, c0=c0, B=B,
         eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
-        steps_estimate=int(math.ceil(deck.time.t_end / dt0)), n_fluid=n_fluid, n_boundary=n_wall,
+        steps_estimate=int(math.ceil(min(deck.time.t_end / dt0, _COUNT_CAP))), n_fluid=n_fluid, n_boundary=n_wall,
         n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
     )
 
@@ -177,10 +182,16 @@ def cross_check(deck: Deck, d: Derived):
         problems.append(("physics.eos.coef", deck.physics.eos.coef, "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)"))
     elif deck.physics.eos.coef < 10.0:
         warnings.append(f"physics.eos.coef = {deck.physics.eos.coef:g}: c0 < 10 v_max, density varies by more than 1 %")
-    ncell = (xmax - xmin) * (ymax - ymin) / d.cell ** 2
-    if ncell > 5e7:
+    s_layer = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
+    thick = deck.boundaries.layers * s_layer
+    if thick < 2.0 * d.h / 3.0:
+        warnings.append(f"boundaries: {deck.boundaries.layers} {deck.boundaries.layout} layers are {thick:.3g} m thick, "
+                        f"under 2h/3 = {2 * d.h / 3:.3g} m; fluid may leak through walls (add layers)")
+    with np.errstate(all="ignore"):
+        ncell = float((xmax - xmin) * (ymax - ymin) / (d.cell * d.cell))
+    if not ncell <= 5e7:
         problems.append(("particles.dx", dx, f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain"))
-    need = d.n_particles * BYTES_PER_PARTICLE
+    need = float(d.n_particles) * BYTES_PER_PARTICLE
     avail = _available_memory()
     if avail is not None and need > 0.7 * avail:
         problems.append(("particles.dx", dx, f"about {d.n_particles:,} particles need ~{need / 2**30:.1f} GiB; "

@@ -1,14 +1,18 @@
 """The driver: the Python loop around the solver, its schedules and its I/O.
 
-``run(scene, out_dir, reporter)`` writes into ``out_dir``:
+``Run(scene, out_dir, reporter, resume=False).run()`` writes into ``out_dir``:
   resolved.toml          the deck with defaults and derived constants explicit
   particles.pvd          ParaView collection (valid at every moment)
   particles_NNNNNN.vtu   frames every ``output.every`` seconds of physical time
   <gauge>.csv            one file per ``[[gauges]]`` entry
+  checkpoint.npz         the whole state, every ``checkpoint.every_frames`` frames, at the end, on a signal
   run.json               version, commit, deck hash, threads, counts, timings, status
 A run that goes unstable writes its last good state as a final frame, marks
 ``run.json`` failed with the reason and raises :class:`InstabilityError`.
+SIGINT / SIGTERM finish the step, write a frame and a checkpoint, and raise
+:class:`Interrupted`.  ``resume=True`` continues from ``checkpoint.npz``.
 """
+import signal
 import time
 from pathlib import Path
 
@@ -16,36 +20,49 @@ import tomli_w
 
 from wcsph import _jit
 from wcsph.checks import QUANTITY, first_bad
-from wcsph.errors import InstabilityError
+from wcsph.errors import DeckError, InstabilityError, Interrupted
 from wcsph.gauges import make_gauges
-from wcsph.io import atomic
+from wcsph.io import atomic, checkpoint
 from wcsph.io.runinfo import base_info
 from wcsph.io.vtu import PVDWriter, frame_name, write_frame
 from wcsph.physics.eos import tait
 from wcsph.scene import resolved
-from wcsph.solver import LIMITER_NAMES, Solver
+from wcsph.solver import Solver
 from wcsph.warmup import warm_up
 
 #: files a run writes (anything else in the folder belongs to the user)
-OWN_FILES = ("resolved.toml", "particles.pvd", "run.json")
+OWN_FILES = ("resolved.toml", "particles.pvd", "run.json", checkpoint.NAME)
+#: deck keys a resumed run may change
+RESUMABLE = {("time", "t_end"), ("time", "max_steps"), ("derived", "steps_estimate")}
 
 
 def resolved_text(scene):
     return tomli_w.dumps(resolved(scene.deck, scene.derived))
 
 
+def _differences(a, b, path=()):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            yield from _differences(a.get(k), b.get(k), path + (k,))
+    elif a != b and path[-2:] not in RESUMABLE and path not in RESUMABLE:
+        yield ".".join(map(str, path)), a, b
+
+
 class Run:
-    def __init__(self, scene, out_dir, reporter):
+    def __init__(self, scene, out_dir, reporter, resume=False):
         self.scene = scene
         self.deck = scene.deck
         self.d = scene.derived
         self.out = Path(out_dir)
         self.rep = reporter
+        self.resume = resume
         self.frames = 0
         self.step_wall = 0.0
+        self.next_frame = self.deck.output.every
+        self.stop_signal = None
 
     # --- output -------------------------------------------------------------------------------
-    def _frame(self, solver, level_n=False):
+    def _frame(self, solver, level_n=False, t=None):
         if not self.deck.output.enabled:
             return
         s = solver.state
@@ -55,27 +72,71 @@ class Run:
         tait(fields["rho"], solver.rho0, solver.B, solver.gamma, solver.c0, p, c, pr2)
         name = frame_name(self.frames)
         write_frame(self.out / name, fields, p)
-        self.pvd.add(solver.t if not level_n else self._t_level_n, name)
+        self.pvd.add(solver.t if t is None else t, name)
         self.frames += 1
+
+    def _checkpoint(self, solver, gauges):
+        arrays, scalars = solver.snapshot()
+        meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame,
+                    gauges={g.gauge.name: g.next_t for g in gauges}, pvd=self.pvd.entries,
+                    step_wall=self.step_wall, resolved=resolved(self.deck, self.d))
+        checkpoint.write(self.out / checkpoint.NAME, arrays, meta)
 
     def _info(self, solver, status, **extra):
         steps = solver.step_no
-        mps = self.d.n_particles * steps / self.step_wall if self.step_wall > 0 else 0.0
+        mps = self.d.n_particles * (steps - self.first_step) / self.step_wall if self.step_wall > 0 else 0.0
         info = dict(self.info, status=status, steps=steps, t=solver.t, frames=self.frames,
                     wall_s=round(time.perf_counter() - self.t_start, 3), step_wall_s=round(self.step_wall, 3),
                     compile_s=round(self.compile_s, 3), particle_steps_per_s=round(mps, 1),
-                    dt_limited_by={k: v for k, v in solver.limiter_counts.items()},
-                    neighbour_rebuilds=solver.rebuilds, mls_shepard_fallbacks=solver.filter_fallbacks)
+                    dt_limited_by=dict(solver.limiter_counts), neighbour_rebuilds=solver.rebuilds,
+                    mls_shepard_fallbacks=solver.filter_fallbacks, resumed_at_step=self.resumed_at)
         info.update(extra)
         atomic.write_json(self.out / "run.json", info)
         return info
+
+    # --- start: fresh or from a checkpoint ----------------------------------------------------------
+    def _start_fresh(self, solver):
+        self.pvd = PVDWriter(self.out / "particles.pvd")
+        gauges = make_gauges(self.deck, self.d, self.out)
+        solver.prepare()
+        self._frame(solver)
+        for g in gauges:
+            g.write(solver.t, solver.state)
+        return gauges
+
+    def _start_resumed(self, solver):
+        path = self.out / checkpoint.NAME
+        if not path.exists():
+            raise DeckError(("--resume", str(self.out), f"no {checkpoint.NAME} there to resume from"))
+        arrays, meta = checkpoint.read(path)
+        diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d)))
+        if diffs:
+            raise DeckError([(k, b, f"differs from the checkpointed run ({a!r}); only time.t_end and "
+                              f"time.max_steps may change on --resume") for k, a, b in diffs[:5]])
+        solver.restore(arrays, meta["solver"])
+        t_ck = solver.t
+        self.frames = meta["frames"]
+        self.next_frame = meta["next_frame"]
+        self.step_wall = meta["step_wall"]
+        self.pvd = PVDWriter(self.out / "particles.pvd", [tuple(e) for e in meta["pvd"]])
+        self.pvd.write()  # frames written after the checkpoint (before a crash) are dropped
+        for f in self.out.glob("particles_*.vtu"):
+            if f.name not in {e[1] for e in self.pvd.entries}:
+                f.unlink()
+        gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"])
+        self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
+        return gauges
+
+    def _on_signal(self, signum, frame):
+        self.stop_signal = signum
 
     # --- the loop -----------------------------------------------------------------------------
     def run(self):
         deck, d, rep = self.deck, self.d, self.rep
         self.t_start = time.perf_counter()
+        for stale in self.out.glob(".*.tmp"):  # left by a process killed mid-write
+            stale.unlink()
         text = resolved_text(self.scene)
-        atomic.write_text(self.out / "resolved.toml", text)
         rep.say(f"{deck.name}: {d.n_particles:,} particles ({d.n_fluid:,} fluid), h = {d.h:.4g} m, "
                 f"c0 = {d.c0:.4g} m/s, first dt ~ {d.dt0:.3g} s")
         for w in self.scene.warnings:
@@ -86,25 +147,34 @@ class Run:
         layer, threads = _jit.threading_info()
         self.info = base_info(deck, d, text, threads, layer)
         solver = Solver(self.scene)
-        self.pvd = PVDWriter(self.out / "particles.pvd")
-        gauges = make_gauges(deck, d, self.out)
-        solver.prepare()
-        self._frame(solver)
-        for g in gauges:
-            g.write(solver.t, solver.state)
+        gauges = self._start_resumed(solver) if self.resume else self._start_fresh(solver)
+        atomic.write_text(self.out / "resolved.toml", text)
+        self.first_step = solver.step_no
+        self.resumed_at = solver.step_no if self.resume else None
         self._info(solver, "running")
+        old = {sig: signal.signal(sig, self._on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            return self._loop(solver, gauges)
+        finally:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+            for g in gauges:
+                g.close()
+
+    def _loop(self, solver, gauges):
+        deck, d, rep = self.deck, self.d, self.rep
         t_end, every = deck.time.t_end, deck.output.every
-        next_frame = every
+        ck_every = deck.checkpoint.every_frames
         rep.start(t_end)
         xmin, xmax, ymin, ymax = d.domain
         lo, hi = (r * d.rho0 for r in deck.checks.rho_band)
-        s = solver.state
+        frames_since_ck = 0
         try:
             while solver.t < t_end - 1e-12 * t_end:
                 if solver.step_no >= deck.time.max_steps:
                     raise InstabilityError(solver.step_no, solver.t, -1, "step count", solver.step_no,
                                            f"time.max_steps = {deck.time.max_steps} reached before t_end")
-                self._t_level_n = solver.t
+                t_n = solver.t
                 t0 = time.perf_counter()
                 dt = solver.step()
                 self.step_wall += time.perf_counter() - t0
@@ -112,34 +182,43 @@ class Run:
                 code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
                     raise InstabilityError(solver.step_no, solver.t, int(s.id[i]), QUANTITY[code], float(value),
-                                           _band_detail(code, lo, hi, d.domain))
+                                           _band_detail(code, lo, hi, d.domain), t_last_good=t_n)
                 for g in gauges:
                     if g.due(solver.t):
                         g.write(solver.t, s)
-                rate = solver.step_no / self.step_wall if self.step_wall else 0.0
-                rep.step(solver.t, solver.step_no, rate)
-                if solver.t >= next_frame - 1e-12 or solver.t >= t_end - 1e-12 * t_end:
+                rep.step(solver.t, solver.step_no, (solver.step_no - self.first_step) / self.step_wall)
+                last = solver.t >= t_end - 1e-12 * t_end
+                if solver.t >= self.next_frame - 1e-12 or last:
                     self._frame(solver)
-                    while next_frame <= solver.t + 1e-12:
-                        next_frame += every
-                    mps = d.n_particles * solver.step_no / self.step_wall / 1e6
+                    while self.next_frame <= solver.t + 1e-12:
+                        self.next_frame += every
+                    mps = d.n_particles * (solver.step_no - self.first_step) / self.step_wall / 1e6
                     limiter = max(solver.limiter_counts, key=solver.limiter_counts.get)
-                    rep.frame(self.frames - 1, solver.t, solver.step_no, dt, limiter, mps)
+                    rep.frame(self.frames - 1 if deck.output.enabled else None, solver.t, solver.step_no, dt,
+                              limiter, mps)
+                    frames_since_ck += 1
+                    if ck_every and frames_since_ck >= ck_every and not last:
+                        self._checkpoint(solver, gauges)
+                        frames_since_ck = 0
                     self._info(solver, "running")
+                if self.stop_signal is not None:
+                    raise Interrupted(self.stop_signal)
         except InstabilityError as exc:
             rep.stop()
-            self._frame(solver, level_n=True)
+            if exc.t_last_good is not None:
+                self._frame(solver, level_n=True, t=exc.t_last_good)
             self._info(solver, "failed", reason=str(exc), failed_step=exc.step, failed_particle=exc.particle,
                        failed_quantity=exc.quantity)
             raise
-        except KeyboardInterrupt:
+        except Interrupted as exc:
             rep.stop()
-            self._info(solver, "interrupted")
+            if self.frames == 0 or self.pvd.entries[-1][0] != solver.t:
+                self._frame(solver)
+            self._checkpoint(solver, gauges)
+            self._info(solver, "interrupted", reason=str(exc))
             raise
-        finally:
-            for g in gauges:
-                g.close()
         rep.stop()
+        self._checkpoint(solver, gauges)
         info = self._info(solver, "done")
         limits = ", ".join(f"{k} {v}" for k, v in solver.limiter_counts.items())
         rep.say(f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
@@ -156,8 +235,5 @@ def _band_detail(code, lo, hi, domain):
     return ""
 
 
-def run(scene, out_dir, reporter):
-    return Run(scene, out_dir, reporter).run()
-
-
-
+def run(scene, out_dir, reporter, resume=False):
+    return Run(scene, out_dir, reporter, resume=resume).run()

@@ -21,6 +21,7 @@ from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
 from wcsph.physics.eos import tait
 from wcsph.rhs import rates
+from wcsph.state import FIELD_NAMES
 from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
 
 LIMITER_NAMES = LIMITERS
@@ -55,6 +56,9 @@ class Solver:
         self.moved = np.inf          # bound on the motion since the last list build [m]
         self.expect = 0.0            # motion expected in the next step [m]
         self.rebuilds = 0
+        n = self.state.n
+        self.xb = np.empty(n)        # positions at the last list build (checkpoints rebuild the same list)
+        self.yb = np.empty(n)
         self.filter_fallbacks = 0
 
     @staticmethod
@@ -100,9 +104,43 @@ class Solver:
         perm = self.search.sort(s.x, s.y)
         s.permute(perm, gather)
         self.search.build(s.x, s.y)
+        self.xb[:] = s.x
+        self.yb[:] = s.y
         self._eos()
         self.moved = 0.0
         self.rebuilds += 1
+
+    # --- checkpoints ------------------------------------------------------------------------------
+    SCALARS = ("step_no", "t", "dt", "moved", "expect", "rebuilds", "filter_fallbacks")
+
+    def snapshot(self):
+        """(arrays, scalars) that restore this solver exactly, neighbour list included."""
+        s = self.state
+        arrays = {name: getattr(s, name) for name in FIELD_NAMES}
+        arrays.update(x_build=self.xb, y_build=self.yb)
+        scalars = {k: getattr(self, k) for k in self.SCALARS}
+        scalars.update(limiter_counts=dict(self.limiter_counts), columns=int(self.search.nbr.shape[1]))
+        return arrays, scalars
+
+    def restore(self, arrays, scalars):
+        s = self.state
+        if arrays["x"].shape != s.x.shape:
+            raise ValueError(f"checkpoint holds {arrays['x'].shape[0]} particles, the deck makes {s.n}")
+        for name in FIELD_NAMES:
+            getattr(s, name)[:] = arrays[name]
+        self.xb[:] = arrays["x_build"]
+        self.yb[:] = arrays["y_build"]
+        # the list is rebuilt from the positions it was built from, in the same order: identical
+        perm = self.search.sort(self.xb, self.yb)
+        if not np.array_equal(perm, np.arange(s.n)):
+            raise ValueError("checkpoint particles are not in cell order")
+        if self.search.nbr.shape[1] != scalars["columns"]:
+            self.search.nbr = np.zeros((s.n, scalars["columns"]), np.uint32)
+        self.search.build(self.xb, self.yb)
+        self._eos()
+        for k in self.SCALARS:
+            setattr(self, k, scalars[k])
+        self.limiter_counts = dict(scalars["limiter_counts"])
 
     def step(self):
         s = self.state
@@ -125,7 +163,7 @@ class Solver:
             pid = int(s.id[who]) if who >= 0 else -1
             raise InstabilityError(self.step_no, self.t, pid, "time step dt", float(dt),
                                    f"below the floor {self.dt_min:.3g} s = time.dt_floor x first dt; "
-                                   f"limited by the {LIMITER_NAMES[which]} criterion")
+                                   f"limited by the {LIMITER_NAMES[which]} criterion", t_last_good=self.t)
         self.limiter_counts[LIMITER_NAMES[which]] += 1
         half = 0.5 * dt
         self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)

@@ -20,6 +20,6 @@ def mu_ab(h, vdotr, r2, eta2):
 
 
 @njit(inline="always")
-def monaghan_pi(alpha, mu, c_a, c_b, inv_rho_ab):
-    """Pi_ab of Monaghan (1992) for an approaching pair (u_ab.r_ab < 0; the caller checks)."""
-    return -alpha * 0.5 * (c_a + c_b) * mu * inv_rho_ab
+def monaghan_pi(alpha, mu_neg, c_a, c_b, inv_rho_ab):
+    """Pi_ab of Monaghan (1992); ``mu_neg = min(mu_ab, 0)`` so separating pairs give 0."""
+    return -alpha * 0.5 * (c_a + c_b) * mu_neg * inv_rho_ab

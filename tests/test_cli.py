@@ -1,0 +1,145 @@
+"""The command line as a user drives it: files, ParaView/pyvista readability, exit codes, messages."""
+import json
+import subprocess
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+
+from tests.conftest import DECKS, WCSPH, env_threads
+
+DAM = str(DECKS / "dam_break_martin_moyce.toml")
+SMALL = ["--set", "particles.dx=0.0057", "--set", "time.t_end=0.03", "--set", "output.every=0.01"]
+
+
+def wcsph(*args, env=None, cwd=None):
+    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "dam"
+    r = wcsph("run", DAM, *SMALL, "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    return out, r
+
+
+def test_run_writes_the_promised_files(small_run):
+    out, r = small_run
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["checkpoint.npz", "particles.pvd", "particles_000000.vtu", "particles_000001.vtu",
+                     "particles_000002.vtu", "particles_000003.vtu", "resolved.toml", "run.json", "surge_front.csv"]
+    info = json.loads((out / "run.json").read_text())
+    for key in ("wcsph_version", "git_commit", "deck_hash", "numba_version", "threads", "n_particles", "n_fluid",
+                "steps", "t_end", "wall_s", "compile_s", "particle_steps_per_s", "status"):
+        assert key in info, key
+    assert info["status"] == "done" and info["steps"] > 10 and info["t"] >= 0.03
+    assert info["particle_steps_per_s"] > 0 and info["n_fluid"] == 10 * 20
+    assert "kernels" in r.stderr and "done:" in r.stderr  # batch mode: plain lines on stderr
+    assert r.stderr.count("frame ") == 3
+
+
+def test_pvd_lists_frames_with_physical_time_and_pyvista_reads_them(small_run):
+    pv = pytest.importorskip("pyvista")
+    out, _ = small_run
+    root = ET.parse(out / "particles.pvd").getroot()
+    times = [float(d.get("timestep")) for d in root.iter("DataSet")]
+    assert times[0] == 0.0 and np.all(np.diff(times) > 0) and times[-1] >= 0.03
+    assert [round(t, 2) for t in times] == [0.0, 0.01, 0.02, 0.03]
+    reader = pv.get_reader(str(out / "particles.pvd"))
+    assert np.allclose(reader.time_values, times)
+    reader.set_active_time_value(times[-1])
+    mesh = reader.read()[0]
+    info = json.loads((out / "run.json").read_text())
+    assert mesh.n_points == info["n_particles"]
+    assert mesh["velocity"].shape == (info["n_particles"], 3)
+    for name in ("pressure", "density", "kind", "id"):
+        assert name in mesh.point_data
+    assert np.array_equal(mesh["id"], np.arange(info["n_particles"]))  # frames are in id order
+    assert set(np.unique(mesh["kind"])) == {0, 1}
+    assert np.count_nonzero(mesh["kind"] == 0) == info["n_fluid"]
+
+
+def test_resolved_deck_runs_again_to_the_same_result(small_run, tmp_path):
+    out, _ = small_run
+    r = wcsph("run", str(out / "resolved.toml"), "--out", str(tmp_path / "again"), "--quiet")
+    assert r.returncode == 0, r.stderr
+    a = meshio.read(out / "particles_000003.vtu")
+    b = meshio.read(tmp_path / "again" / "particles_000003.vtu")
+    assert np.array_equal(a.points, b.points)
+    assert np.array_equal(a.point_data["density"], b.point_data["density"])
+
+
+def test_bit_identical_with_one_and_two_threads(small_run, tmp_path):
+    out, _ = small_run
+    r = wcsph("run", DAM, *SMALL, "--out", str(tmp_path / "t1"), "--quiet", env=env_threads(1))
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "t1" / "run.json").read_text())["threads"] == 1
+    assert json.loads((out / "run.json").read_text())["threads"] == 2
+    for frame in ("particles_000001.vtu", "particles_000003.vtu"):
+        a, b = meshio.read(out / frame), meshio.read(tmp_path / "t1" / frame)
+        assert np.array_equal(a.points, b.points)
+        for key in ("velocity", "pressure", "density"):
+            assert np.array_equal(a.point_data[key], b.point_data[key]), key
+
+
+def test_check_prints_the_numbers_a_user_needs():
+    r = wcsph("check", DAM)
+    assert r.returncode == 0, r.stderr
+    for word in ("particles: 6,", "5,000 fluid", "h: 0.001482 m", "c0: 10.5752", "B: 15976", "mass:", "first dt:",
+                 "steps: ~"):
+        assert word in r.stdout, word
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["--set", "particles.dxx=0.01"], "did you mean 'dx'"),
+    (["--set", "time.t_end=-1"], "time.t_end = -1"),
+    (["--set", "nonsense"], "--set takes key.path=value"),
+])
+def test_bad_deck_exits_2_with_a_message_and_writes_nothing(tmp_path, args, fragment):
+    out = tmp_path / "never"
+    r = wcsph("run", DAM, *args, "--out", str(out))
+    assert r.returncode == 2
+    assert fragment in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists()
+
+
+def test_missing_and_broken_deck_files(tmp_path):
+    r = wcsph("check", str(tmp_path / "nope.toml"))
+    assert r.returncode == 2 and "deck file not found" in r.stderr and "Traceback" not in r.stderr
+    bad = tmp_path / "bad.toml"
+    bad.write_text("name = 'x'\n[particles\n")
+    r = wcsph("check", str(bad))
+    assert r.returncode == 2 and "not valid TOML" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_refuses_to_overwrite_an_earlier_run(small_run):
+    out, _ = small_run
+    before = (out / "run.json").read_bytes()
+    r = wcsph("run", DAM, *SMALL, "--out", str(out))
+    assert r.returncode == 1 and "--force" in r.stderr and "Traceback" not in r.stderr
+    assert (out / "run.json").read_bytes() == before
+
+
+def test_unstable_run_exits_3_names_the_failure_and_keeps_its_frames(tmp_path):
+    out = tmp_path / "boom"
+    r = wcsph("run", DAM, *SMALL, "--set", "time.cfl=6.0", "--set", "physics.viscosity.alpha=0.0",
+              "--set", "physics.density_filter.kind=none", "--out", str(out))
+    assert r.returncode == 3, r.stderr
+    assert "unstable at step" in r.stderr and "particle" in r.stderr and "Traceback" not in r.stderr
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "failed" and "unstable at step" in info["reason"]
+    assert info["failed_particle"] >= 0
+    root = ET.parse(out / "particles.pvd").getroot()
+    frames = [d.get("file") for d in root.iter("DataSet")]
+    assert len(frames) >= 2  # t = 0 and the last good state
+    last = meshio.read(out / frames[-1])
+    assert np.all(np.isfinite(last.points)) and np.all(np.isfinite(last.point_data["density"]))
+
+
+def test_schema_command_prints_json_schema():
+    r = wcsph("schema")
+    assert r.returncode == 0
+    schema = json.loads(r.stdout)
+    assert schema["title"] == "Deck" and "particles" in schema["properties"]

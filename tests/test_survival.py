@@ -1,0 +1,150 @@
+"""Runs that survive: resume is bit-identical, kill -9 leaves valid files, signals checkpoint, full disks fail cleanly."""
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+
+from tests.conftest import DECKS, WCSPH
+from wcsph.io import checkpoint
+from wcsph.reference import read_csv
+
+DAM = str(DECKS / "dam_break_martin_moyce.toml")
+SMALL = ["--set", "particles.dx=0.0057", "--set", "output.every=0.005", "--set", "checkpoint.every_frames=1"]
+
+
+def wcsph(*args, **kw):
+    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def _pvd(out):
+    root = ET.parse(out / "particles.pvd").getroot()
+    return [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
+
+
+def _assert_valid_folder(out):
+    entries = _pvd(out)                                 # valid XML
+    times = [t for t, _ in entries]
+    assert np.all(np.diff(times) > 0), times          # no duplicated times
+    for _, f in entries:
+        m = meshio.read(out / f)                        # every listed frame is whole
+        assert np.all(np.isfinite(m.points))
+    json.loads((out / "run.json").read_text())         # valid JSON
+    if (out / "surge_front.csv").exists():
+        _, g = read_csv(out / "surge_front.csv")
+        assert np.all(np.diff(g["t"]) > 0)
+
+
+def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path):
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.04", "--out", str(straight), "--quiet")
+    assert r.returncode == 0, r.stderr
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--out", str(split), "--quiet")
+    assert r.returncode == 0, r.stderr
+    steps_half = json.loads((split / "run.json").read_text())["steps"]
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.04", "--resume", str(split), "--quiet")
+    assert r.returncode == 0, r.stderr
+    a, b = json.loads((straight / "run.json").read_text()), json.loads((split / "run.json").read_text())
+    assert b["resumed_at_step"] == steps_half and a["steps"] == b["steps"] and a["t"] == b["t"]
+    assert steps_half > 0.4 * a["steps"]
+    for (ta, fa), (tb, fb) in zip(_pvd(straight), _pvd(split)):
+        assert ta == tb
+    last_a, last_b = meshio.read(straight / _pvd(straight)[-1][1]), meshio.read(split / _pvd(split)[-1][1])
+    assert np.array_equal(last_a.points, last_b.points)
+    for key in ("velocity", "density", "pressure"):
+        assert np.array_equal(last_a.point_data[key], last_b.point_data[key]), key
+    ca, _ = checkpoint.read(straight / "checkpoint.npz")
+    cb, _ = checkpoint.read(split / "checkpoint.npz")
+    for key in ca:
+        assert np.array_equal(ca[key], cb[key]), key
+    ga = (straight / "surge_front.csv").read_text()
+    gb = (split / "surge_front.csv").read_text()
+    assert ga == gb
+    _assert_valid_folder(split)
+
+
+def test_resume_refuses_a_changed_deck(tmp_path):
+    out = tmp_path / "run"
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.01", "--out", str(out), "--quiet").returncode == 0
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", "physics.viscosity.alpha=0.5",
+              "--resume", str(out))
+    assert r.returncode == 2 and "physics.viscosity.alpha" in r.stderr and "Traceback" not in r.stderr
+    r = wcsph("run", DAM, "--resume", str(tmp_path / "nothing"))
+    assert r.returncode == 2 and "no checkpoint.npz" in r.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signal_finishes_the_step_and_checkpoints(tmp_path, sig):
+    out = tmp_path / "run"
+    p = subprocess.Popen([*WCSPH, "run", DAM, *SMALL, "--set", "time.t_end=2.0", "--set",
+                          "checkpoint.every_frames=0", "--out", str(out), "--quiet"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (out / "particles_000002.vtu").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 4, err
+    assert "checkpoint written" in err and "Traceback" not in err
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted"
+    _, meta = checkpoint.read(out / "checkpoint.npz")
+    assert meta["solver"]["t"] == info["t"] and _pvd(out)[-1][0] == info["t"]
+    _assert_valid_folder(out)
+
+
+def test_kill_9_at_random_moments_leaves_valid_files_and_resumes(tmp_path):
+    rng = random.Random(1234)
+    for trial in range(3):
+        out = tmp_path / f"k{trial}"
+        p = subprocess.Popen([*WCSPH, "run", DAM, *SMALL, "--set", "time.t_end=0.3", "--out", str(out), "--quiet"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.time() + 120
+        while not (out / "checkpoint.npz").exists() and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(rng.uniform(0.0, 1.0))
+        p.kill()
+        p.wait()
+        _assert_valid_folder(out)
+        checkpoint.read(out / "checkpoint.npz")
+        r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.3", "--resume", str(out), "--quiet")
+        assert r.returncode == 0, r.stderr
+        assert json.loads((out / "run.json").read_text())["status"] == "done"
+        assert not list(out.glob(".*.tmp"))
+        _assert_valid_folder(out)
+        assert _pvd(out)[-1][0] >= 0.3
+
+
+def test_unwritable_folder_is_a_clear_error(tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip("root can write anywhere; see the full-disk test")
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    r = wcsph("run", DAM, *SMALL, "--out", str(locked / "x"))
+    assert r.returncode == 5 and "cannot" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_full_disk_is_a_clear_error_and_the_checkpoint_survives(tmp_path):
+    mnt = tmp_path / "small"
+    mnt.mkdir()
+    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1200k", "tmpfs", str(mnt)], capture_output=True)
+    if ok.returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here")
+    try:
+        out = mnt / "run"
+        r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=1.0", "--out", str(out))
+        assert r.returncode == 5, r.stderr
+        assert "No space left on device" in r.stderr and "Traceback" not in r.stderr
+        arrays, meta = checkpoint.read(out / "checkpoint.npz")  # the last complete checkpoint
+        assert meta["solver"]["step_no"] > 0 and arrays["x"].size > 0
+        ET.parse(out / "particles.pvd")
+    finally:
+        subprocess.run(["umount", str(mnt)], capture_output=True)

@@ -1,0 +1,62 @@
+"""Physics against data: a hydrostatic tank, and the paper's dam break (coarse) against Martin & Moyce."""
+import numpy as np
+import pytest
+
+from tests.conftest import DECKS, tank_deck
+from wcsph.deck_load import load_deck
+from wcsph.progress import Reporter
+from wcsph.reference import read_csv
+from wcsph.scene import build
+from wcsph.simulation import run
+from wcsph.solver import Solver
+from wcsph.validation.surge import nondimensional, score
+
+
+@pytest.mark.parametrize("layout", ["staggered", "lattice"])
+def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
+    H, W, dx = 0.1, 0.2, 0.004
+    deck = tank_deck(dx=dx, width=W, depth=H, **{"boundaries.layout": f'"{layout}"', "time.t_end": 1.0})
+    scene = build(deck)
+    solver = Solver(scene)
+    s = solver.state
+    samples = []
+    while solver.t < 1.0:
+        solver.step()
+        if solver.t > 0.7 and solver.step_no % 20 == 0:   # average out the remaining acoustic ringing
+            fl = s.kind == 0
+            order = np.argsort(s.id[fl])
+            samples.append((s.x[fl][order].copy(), s.y[fl][order].copy(), s.p[fl][order].copy()))
+    x = np.mean([a[0] for a in samples], axis=0)
+    y = np.mean([a[1] for a in samples], axis=0)
+    p = np.mean([a[2] for a in samples], axis=0)
+    fl = s.kind == 0
+    # no particle through a wall
+    assert np.all(s.x[fl] > 0.0) and np.all(s.x[fl] < W) and np.all(s.y[fl] > 0.0)
+    # interior pressure within 2 % of rho g (H - y)
+    h = scene.derived.h
+    inner = (x > 3 * h) & (x < W - 3 * h) & (y > 3 * h) & (y < H - 3 * h)
+    expect = 1000.0 * 9.81 * (H - y[inner])
+    err = np.abs(p[inner] - expect) / (1000.0 * 9.81 * H)
+    assert inner.sum() > 100
+    print(f"hydrostatic {layout}: max error {err.max():.4f} of rho g H, mean {err.mean():.4f}")
+    assert err.max() < 0.02, err.max()
+    # and it is at rest
+    assert np.abs(s.u[fl]).max() < 0.02 * (9.81 * H) ** 0.5
+
+
+def test_coarse_dam_break_against_martin_moyce(tmp_path):
+    # a/dx = 20 (the paper's resolution is a/dx = 50: `make validate`)
+    deck = load_deck(DECKS / "dam_break_martin_moyce.toml", ["particles.dx=0.00285", "output.enabled=false"])
+    info = run(build(deck), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    _, d = read_csv(tmp_path / "surge_front.csv")
+    a = deck.fluid[0].x[1]
+    T, Z = nondimensional(d["t"], d["x_front"], a, deck.fluid[0].y[1])
+    # Ritter's dry-bed solution (Z = 1 + 2T) bounds any real front from above
+    assert np.all(Z <= 1 + 2 * T + 0.03)
+    assert Z.max() > 3.9  # reaches the far wall (Z = 4) within t_end
+    s = score(T, Z)
+    # measured at this resolution: rms 5.0 %, 2.5 % after a shift of +0.09
+    assert s.points >= 13
+    assert s.rms < 0.06 and s.rms_shifted < 0.03, s
+    assert 0.0 < s.shift < 0.25

@@ -1,0 +1,170 @@
+"""``make bench``: speed of the solver on the dam break, output off.
+
+For about 5k, 20k and 80k particles it reports particle-steps/s (one
+predictor-corrector step, two RHS evaluations, counted once; median of 3
+repeats, timed once the column flows, from t = 0.03 s), the cost per particle-step relative to the smallest case (linearity),
+the cold compile time (empty numba cache), the start-up time of ``wcsph run``
+with a warm cache, peak memory per particle, and the 20k case under the
+threading policies on a quiet machine and with one core taken by a foreign
+busy process.  Ratios are measured within this one run.  Results go to
+``bench/bench.json`` and ``bench/bench.md``.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DECK = ROOT / "decks" / "dam_break_martin_moyce.toml"
+A = 0.057
+SIZES = {"5k": A / 50, "20k": A / 100, "80k": A / 200}
+
+
+T_START = 0.03  # [s] measure in the flowing column (T = 0.56), not in the still start
+
+
+def _measure(dx, steps, repeats=3):
+    """In this process: (n, median particle-steps/s, all rates), timed after t = T_START."""
+    import wcsph  # noqa: F401
+    from wcsph.deck_load import load_deck
+    from wcsph.scene import build
+    from wcsph.solver import Solver
+
+    deck = load_deck(DECK, [f"particles.dx={dx}", "output.enabled=false"])
+    solver = Solver(build(deck))
+    n = solver.state.n
+    while solver.t < T_START:  # a fluid at rest never takes the viscosity's branches: flow first
+        solver.step()
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            solver.step()
+        rates.append(n * steps / (time.perf_counter() - t0))
+    return n, statistics.median(rates), rates
+
+
+def _child(args):
+    n, med, rates = _measure(args.dx, args.steps, args.repeats)
+    import resource
+
+    import numba
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    print(json.dumps(dict(n=n, median=med, rates=rates, peak_rss=peak, threads=numba.get_num_threads(),
+                          layer=numba.threading_layer())))
+
+
+def _run_child(dx, steps, env=None, repeats=3):
+    cmd = [sys.executable, "-m", "wcsph.bench", "--child", "--dx", str(dx), "--steps", str(steps),
+           "--repeats", str(repeats)]
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env, check=True, timeout=1200)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _baseline_rss():
+    """Peak RSS of the same measurement on a tiny scene: interpreter, libraries and kernels."""
+    return _run_child(A / 8, 5, repeats=1)["peak_rss"]
+
+
+def _compile_cold():
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        code = ("import time, wcsph; from wcsph.deck_load import load_deck; from wcsph.warmup import warm_up;"
+                f"d = load_deck({str(DECK)!r}); s, c = warm_up(d); print(s, c)")
+        cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+        warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    return float(cold.stdout.split()[0]), float(warm.stdout.split()[0])
+
+
+def _startup_warm():
+    with tempfile.TemporaryDirectory() as out:
+        cmd = [sys.executable, "-m", "wcsph.cli", "run", str(DECK), "--set", "time.t_end=0.0005", "--set",
+               "output.every=0.0005", "--set", "gauges[0].every=0.0005", "--out", out, "--quiet", "--force"]
+        subprocess.run(cmd, check=True, capture_output=True)  # make sure the cache is warm
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            subprocess.run(cmd, check=True, capture_output=True)
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _hog():
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
+POLICIES = {
+    "omp + passive wait (wcsph default)": {},
+    "omp + active wait (OpenMP default)": {"OMP_WAIT_POLICY": "ACTIVE"},
+    "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
+    "1 thread": {"NUMBA_NUM_THREADS": "1"},
+}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--dx", type=float, default=SIZES["20k"])
+    ap.add_argument("--steps", type=int, default=100)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--out", type=Path, default=ROOT / "bench")
+    ap.add_argument("--no-load", action="store_true", help="skip the threading-policy / foreign-load part")
+    args = ap.parse_args(argv)
+    if args.child:
+        return _child(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    res = {"sizes": {}, "policies": {}}
+    base = _baseline_rss()
+    steps = {"5k": 400, "20k": 100, "80k": 25}
+    for name, dx in SIZES.items():
+        r = _run_child(dx, steps[name])
+        r["bytes_per_particle"] = (r["peak_rss"] - base) / r["n"]
+        res["sizes"][name] = r
+        print(f"{name:>4}: n = {r['n']:6d}  {r['median'] / 1e6:6.2f} M particle-steps/s (median of 3: "
+              f"{', '.join(f'{x / 1e6:.2f}' for x in r['rates'])})  peak {r['bytes_per_particle']:.0f} B/particle",
+              flush=True)
+    small = res["sizes"]["5k"]["median"]
+    for name, r in res["sizes"].items():
+        r["cost_ratio_vs_5k"] = small / r["median"]
+    res["compile_cold_s"], res["warm_up_cached_s"] = _compile_cold()
+    res["startup_warm_s"] = _startup_warm()
+    print(f"compile (empty cache): {res['compile_cold_s']:.1f} s; loading the cache: {res['warm_up_cached_s']:.2f} s; "
+          f"`wcsph run` start-up with a warm cache: {res['startup_warm_s']:.2f} s", flush=True)
+    if not args.no_load:
+        for label, extra in POLICIES.items():
+            env = dict(os.environ, **extra)
+            quiet = _run_child(SIZES["20k"], 60, env=env, repeats=1)["median"]
+            hog = _hog()
+            try:
+                time.sleep(0.5)
+                loaded = _run_child(SIZES["20k"], 60, env=env, repeats=1)["median"]
+            finally:
+                hog.kill()
+                hog.wait()
+            res["policies"][label] = {"quiet": quiet, "loaded": loaded}
+            print(f"20k, {label:36s}: quiet {quiet / 1e6:5.2f}  loaded {loaded / 1e6:5.2f} M particle-steps/s "
+                  f"(loaded/quiet {loaded / quiet:.2f})", flush=True)
+    (args.out / "bench.json").write_text(json.dumps(res, indent=2))
+    lines = ["| case | particles | M particle-steps/s (median of 3) | cost per particle-step vs 5k | bytes/particle |",
+             "|---|---|---|---|---|"]
+    for name, r in res["sizes"].items():
+        lines.append(f"| {name} | {r['n']:,} | {r['median'] / 1e6:.2f} | {r['cost_ratio_vs_5k']:.2f} | "
+                     f"{r['bytes_per_particle']:.0f} |")
+    lines += ["", f"compile, empty cache: {res['compile_cold_s']:.1f} s; cache load: {res['warm_up_cached_s']:.2f} s; "
+              f"`wcsph run` start-up, warm cache: {res['startup_warm_s']:.2f} s", ""]
+    if res["policies"]:
+        lines += ["| 20k, threading | quiet | one core loaded | loaded / quiet |", "|---|---|---|---|"]
+        for label, r in res["policies"].items():
+            lines.append(f"| {label} | {r['quiet'] / 1e6:.2f} | {r['loaded'] / 1e6:.2f} | {r['loaded'] / r['quiet']:.2f} |")
+    (args.out / "bench.md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {args.out / 'bench.md'}")
+
+
+if __name__ == "__main__":
+    main()
