@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench validate schema clean
+.PHONY: venv run test bench bench-long validate schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,10 @@ test: $(STAMP)
 ## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
 bench: $(STAMP)
 	$(PY) -m wcsph.bench
+
+## memory and file growth over 1e5 steps (a few minutes)
+bench-long: $(STAMP)
+	$(PY) -m wcsph.bench --long 100000
 
 ## validation at the paper's resolution (and a/dx = 20, 33, 100): CSV, PNG, JSON under docs/validation/
 validate: $(STAMP)

@@ -143,3 +143,25 @@ def test_schema_command_prints_json_schema():
     assert r.returncode == 0
     schema = json.loads(r.stdout)
     assert schema["title"] == "Deck" and "particles" in schema["properties"]
+
+
+def test_force_replaces_only_what_wcsph_wrote(small_run, tmp_path):
+    import shutil
+
+    out = tmp_path / "copy"
+    shutil.copytree(small_run[0], out)
+    (out / "my_notes.txt").write_text("mine")
+    (out / "particles_000099.vtu").write_text("stale frame of an earlier run")
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.01", "--out", str(out), "--force", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert (out / "my_notes.txt").read_text() == "mine"
+    assert not (out / "particles_000099.vtu").exists()
+    assert len(list(out.glob("particles_*.vtu"))) == 2
+
+
+def test_output_path_that_is_a_file_is_a_clear_error(tmp_path):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    r = wcsph("run", DAM, *SMALL, "--out", str(f / "sub"))
+    assert r.returncode == 5 and "cannot create" in r.stderr and "Traceback" not in r.stderr
+    assert f.read_text() == "x"

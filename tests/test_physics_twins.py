@@ -136,3 +136,41 @@ def test_step_limit_matches_twin(criterion):
     assert dt == pytest.approx(0.2 * min(t_f, t_c), rel=1e-13)
     assert umax == pytest.approx(np.hypot(got["xu"], got["xv"])[fl].max(), rel=1e-13)
     assert f["kind"][who] == 0
+
+
+def test_health_check_finds_the_first_bad_particle_like_numpy():
+    from wcsph.checks import QUANTITY, first_bad
+
+    rng = np.random.default_rng(7)
+    n = 400
+    x, y = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
+    u, v = rng.normal(size=n), rng.normal(size=n)
+    rho = rng.uniform(990, 1010, n)
+    kind = np.zeros(n, np.int8)
+    assert first_bad(x, y, u, v, rho, kind, -1, 2, -1, 2, 900, 1100) == (0, -1, 0.0)
+    cases = [("x", 137, np.nan, 1), ("v", 50, np.inf, 2), ("rho", 300, np.nan, 3), ("rho", 20, 1200.0, 4),
+             ("y", 10, 5.0, 5)]
+    for name, i, value, code in cases:
+        arrays = dict(x=x.copy(), y=y.copy(), u=u.copy(), v=v.copy(), rho=rho.copy())
+        arrays[name][i] = value
+        arrays["rho"][n - 1] = 2000.0  # a later violation must not mask the first
+        got = first_bad(arrays["x"], arrays["y"], arrays["u"], arrays["v"], arrays["rho"], kind, -1, 2, -1, 2, 900, 1100)
+        assert got[0] == code and got[1] == i and code in QUANTITY
+    # boundary particles are exempt from the density band, not from finiteness
+    kind[20] = 1
+    rho2 = rho.copy()
+    rho2[20] = 1200.0
+    assert first_bad(x, y, u, v, rho2, kind, -1, 2, -1, 2, 900, 1100)[0] == 0
+
+
+def test_surge_front_gauge_is_max_fluid_x_plus_half_dx():
+    from types import SimpleNamespace
+
+    from wcsph.gauges import SurgeFront
+
+    rng = np.random.default_rng(8)
+    x = rng.uniform(0, 1, 500)
+    kind = (rng.uniform(size=500) < 0.3).astype(np.int8)
+    g = SurgeFront(SimpleNamespace(name="sf", every=0.1), SimpleNamespace(dx=0.01))
+    t, front = g.sample(0.5, SimpleNamespace(x=x, kind=kind))
+    assert t == 0.5 and front == x[kind == 0].max() + 0.005

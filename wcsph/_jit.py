@@ -5,15 +5,20 @@ With OpenMP's default busy-wait a static ``prange`` split then spins on the
 descheduled thread (a 20k-particle step went from 3.5 ms to 49 ms in
 ``PERFORMANCE.md``).  We therefore ask for the passive wait policy and prefer
 the OpenMP layer, falling back to numba's own workqueue (which never spins).
-Both are set only if the user has not chosen otherwise, and must be set before
-numba creates its thread pool, i.e. before the first parallel call.
+Measured here by ``make bench`` (20k particles, 2 cores): passive keeps about
+75 % of its quiet speed with one core taken by another process, while the
+active default drops to about half; a bounded spin (``GOMP_SPINCOUNT=20000``,
+honoured if you set it) is ~30 % faster on a quiet machine but loses more
+under load.  Robustness under load wins the default.  Everything here is only
+a default, set before numba creates its thread pool.
 
 Every kernel is compiled with ``cache=True`` (a second run does not recompile)
 and without ``fastmath`` so that results do not depend on the thread count.
 """
 import os
 
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+if "GOMP_SPINCOUNT" not in os.environ:  # a user's bounded spin (libgomp) is honoured as given
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue tbb")
 
 import numba  # noqa: E402

@@ -102,9 +102,53 @@ def _hog():
 POLICIES = {
     "omp + passive wait (wcsph default)": {},
     "omp + active wait (OpenMP default)": {"OMP_WAIT_POLICY": "ACTIVE"},
+    "omp + bounded spin GOMP_SPINCOUNT=20000": {"GOMP_SPINCOUNT": "20000"},
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
     "1 thread": {"NUMBA_NUM_THREADS": "1"},
 }
+
+
+def _rss():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def long_run(steps, out):
+    """Memory and file growth over a long run (the coarse dam break sloshing for ~1e5 steps)."""
+    import wcsph  # noqa: F401
+    from wcsph.deck_load import load_deck
+    from wcsph.progress import Reporter
+    from wcsph.scene import build
+    from wcsph.simulation import Run
+
+    class Probe(Reporter):
+        rows = []
+
+        def frame(self, index, t, step, dt, limiter, mps):
+            sizes = [(out / n).stat().st_size for n in ("surge_front.csv", "particles.pvd")]
+            self.rows.append((step, t, _rss(), *sizes))
+            print(f"step {step:7d}  t = {t:7.3f} s  RSS {_rss() / 2**20:7.1f} MiB  gauge {sizes[0]:8d} B  "
+                  f"pvd {sizes[1]:7d} B", flush=True)
+
+    deck = load_deck(DECK, ["particles.dx=0.00285", "time.t_end=100.0", f"time.max_steps={steps}",
+                            "output.every=0.2", "checkpoint.every_frames=5"])
+    out.mkdir(parents=True, exist_ok=True)
+    for f in out.iterdir():
+        f.unlink()
+    rep = Probe("quiet")
+    try:
+        Run(build(deck), out, rep).run()
+    except Exception as e:  # the max_steps stop ends the loop on purpose
+        if "max_steps" not in str(e):
+            raise
+    rows = rep.rows
+    half = len(rows) // 2
+    grow = (rows[-1][2] - rows[half][2]) / 2**20
+    rate1 = (rows[half][3] - rows[1][3]) / (rows[half][0] - rows[1][0])
+    rate2 = (rows[-1][3] - rows[half][3]) / (rows[-1][0] - rows[half][0])
+    print(f"RSS change over the second half ({rows[half][0]}..{rows[-1][0]} steps): {grow:+.1f} MiB; "
+          f"gauge bytes/step first half {rate1:.3f}, second half {rate2:.3f}")
+    return dict(rows=rows, rss_growth_second_half_mib=grow, gauge_bytes_per_step=[rate1, rate2])
 
 
 def main(argv=None):
@@ -115,9 +159,15 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--out", type=Path, default=ROOT / "bench")
     ap.add_argument("--no-load", action="store_true", help="skip the threading-policy / foreign-load part")
+    ap.add_argument("--long", type=int, metavar="STEPS", help="only the long-run memory/file-growth check")
     args = ap.parse_args(argv)
     if args.child:
         return _child(args)
+    if args.long:
+        args.out.mkdir(parents=True, exist_ok=True)
+        res = long_run(args.long, args.out / "long_run")
+        (args.out / "long_run.json").write_text(json.dumps(res, indent=2))
+        return None
     args.out.mkdir(parents=True, exist_ok=True)
     res = {"sizes": {}, "policies": {}}
     base = _baseline_rss()

@@ -49,6 +49,7 @@ class Reporter:
 
     def step(self, t, step, steps_per_s):
         if self._progress is not None:
+            self._t = (t, step, steps_per_s)
             now = time.perf_counter()
             if now - self._last > 0.1:
                 self._last = now
@@ -62,5 +63,8 @@ class Reporter:
 
     def stop(self):
         if self._progress is not None:
+            if getattr(self, "_t", None):
+                t, step, rate = self._t
+                self._progress.update(self._task, completed=t, t=t, step=step, rate=rate)
             self._progress.stop()
             self._progress = None
