@@ -134,7 +134,7 @@ def test_step_limit_matches_twin(criterion):
         t_f = np.inf
         t_c = (h / (c + np.hypot(f["u"], f["v"])))[fl].min()
     assert dt == pytest.approx(0.2 * min(t_f, t_c), rel=1e-13)
-    assert umax == pytest.approx(np.hypot(got["xu"], got["xv"])[fl].max(), rel=1e-13)
+    assert umax == pytest.approx(np.hypot(got["xu"], got["xv"]).max(), rel=1e-13)
     assert f["kind"][who] == 0
 
 

@@ -112,7 +112,7 @@ def run(deck, sets, out, force, resume, quiet, progress):
     from wcsph.simulation import run as run_scene
 
     d = _load(deck, sets)
-    scene = build(d)
+    scene = build(d, deck.parent)
     if resume and out and Path(out) != Path(resume):
         _fail("error: --resume DIR writes into DIR; leave out --out", 2)
     out = resume or out or Path("runs") / d.name
@@ -130,7 +130,7 @@ def check(deck, sets):
     from wcsph.scene import build
 
     d = _load(deck, sets)
-    scene = build(d)
+    scene = build(d, deck.parent)
     k = scene.derived
     rows = [
         ("deck", d.name),
@@ -165,6 +165,28 @@ def schema(out):
         out.write_text(text)
     else:
         click.echo(text, nl=False)
+
+
+@main.command()
+@click.argument("run_dir", type=click.Path(path_type=Path))
+@click.option("--time", "times", type=float, multiple=True, required=True, metavar="T",
+              help="physical time [s] to show; the nearest frame is used (repeatable)")
+@click.option("--field", default="pressure", show_default=True, metavar="NAME",
+              help="colour by pressure, density, velocity (magnitude), kind or id")
+@click.option("--fluid-only", is_flag=True, help="leave out the wall and paddle particles")
+@click.option("--out", type=click.Path(path_type=Path), default=None, metavar="PATH",
+              help="a .png file (one time; several get _t<time>) or a folder [RUN_DIR]")
+@click.option("--clim", type=float, nargs=2, default=None, metavar="LO HI",
+              help="colour range [min..max over the fluid of all chosen frames]")
+@click.option("--size", type=int, nargs=2, default=(1200, 500), show_default=True, metavar="W H",
+              help="image size in pixels")
+@_guard
+def render(run_dir, times, field, fluid_only, out, clim, size):
+    """Draw the frames of RUN_DIR nearest to the --time values as PNG images."""
+    from wcsph.render import render_frames
+
+    render_frames(run_dir, times, field=field, fluid_only=fluid_only, out=out,
+                  clim=clim, size=size, log=click.echo)
 
 
 if __name__ == "__main__":

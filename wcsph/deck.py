@@ -55,6 +55,18 @@ class Block(Model):
     hydrostatic: Bool = Field(True, description="initial density from rho0 g (y1 - y) through inverse Tait")
 
 
+class StillWater(Model):
+    """Water at rest up to ``level`` over the whole bed, from x0 to x1 (lattice points inside the walls)."""
+
+    kind: Literal["still_water"]
+    x: Span = Field(description="[x0, x1]: from the paddle face to the far end [m]")
+    level: Float = Field(description="still-water level y [m]")
+    hydrostatic: Bool = True
+
+
+Fluid = Annotated[Union[Block, StillWater], Field(discriminator="kind")]
+
+
 # --- boundaries ------------------------------------------------------------------------------
 class Tank(Model):
     """A closed rectangular tank, open at the top: floor at y0, side walls from y0 to y1 at x0 and x1."""
@@ -158,6 +170,54 @@ class Checks(Model):
     rho_band: Span = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
 
 
+# --- wavemakers ------------------------------------------------------------------------------
+class _Paddle(Model):
+    x0: Float = Field(description="rest position of the paddle face [m]; the fluid lies at x > x0")
+    y: Span = Field(description="[bottom, top] of the paddle [m]")
+    start: NonNeg = Field(0.0, description="time at which the motion starts [s]")
+
+
+class PistonSolitary(_Paddle):
+    """Goring (1978) piston law for a solitary wave of height H on depth d."""
+
+    kind: Literal["piston_solitary"]
+    height: Pos = Field(description="solitary wave height H0 [m]")
+    depth: Pos = Field(description="still-water depth h0 at the paddle [m]")
+    wavenumber: Literal["boussinesq", "rayleigh"] = Field(
+        "boussinesq", description="k = sqrt(3H/4d^3) (Goring) or sqrt(3H/(4d^2(d+H))) (Guizien & Barthelemy)")
+    k_lambda: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(3.8, description="initial crest offset k*lambda")
+
+
+class _Regular(_Paddle):
+    height: Pos = Field(description="target wave height H [m]")
+    period: Pos = Field(description="wave period T [s]")
+    depth: Pos = Field(description="still-water depth d [m]")
+    ramp_periods: NonNeg = Field(2.0, description="cosine ramp-up over this many periods (0: none)")
+
+
+class PistonRegular(_Regular):
+    """Sinusoidal piston, stroke from the Biesel transfer function."""
+
+    kind: Literal["piston_regular"]
+
+
+class FlapRegular(_Regular):
+    """Flap hinged at the bed, rotating rigidly; stroke at the still-water level from Biesel."""
+
+    kind: Literal["flap_regular"]
+
+
+class MotionFile(_Paddle):
+    """A CSV of time and displacement (piston, columns t,x) or angle (flap, columns t,theta in rad)."""
+
+    kind: Literal["file"]
+    path: Text = Field(description="CSV file, relative to the deck")
+    motion: Literal["piston", "flap"] = "piston"
+
+
+Wavemaker = Annotated[Union[PistonSolitary, PistonRegular, FlapRegular, MotionFile], Field(discriminator="kind")]
+
+
 class Domain(Model):
     x: Span
     y: Span
@@ -171,14 +231,54 @@ class SurgeFront(Model):
     every: Pos = Field(description="physical time between samples [s]")
 
 
-Gauge = Annotated[Union[SurgeFront], Field(discriminator="kind")]
+class Elevation(Model):
+    """Free-surface elevation above still water at x (NaN when dry); theory beside it when a wavemaker gives one."""
+
+    kind: Literal["elevation"]
+    name: Text
+    every: Pos
+    x: Float = Field(description="gauge position [m]")
+    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's")
+
+
+class Probe(Model):
+    """Pressure and velocity at a point (Shepard interpolation); moved into the fluid if placed on a wall."""
+
+    kind: Literal["probe"]
+    name: Text
+    every: Pos
+    x: Float
+    y: Float
+
+
+class Crest(Model):
+    """Height above still water and position of the highest fluid particle (optionally within x = [x0, x1])."""
+
+    kind: Literal["crest"]
+    name: Text = "crest"
+    every: Pos
+    x: Optional[Span] = None
+    level: Optional[Float] = None
+
+
+class Runup(Model):
+    """Highest elevation above still water reached by fluid particles beyond x_from (the shoreline)."""
+
+    kind: Literal["runup"]
+    name: Text = "runup"
+    every: Pos
+    x_from: Float
+    level: Optional[Float] = None
+
+
+Gauge = Annotated[Union[SurgeFront, Elevation, Probe, Crest, Runup], Field(discriminator="kind")]
 
 
 class Deck(Model):
     name: Text
     description: Text = ""
     particles: Particles
-    fluid: Annotated[list[Block], Field(min_length=1)]
+    fluid: Annotated[list[Fluid], Field(min_length=1)]
     boundaries: Boundaries
     physics: Physics = Physics()
     time: Time
@@ -186,5 +286,6 @@ class Deck(Model):
     checks: Checks = Checks()
     checkpoint: Checkpoint = Checkpoint()
     domain: Optional[Domain] = None
+    wavemaker: Optional[Wavemaker] = None
     gauges: list[Gauge] = []
     derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")

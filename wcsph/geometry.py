@@ -76,3 +76,38 @@ def distance_to_rect(x, y, rx, ry):
 def segments_bbox(polylines):
     pts = np.concatenate([np.asarray(p, float) for p in polylines])
     return pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()
+
+
+def signed_distance(x, y, polylines):
+    """Distance from each point to the nearest wall segment, positive on the fluid (left) side."""
+    best = np.full(x.shape, np.inf)
+    sign = np.ones(x.shape)
+    for line in polylines:
+        p = np.asarray(line, float)
+        for a, b in zip(p[:-1], p[1:]):
+            d = b - a
+            L2 = d @ d
+            t = np.clip(((x - a[0]) * d[0] + (y - a[1]) * d[1]) / L2, 0.0, 1.0)
+            qx, qy = a[0] + t * d[0], a[1] + t * d[1]
+            dist = np.hypot(x - qx, y - qy)
+            cross = d[0] * (y - a[1]) - d[1] * (x - a[0])  # > 0: left of the segment
+            closer = dist < best - 1e-15
+            best = np.where(closer, dist, best)
+            sign = np.where(closer, np.where(cross >= 0, 1.0, -1.0), sign)
+    return sign * best
+
+
+def still_water_points(x_span, level, dx, y_base, polylines):
+    """Lattice points from x0 to x1 below ``level``, on the fluid side of every wall, dx/2 clear of it."""
+    nx = int(round((x_span[1] - x_span[0]) / dx))
+    ny = int(np.floor((level - y_base) / dx + 1e-9))
+    xs = x_span[0] + (np.arange(nx) + 0.5) * dx
+    ys = y_base + (np.arange(ny) + 0.5) * dx
+    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys, indexing="xy"))
+    keep = signed_distance(gx, gy, polylines) >= 0.5 * dx * (1 - 1e-9)
+    return gx[keep], gy[keep]
+
+
+def paddle_polyline(x0, y):
+    """The paddle face at x0 from top to bottom: the fluid (at x > x0) is on its left."""
+    return np.array([[x0, y[1]], [x0, y[0]]], dtype=float)

@@ -13,7 +13,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from wcsph import geometry
-from wcsph.deck import Deck, Polyline, Tank
+from wcsph.boundaries.wavemakers import make_law
+from wcsph.deck import Block, Deck, Polyline, StillWater, Tank
 from wcsph.errors import DeckError
 from wcsph.kernels import KERNELS
 from wcsph.physics.eos import density_from_pressure, tait_B
@@ -48,6 +49,7 @@ class Derived:
     n_particles: int
     mass_fluid: float
     domain: list = field(default_factory=list)
+    wavemaker: dict = field(default_factory=dict)
 
     @property
     def g(self):
@@ -65,30 +67,53 @@ def _polylines(deck):
 _COUNT_CAP = 10**15
 
 
-def _block_count(b, dx):
-    n = round((b.x[1] - b.x[0]) / dx) * round((b.y[1] - b.y[0]) / dx)
+def _bed(deck):
+    """Lowest wall point: the base of the still-water lattice."""
+    return min(float(np.min(line[:, 1])) for line in _polylines(deck))
+
+
+def _fluid_rect(f, deck):
+    """(x span, [bottom, top]) of a fluid region; top is its free surface."""
+    if isinstance(f, StillWater):
+        return f.x, [_bed(deck), f.level]
+    return f.x, f.y
+
+
+def _block_count(b, dx, deck=None):
+    xs, ys = _fluid_rect(b, deck) if deck is not None else (b.x, b.y)
+    n = round((xs[1] - xs[0]) / dx) * round(max(ys[1] - ys[0], 0.0) / dx)
     return int(min(n, _COUNT_CAP))
+
+
+def _paddle_lines(deck):
+    w = deck.wavemaker
+    return [] if w is None else [geometry.paddle_polyline(w.x0, w.y)]
 
 
 def _wall_count_estimate(deck, dx):
     s = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
     n = 0
-    for line in _polylines(deck):
+    for line in _polylines(deck) + _paddle_lines(deck):
         length = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
         n += min(length / dx + len(line), _COUNT_CAP) * deck.boundaries.layers
     return int(min(n, _COUNT_CAP)), s
 
 
-def derive(deck: Deck) -> Derived:
+def derive(deck: Deck, deck_dir=".") -> Derived:
     p = deck.particles
     dx, rho0 = p.dx, p.rho0
     h = p.h_over_dx * dx
     gx, gy = deck.physics.gravity
     g = math.hypot(gx, gy)
     eos = deck.physics.eos
-    y_low = min(b.y[0] for b in deck.fluid)
-    y_top = max(b.y[1] for b in deck.fluid)
+    rects = [_fluid_rect(f, deck) for f in deck.fluid]
+    y_low = min(r[1][0] for r in rects)
+    y_top = max(r[1][1] for r in rects)
     h_ref = y_top - y_low
+    w = deck.wavemaker
+    law = make_law(w, g, deck_dir) if w is not None else None
+    if law is not None and hasattr(w, "height"):
+        h_ref = w.height + w.depth  # waves: v_max = sqrt(g (H + d)) (the paper)
     if eos.v_max is not None:
         v_max = eos.v_max
     else:
@@ -101,13 +126,14 @@ def derive(deck: Deck) -> Derived:
     eta2 = getattr(visc, "eta2", 0.01) * h * h
     skin = SKIN * h
     dt0 = first_step_estimate(h, c0, g, deck.time.cfl, deck.time.dt_criterion)
-    n_fluid = sum(_block_count(b, dx) for b in deck.fluid)
+    n_fluid = sum(_block_count(b, dx, deck) for b in deck.fluid)
     n_wall, _ = _wall_count_estimate(deck, dx)
     return Derived(
         dx=dx, h=h, rho0=rho0, gamma=eos.gamma, gx=gx, gy=gy, h_ref=h_ref, v_max=v_max, c0=c0, B=B,
         eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
         steps_estimate=int(math.ceil(min(deck.time.t_end / dt0, _COUNT_CAP))), n_fluid=n_fluid, n_boundary=n_wall,
         n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
+        wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {},
     )
 
 
@@ -116,7 +142,7 @@ def _domain(deck, h):
         return [*deck.domain.x, *deck.domain.y]
     lines = _polylines(deck)
     x0, x1, y0, y1 = geometry.segments_bbox(lines)
-    fy = max(b.y[1] for b in deck.fluid)
+    fy = max(_fluid_rect(b, deck)[1][1] for b in deck.fluid)
     pad = 4.0 * h + deck.boundaries.layers * deck.particles.dx
     top = max(y1, fy)
     return [x0 - pad, x1 + pad, y0 - pad, top + max(0.5 * (top - y0), 4 * h)]
@@ -129,15 +155,15 @@ def _available_memory():
         return None
 
 
-def cross_check(deck: Deck, d: Derived):
+def cross_check(deck: Deck, d: Derived, deck_dir="."):
     """Errors for inconsistent decks; returns a list of warnings."""
     problems, warnings = [], []
     dx = d.dx
     for i, b in enumerate(deck.fluid):
-        for ax in ("x", "y"):
-            lo, hi = getattr(b, ax)
+        for ax, (lo, hi) in zip(("x", "y"), _fluid_rect(b, deck)):
             if hi - lo < dx:
-                problems.append((f"fluid[{i}].{ax}", [lo, hi], f"must span at least one dx = {dx:g} m with {ax}0 < {ax}1"))
+                key = f"fluid[{i}].{ax}" if isinstance(b, Block) or ax == "x" else f"fluid[{i}].level"
+                problems.append((key, [lo, hi], f"must span at least one dx = {dx:g} m with {ax}0 < {ax}1"))
     for i, w in enumerate(deck.boundaries.walls):
         if isinstance(w, Tank):
             for ax in ("x", "y"):
@@ -152,6 +178,10 @@ def cross_check(deck: Deck, d: Derived):
     xmin, xmax, ymin, ymax = d.domain
     tol = 1e-9 + 1e-6 * dx
     for i, b in enumerate(deck.fluid):
+        if isinstance(b, StillWater):
+            if not (xmin <= b.x[0] and b.x[1] <= xmax and b.level <= ymax):
+                problems.append((f"fluid[{i}]", {"x": b.x, "level": b.level}, f"must lie inside the domain {d.domain}"))
+            continue
         if tanks:
             inside = any(b.x[0] >= t.x[0] - tol and b.x[1] <= t.x[1] + tol and b.y[0] >= t.y[0] - tol
                          for t in tanks)
@@ -166,6 +196,7 @@ def cross_check(deck: Deck, d: Derived):
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
             problems.append(("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
+    problems += _check_wavemaker(deck, d, warnings, deck_dir)
     if deck.output.every > deck.time.t_end:
         problems.append(("output.every", deck.output.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     for i, gauge in enumerate(deck.gauges):
@@ -201,33 +232,73 @@ def cross_check(deck: Deck, d: Derived):
     return warnings
 
 
+def _check_wavemaker(deck, d, warnings, deck_dir):
+    w = deck.wavemaker
+    if w is None:
+        return []
+    problems = []
+    xmin, xmax, ymin, ymax = d.domain
+    s = d.dx if deck.boundaries.layout == "lattice" else 0.5 * d.dx
+    back = deck.boundaries.layers * s + d.dx
+    lo, hi = make_law(w, d.g, deck_dir).swept()
+    if d.wavemaker.get("motion") == "flap":
+        if max(abs(lo), abs(hi)) > math.radians(60):
+            problems.append(("wavemaker", w.kind, f"the flap would swing to {math.degrees(max(abs(lo), abs(hi))):.0f} deg; "
+                             "at most 60 deg is allowed"))
+        reach = (w.y[1] - w.y[0]) * math.sin(max(abs(lo), abs(hi)))
+        lo, hi = -reach, reach
+    if w.x0 + lo - back < xmin or w.x0 + hi > xmax:
+        problems.append(("wavemaker.x0", w.x0, f"the paddle sweeps x = {w.x0 + lo - back:.4g}..{w.x0 + hi:.4g} m, "
+                         f"outside the domain x = {xmin:.4g}..{xmax:.4g} m"))
+    for tank in [wall for wall in deck.boundaries.walls if isinstance(wall, Tank)]:
+        if tank.x[0] < w.x0 < tank.x[1] and w.x0 + lo - back < tank.x[0]:
+            problems.append(("wavemaker.x0", w.x0, f"the paddle (stroke {hi - lo:.4g} m, {back:.3g} m thick) would hit "
+                             f"the tank wall at x = {tank.x[0]:g} m"))
+    for i, f in enumerate(deck.fluid):
+        x_lo = _fluid_rect(f, deck)[0][0]
+        if x_lo < w.x0 - 1e-9:
+            problems.append((f"fluid[{i}].x", _fluid_rect(f, deck)[0], f"starts behind the paddle at x0 = {w.x0:g} m"))
+        top = _fluid_rect(f, deck)[1][1]
+        if w.y[1] < top + 0.0:
+            warnings.append(f"wavemaker.y: the paddle top {w.y[1]:g} m is below the water surface {top:g} m")
+    return problems
+
+
 @dataclass
 class Scene:
     deck: Deck
     derived: Derived
     state: State
     warnings: list
+    deck_dir: str = "."
 
 
-def build(deck: Deck) -> Scene:
-    d = derive(deck)
-    warnings = cross_check(deck, d)
+def build(deck: Deck, deck_dir=".") -> Scene:
+    d = derive(deck, deck_dir)
+    warnings = cross_check(deck, d, deck_dir)
     dx, rho0, g = d.dx, d.rho0, d.g
+    walls = _polylines(deck)
     xs, ys, rhos, vols, kinds = [], [], [], [], []
     for b in deck.fluid:
-        x, y = geometry.block_points(b.x, b.y, dx)
-        p = rho0 * g * (b.y[1] - y) if b.hydrostatic else np.zeros_like(y)
+        if isinstance(b, StillWater):
+            x, y = geometry.still_water_points(b.x, b.level, dx, _bed(deck), walls + _paddle_lines(deck))
+        else:
+            x, y = geometry.block_points(b.x, b.y, dx)
+        top = _fluid_rect(b, deck)[1][1]
+        p = rho0 * g * (top - y) if b.hydrostatic else np.zeros_like(y)
         xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
         vols.append(np.full(x.shape, dx * dx)), kinds.append(np.zeros(x.shape, np.int8))
-    for line in _polylines(deck):
-        x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout)
-        p = np.zeros_like(y)
-        for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
-            near = geometry.distance_to_rect(x, y, b.x, b.y) < 4 * d.h
-            if b.hydrostatic:
-                p = np.where(near, np.maximum(p, rho0 * g * (b.y[1] - y)), p)
-        xs.append(x), ys.append(y), rhos.append(density_from_pressure(np.maximum(p, 0.0), rho0, d.B, d.gamma))
-        vols.append(area), kinds.append(np.ones(x.shape, np.int8))
+    for lines, code in ((walls, 1), (_paddle_lines(deck), 2)):
+        for line in lines:
+            x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout)
+            p = np.zeros_like(y)
+            for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
+                bx, by = _fluid_rect(b, deck)
+                near = geometry.distance_to_rect(x, y, bx, by) < 4 * d.h
+                if b.hydrostatic:
+                    p = np.where(near, np.maximum(p, rho0 * g * (by[1] - y)), p)
+            xs.append(x), ys.append(y), rhos.append(density_from_pressure(np.maximum(p, 0.0), rho0, d.B, d.gamma))
+            vols.append(area), kinds.append(np.full(x.shape, code, np.int8))
     x, y, rho, vol = (np.concatenate(a) for a in (xs, ys, rhos, vols))
     kind = np.concatenate(kinds)
     n = x.shape[0]
@@ -235,12 +306,14 @@ def build(deck: Deck) -> Scene:
     d.n_fluid = int(np.count_nonzero(kind == 0))
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
-    return Scene(deck, d, state, warnings)
+    return Scene(deck, d, state, warnings, str(deck_dir))
 
 
 def resolved(deck: Deck, d: Derived) -> dict:
     """The deck with defaults and derived constants explicit (TOML-ready: no None)."""
     data = deck.model_dump(mode="python", exclude_none=True)
+    if d.wavemaker.get("file"):
+        data["wavemaker"]["path"] = d.wavemaker["file"]  # absolute, so resolved.toml runs from anywhere
     data["derived"] = {k: v for k, v in asdict(d).items()}
     data["derived"]["kernel_id"] = KERNELS[deck.physics.kernel.kind]
     return data

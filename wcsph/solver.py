@@ -14,6 +14,7 @@ Kernels never see the deck: ``Solver`` unpacks it into scalars once.
 """
 import numpy as np
 
+from wcsph.boundaries.wavemakers import make_law, place
 from wcsph.errors import InstabilityError
 from wcsph.integrators import advance, finish
 from wcsph.kernels import KERNELS
@@ -56,6 +57,11 @@ class Solver:
         self.moved = np.inf          # bound on the motion since the last list build [m]
         self.expect = 0.0            # motion expected in the next step [m]
         self.rebuilds = 0
+        self.law = make_law(deck.wavemaker, d.g, scene.deck_dir) if deck.wavemaker is not None else None
+        if self.law is not None:
+            self.flap = self.law.motion == "flap"
+            self.hinge = (deck.wavemaker.x0, deck.wavemaker.y[0])
+            self._place(0.0)
         n = self.state.n
         self.xb = np.empty(n)        # positions at the last list build (checkpoints rebuild the same list)
         self.yb = np.empty(n)
@@ -66,6 +72,14 @@ class Solver:
         r = 2.0 * deck.particles.h_over_dx * 1.1
         per_layer = 2 if deck.boundaries.layout == "staggered" else 1
         return int(np.pi * r * r * 1.3 * per_layer) + 8
+
+    def _place(self, t):
+        """Paddle particles where the wavemaker law puts them at time t."""
+        if self.law is None:
+            return
+        s = self.state
+        q, rate = self.law.at(t)
+        place(s.kind, s.x_ref, s.y_ref, self.flap, q, rate, self.hinge[0], self.hinge[1], s.x, s.y, s.u, s.v)
 
     def _eos(self):
         s = self.state
@@ -167,9 +181,11 @@ class Solver:
         self.limiter_counts[LIMITER_NAMES[which]] += 1
         half = 0.5 * dt
         self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
+        self._place(self.t + half)               # the wavemaker follows its law exactly
         self._rates()                            # RHS at n + 1/2
         self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
         self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
+        self._place(self.t + dt)
         umax_half = max_rate(s.xu, s.xv)
         self.moved += dt * umax_half
         self.expect = 1.5 * dt * max(umax, umax_half)

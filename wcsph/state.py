@@ -14,6 +14,8 @@ FIELDS = (
     ("v", np.float64),
     ("rho", np.float64),    # density [kg/m^3]
     ("m", np.float64),      # mass [kg per m of span]
+    ("x_ref", np.float64),  # reference (rest) position, followed by paddle particles [m]
+    ("y_ref", np.float64),
     ("kind", np.int8),      # 0 fluid, 1 wall, 2 paddle
     ("id", np.int64),       # stable particle id (order of creation)
 )
@@ -28,11 +30,13 @@ class State:
 
     def __init__(self, **fields):
         n = len(fields["x"])
+        fields.setdefault("x_ref", fields["x"])
+        fields.setdefault("y_ref", fields["y"])
         missing = set(FIELD_NAMES) - set(fields)
         if missing:
             raise ValueError(f"missing fields: {sorted(missing)}")
         for name, dtype in FIELDS:
-            arr = np.ascontiguousarray(fields[name], dtype=dtype)
+            arr = np.array(fields[name], dtype=dtype, copy=True)  # own buffers: permute swaps them
             if arr.shape != (n,):
                 raise ValueError(f"field {name} has shape {arr.shape}, expected ({n},)")
             setattr(self, name, arr)

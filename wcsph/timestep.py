@@ -23,18 +23,18 @@ LIMITERS = ("force", "acoustic")
 
 @njit
 def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion):
-    """(dt, limiter, particle index, max position rate |U|) over fluid particles."""
+    """(dt, limiter, particle index) over fluid particles, and max position rate |U| over all."""
     umax2 = 0.0
     dt_f = np.inf
     dt_c = np.inf
     i_f = -1
     i_c = -1
     for a in range(ax.shape[0]):
-        if kind[a] != 0:
-            continue
-        s = xu[a] * xu[a] + xv[a] * xv[a]
+        s = xu[a] * xu[a] + xv[a] * xv[a]   # every particle: a paddle moves too
         if s > umax2:
             umax2 = s
+        if kind[a] != 0:
+            continue
         if criterion == 0:
             f = math.sqrt(ax[a] * ax[a] + ay[a] * ay[a])
             if f > 0.0:

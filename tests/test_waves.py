@@ -1,0 +1,47 @@
+"""Wave theory against the reference values computed from ANALYTIC.md (decks/reference)."""
+import math
+
+import numpy as np
+import pytest
+
+from wcsph.reference import read_csv
+from wcsph.waves import Goring, biesel_flap, biesel_piston, solitary_celerity, solitary_k, wavenumber
+
+
+def test_dispersion_relation():
+    for T, d in [(4.7, 4.0), (1.0, 0.5), (10.0, 2.0), (0.5, 10.0)]:
+        k = wavenumber(T, d)
+        assert (2 * math.pi / T) ** 2 == pytest.approx(9.81 * k * math.tanh(k * d), rel=1e-13)
+    assert 2 * math.pi / wavenumber(4.7, 4.0) == pytest.approx(25.8541, abs=1e-3)  # ANALYTIC.md sec. 4
+
+
+def test_biesel_against_the_shipped_table():
+    _, tab = read_csv("biesel_wavemaker_transfer_function_computed.csv")
+    for kh, hp, hf in zip(tab["kh"], tab["H_over_S_piston"], tab["H_over_S_flap"]):
+        assert biesel_piston(kh) == pytest.approx(hp, abs=2e-6)
+        assert biesel_flap(kh) == pytest.approx(hf, abs=2e-6)
+    assert biesel_flap(0.920613) == pytest.approx(0.483663, abs=1e-6)
+
+
+def test_solitary_constants_of_the_paper_case():
+    H, d = 0.285, 1.0
+    assert solitary_k(H, d) * d == pytest.approx(0.462331, abs=1e-6)
+    assert solitary_k(H, d, "rayleigh") * d == pytest.approx(0.407851, abs=1e-6)
+    assert solitary_celerity(H, d, 1.0) == pytest.approx(1.13358, abs=1e-5)
+    g = Goring(H, d, g=1.0)
+    assert g.stroke / d == pytest.approx(1.23288, abs=1e-5)
+    assert g.duration * 1.0 == pytest.approx(15.589, abs=1e-3)
+
+
+@pytest.mark.parametrize("form", ["boussinesq", "rayleigh"])
+def test_goring_law_satisfies_its_ode(form):
+    g = Goring(0.06, 0.2, form=form)
+    ts = np.linspace(0.0, g.duration, 4001)
+    X = np.array([g.displacement(t) for t in ts])
+    U = np.array([g.velocity(t) for t in ts])
+    # dX/dt = c eta / (d + eta) along the path, and X goes from 0 to the full stroke
+    dXdt = np.gradient(X, ts)
+    assert np.abs(dXdt[5:-5] - U[5:-5]).max() < 1e-4 * U.max()
+    assert X[0] == pytest.approx(g.A * (math.tanh(-3.8) + math.tanh(3.8)), abs=1e-12)
+    assert X[-1] == pytest.approx(g.stroke, rel=2e-3)
+    assert U.max() == pytest.approx(g.c * 0.06 / 0.26, rel=1e-6)  # at the crest passage

@@ -1,0 +1,1 @@
+"""Boundaries: dynamic boundary particles that follow a prescribed motion (wavemakers)."""
