@@ -32,7 +32,7 @@ def _numba_rates(f, ns, h, kernel, alpha, eps, g):
     tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
     out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
-          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1],
+          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, p * 0, p * 0, p * 0,
           out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"])
     return out, p, c
 
@@ -125,7 +125,7 @@ def test_step_limit_matches_twin(criterion):
     f, ns = _setup(h, seed=6)
     got, p, c = _numba_rates(f, ns, h, "cubic_spline", 0.3, 0.5, (0.0, -9.81))
     dt, which, who, umax = step_limit(got["ax"], got["ay"], f["u"], f["v"], got["xu"], got["xv"], c, got["vsig"],
-                                      f["kind"], h, 0.2, criterion)
+                                      f["kind"], h, 0.2, criterion, 0.0)
     fl = f["kind"] == 0
     if criterion == 0:
         t_f = np.sqrt(h / np.hypot(got["ax"], got["ay"])[fl]).min()

@@ -122,7 +122,20 @@ class Artificial(Model):
     eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
 
 
-Viscosity = Annotated[Union[Artificial, NoViscosity], Field(discriminator="kind")]
+class LaminarSPS(Model):
+    """Lo & Shao (2002) laminar viscosity + Smagorinsky SPS turbulence (Dalrymple & Rogers 2006)."""
+
+    kind: Literal["laminar_sps"]
+    nu0: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(1e-6, description="kinematic viscosity [m^2/s]")
+    cs: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(0.12, description="Smagorinsky constant")
+    ci: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(0.0066, description="Blin's C_I")
+    delta: Literal["dx", "half_diagonal"] = Field(
+        "dx", description="filter width: dx (the paper) or sqrt(dx^2 + dz^2)/2 (SPHysics 2D as read)")
+    sps: Bool = Field(True, description="false: laminar term only")
+    eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
+
+
+Viscosity = Annotated[Union[Artificial, NoViscosity, LaminarSPS], Field(discriminator="kind")]
 
 
 class XSPH(Model):

@@ -10,6 +10,7 @@ import numpy as np
 from wcsph.io import atomic
 
 from wcsph._jit import njit
+from wcsph.kernels import KERNELS, kernel_w
 
 
 @njit
@@ -27,7 +28,7 @@ class SurgeFront:
     columns = ("t", "x_front")
     units = ("s", "m")
 
-    def __init__(self, spec, derived):
+    def __init__(self, spec, derived, deck=None, level=None):
         self.name = spec.name
         self.every = spec.every
         self.half_dx = 0.5 * derived.dx
@@ -37,7 +38,145 @@ class SurgeFront:
         return (t, _max_fluid_x(state.x, state.kind) + self.half_dx)
 
 
-GAUGES = {"surge_front": SurgeFront}
+@njit
+def _top_in_window(x, y, kind, x_lo, x_hi):
+    """(x, y) of the highest fluid particle with x_lo <= x < x_hi; y = -inf if none."""
+    best = -np.inf
+    bx = np.nan
+    for i in range(x.shape[0]):
+        if kind[i] == 0 and x_lo <= x[i] < x_hi and y[i] > best:
+            best = y[i]
+            bx = x[i]
+    return bx, best
+
+
+@njit
+def _shepard_at(x, y, kind, p, u, v, xp, yp, h, kernel):
+    """Shepard-interpolated (p, u, v) of the fluid at (xp, yp); NaN where no fluid is within 2h."""
+    sw = 0.0
+    sp = 0.0
+    su = 0.0
+    sv = 0.0
+    for i in range(x.shape[0]):
+        if kind[i] != 0:
+            continue
+        r = np.hypot(x[i] - xp, y[i] - yp) / h
+        if r < 2.0:
+            w = kernel_w(kernel, r, h)
+            sw += w
+            sp += w * p[i]
+            su += w * u[i]
+            sv += w * v[i]
+    if sw == 0.0:
+        return np.nan, np.nan, np.nan
+    return sp / sw, su / sw, sv / sw
+
+
+def _theory(derived, spec_wavemaker):
+    """eta(x, t) of the wave the wavemaker aims at, or None."""
+    w = derived.wavemaker
+    if not w or spec_wavemaker is None:
+        return None
+    x0, t0 = spec_wavemaker.x0, spec_wavemaker.start
+    if w["kind"] == "piston_solitary":
+        H, k, c, lam = spec_wavemaker.height, w["k"], w["celerity"], w["lam"]
+        return lambda x, t: H / np.cosh(k * (x - (x0 + c * max(t - t0, 0.0) - lam))) ** 2
+    if w["kind"] in ("piston_regular", "flap_regular"):
+        H, k, omega = spec_wavemaker.height, w["k"], 2 * np.pi / spec_wavemaker.period
+        kd = w["kd"]
+        cg = 0.5 * omega / k * (1 + 2 * kd / np.sinh(2 * kd))
+        ramp = spec_wavemaker.ramp_periods * spec_wavemaker.period
+
+        def eta(x, t):
+            tr = t - t0 - (x - x0) / cg
+            r = 0.0 if tr <= 0 else (1.0 if tr >= ramp or ramp == 0 else 0.5 * (1 - np.cos(np.pi * tr / ramp)))
+            return 0.5 * H * r * np.cos(omega * (t - t0) - k * (x - x0))
+        return eta
+    return None
+
+
+class Elevation:
+    """Free-surface elevation above still water: highest fluid particle within dx of x, + dx/2 - level."""
+
+    units = ("s", "m", "m")
+
+    def __init__(self, spec, derived, deck=None, level=None):
+        self.name, self.every, self.x = spec.name, spec.every, spec.x
+        self.dx = derived.dx
+        self.level = spec.level if spec.level is not None else level
+        self.theory = _theory(derived, deck.wavemaker if deck is not None else None)
+        self.columns = ("t", "eta") + (("eta_theory",) if self.theory else ())
+        self.units = self.units[: len(self.columns)]
+        self.describe = f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m (NaN: dry)"
+
+    def sample(self, t, state):
+        _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
+        eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan
+        return (t, eta) + ((self.theory(self.x, t),) if self.theory else ())
+
+
+class Probe:
+    """Pressure and velocity at a point, Shepard-interpolated over the fluid within 2h."""
+
+    columns = ("t", "p", "u", "v")
+    units = ("s", "Pa", "m/s", "m/s")
+
+    def __init__(self, spec, derived, deck=None, level=None, where=None):
+        self.name, self.every = spec.name, spec.every
+        self.x, self.y = where if where is not None else (spec.x, spec.y)
+        self.h, self.kernel = derived.h, KERNELS[deck.physics.kernel.kind] if deck is not None else 0
+        self.describe = f"pressure and velocity at ({self.x:.6g}, {self.y:.6g}) m"
+
+    def sample(self, t, state):
+        p, u, v = _shepard_at(state.x, state.y, state.kind, state.p, state.u, state.v, self.x, self.y,
+                              self.h, self.kernel)
+        return (t, p, u, v)
+
+
+class Crest:
+    """Height above still water and position of the highest fluid particle (within x, if given)."""
+
+    columns = ("t", "x_crest", "eta_crest")
+    units = ("s", "m", "m")
+
+    def __init__(self, spec, derived, deck=None, level=None):
+        self.name, self.every = spec.name, spec.every
+        self.dx = derived.dx
+        self.window = spec.x if spec.x is not None else (-np.inf, np.inf)
+        self.level = spec.level if spec.level is not None else level
+        self.describe = f"highest fluid particle above y = {self.level:g} m in x = {list(self.window)}"
+
+    def sample(self, t, state):
+        xc, top = _top_in_window(state.x, state.y, state.kind, self.window[0], self.window[1])
+        return (t, xc, top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan)
+
+
+class Runup:
+    """Highest elevation above still water reached by the fluid beyond x_from."""
+
+    columns = ("t", "x", "runup")
+    units = ("s", "m", "m")
+
+    def __init__(self, spec, derived, deck=None, level=None):
+        self.name, self.every = spec.name, spec.every
+        self.dx, self.x_from = derived.dx, spec.x_from
+        self.level = spec.level if spec.level is not None else level
+        self.describe = f"run-up above y = {self.level:g} m of fluid beyond x = {self.x_from:g} m"
+
+    def sample(self, t, state):
+        xr, top = _top_in_window(state.x, state.y, state.kind, self.x_from, np.inf)
+        return (t, xr, top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan)
+
+
+GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "probe": Probe, "crest": Crest, "runup": Runup}
+
+
+def still_level(deck):
+    """The still-water level of the deck's first still_water region, if any."""
+    for f in deck.fluid:
+        if f.kind == "still_water":
+            return f.level
+    return None
 
 
 class GaugeFile:
@@ -77,7 +216,7 @@ class GaugeFile:
 
     def write(self, t, state):
         row = self.gauge.sample(t, state)
-        self.f.write(",".join(f"{v:.9g}" for v in row) + "\n")
+        self.f.write(",".join(f"{v:.9g}" for v in row) + "\n")  # NaN prints as nan
         self.f.flush()
         while self.next_t <= t + 1e-12:
             self.next_t += self.gauge.every
@@ -86,7 +225,13 @@ class GaugeFile:
         self.f.close()
 
 
-def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None):
+def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, probes=None):
+    """One GaugeFile per deck gauge; ``probes`` maps probe names to their (moved) positions."""
     next_t = next_t or {}
-    return [GaugeFile(GAUGES[spec.kind](spec, derived), out_dir / f"{spec.name}.csv", resume_t,
-                      next_t.get(spec.name, 0.0)) for spec in deck.gauges]
+    level = still_level(deck)
+    out = []
+    for spec in deck.gauges:
+        kw = {"where": probes[spec.name]} if probes and spec.name in probes else {}
+        gauge = GAUGES[spec.kind](spec, derived, deck, level, **kw)
+        out.append(GaugeFile(gauge, out_dir / f"{spec.name}.csv", resume_t, next_t.get(spec.name, 0.0)))
+    return out

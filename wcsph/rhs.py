@@ -5,7 +5,8 @@ et al. 2012), the loop sums, in this order:
 
     continuity   d rho_a/dt = sum_b m_b u_ab . grad_a W_ab                      [kg/m^3/s]
     momentum     d u_a/dt   = - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab
-    viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``)
+    viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``), or
+                 the laminar term and the SPS stress divergence (``physics/sps.py``)
     gravity      + g                                                          [m/s^2]
     XSPH         d r_a/dt = u_a + eps sum_b (m_b/rho_ab) (u_b - u_a) W_ab      [m/s]
 
@@ -32,13 +33,14 @@ PADDLE = 2
 
 @njit(parallel=True)
 def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
-          h, kernel, alpha, eta2, eps, gx, gy,
+          h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, txx, txy, tyy,
           ax, ay, drho, xu, xv, vsig):
-    """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass."""
+    """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass, tau/rho from ``sps.strain``."""
     n = x.shape[0]
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
     use_xsph = eps > 0.0
+    use_lam = nu0 > 0.0
     for a in prange(n):
         xa = x[a]
         ya = y[a]
@@ -48,6 +50,10 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
         ca = c[a]
         pa_r2 = pr2[a]
         fluid = kind[a] == FLUID
+        if use_sps:
+            txa = txx[a] / rhoa
+            tya = txy[a] / rhoa
+            tza = tyy[a] / rhoa
         d_rho = 0.0
         fx = 0.0
         fy = 0.0
@@ -80,6 +86,19 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
                 coef += monaghan_pi(alpha, min(mu, 0.0), ca, c[b], inv_rho_ab)
                 fx -= mb * coef * f * dx
                 fy -= mb * coef * f * dy
+                # laminar viscosity (Lo & Shao 2002): r_ab . grad W = f r^2
+                if use_lam:
+                    lam = mb * 4.0 * nu0 * f * r2 / ((rhoa + rho[b]) * (r2 + eta2))
+                    fx += lam * dux
+                    fy += lam * duy
+                # SPS stress (Dalrymple & Rogers 2006): sum m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W
+                if use_sps:
+                    rb = rho[b]
+                    sxx = txa + txx[b] / rb
+                    sxy = tya + txy[b] / rb
+                    syy = tza + tyy[b] / rb
+                    fx += mb * f * (sxx * dx + sxy * dy)
+                    fy += mb * f * (sxy * dx + syy * dy)
                 # XSPH, over fluid neighbours
                 if use_xsph and kind[b] == FLUID:
                     wx = mb * w * inv_rho_ab

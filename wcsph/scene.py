@@ -202,6 +202,10 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     for i, gauge in enumerate(deck.gauges):
         if gauge.every > deck.time.t_end:
             problems.append((f"gauges[{i}].every", gauge.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
+    has_level = any(isinstance(f, StillWater) for f in deck.fluid)
+    for i, gauge in enumerate(deck.gauges):
+        if gauge.kind in ("elevation", "crest", "runup") and gauge.level is None and not has_level:
+            problems.append((f"gauges[{i}].level", None, "needed: the deck has no still_water region to take it from"))
     names = [g.name for g in deck.gauges]
     for i, name in enumerate(names):
         if names.index(name) != i:
@@ -271,6 +275,7 @@ class Scene:
     state: State
     warnings: list
     deck_dir: str = "."
+    probes: dict = field(default_factory=dict)
 
 
 def build(deck: Deck, deck_dir=".") -> Scene:
@@ -306,7 +311,28 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     d.n_fluid = int(np.count_nonzero(kind == 0))
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
-    return Scene(deck, d, state, warnings, str(deck_dir))
+    probes = _place_probes(deck, state, walls + _paddle_lines(deck), dx, warnings)
+    return Scene(deck, d, state, warnings, str(deck_dir), probes)
+
+
+def _place_probes(deck, state, lines, dx, warnings):
+    """Probes closer than 2 dx to a wall (or outside the fluid) move to the nearest fluid particle clear of it."""
+    out = {}
+    fl = state.kind == 0
+    fx, fy = state.x[fl], state.y[fl]
+    clear = geometry.signed_distance(fx, fy, lines) >= 2 * dx
+    for i, g in enumerate(deck.gauges):
+        if g.kind != "probe":
+            continue
+        d = float(geometry.signed_distance(np.array([g.x]), np.array([g.y]), lines)[0])
+        if d >= 2 * dx or not clear.any():
+            out[g.name] = (g.x, g.y)
+            continue
+        j = int(np.argmin(np.where(clear, np.hypot(fx - g.x, fy - g.y), np.inf)))
+        out[g.name] = (float(fx[j]), float(fy[j]))
+        warnings.append(f"gauges[{i}] '{g.name}' at ({g.x:g}, {g.y:g}) is on or behind a wall; "
+                        f"moved into the fluid to ({fx[j]:.6g}, {fy[j]:.6g})")
+    return out
 
 
 def resolved(deck: Deck, d: Derived) -> dict:

@@ -97,7 +97,7 @@ class Run:
     # --- start: fresh or from a checkpoint ----------------------------------------------------------
     def _start_fresh(self, solver):
         self.pvd = PVDWriter(self.out / "particles.pvd")
-        gauges = make_gauges(self.deck, self.d, self.out)
+        gauges = make_gauges(self.deck, self.d, self.out, probes=self.scene.probes)
         solver.prepare()
         self._frame(solver)
         for g in gauges:
@@ -123,7 +123,8 @@ class Run:
         for f in self.out.glob("particles_*.vtu"):
             if f.name not in {e[1] for e in self.pvd.entries}:
                 f.unlink()
-        gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"])
+        gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"],
+                             probes=self.scene.probes)
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
 

@@ -21,6 +21,7 @@ from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
 from wcsph.physics.eos import tait
+from wcsph.physics.sps import strain
 from wcsph.rhs import rates
 from wcsph.state import FIELD_NAMES
 from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
@@ -36,7 +37,14 @@ class Solver:
         ph = deck.physics
         self.h = d.h
         self.kernel = KERNELS[ph.kernel.kind]
-        self.alpha = getattr(ph.viscosity, "alpha", 0.0)
+        visc = ph.viscosity
+        self.alpha = getattr(visc, "alpha", 0.0) if visc.kind == "artificial" else 0.0
+        self.nu0 = visc.nu0 if visc.kind == "laminar_sps" else 0.0
+        self.use_sps = visc.kind == "laminar_sps" and visc.sps
+        if self.use_sps:
+            delta = d.dx if visc.delta == "dx" else 0.5 * np.sqrt(2.0) * d.dx
+            self.cs_delta2 = (visc.cs * delta) ** 2
+            self.ci_delta2 = visc.ci * delta * delta
         self.eta2 = d.eta2
         self.eps = ph.xsph.epsilon
         self.gx, self.gy = d.gx, d.gy
@@ -87,9 +95,18 @@ class Solver:
 
     def _rates(self):
         s, ns = self.state, self.search
+        if self.use_sps:
+            strain(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
+                   self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, s.nu_t)
         rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
               self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
+              self.nu0, self.use_sps, s.txx, s.txy, s.tyy,
               s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig)
+
+    def _nu_max(self):
+        if self.nu0 == 0.0 and not self.use_sps:
+            return 0.0
+        return self.nu0 + (float(self.state.nu_t.max()) if self.use_sps else 0.0)
 
     def _advance(self, half_dt):
         """Every field from level n by half_dt times its current rate, then the EOS."""
@@ -166,13 +183,13 @@ class Solver:
         s.save_level()
         self._rates()
         dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
-                                          self.h, self.cfl, self.criterion)
+                                          self.h, self.cfl, self.criterion, self._nu_max())
         if self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
             self.prepare()
             s.save_level()
             self._rates()
             dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
-                                              self.h, self.cfl, self.criterion)
+                                              self.h, self.cfl, self.criterion, self._nu_max())
         if not dt >= self.dt_min:
             pid = int(s.id[who]) if who >= 0 else -1
             raise InstabilityError(self.step_no, self.t, pid, "time step dt", float(dt),

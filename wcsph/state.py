@@ -22,7 +22,7 @@ FIELDS = (
 FIELD_NAMES = tuple(name for name, _ in FIELDS)
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
+SCRATCH = ("p", "c", "pr2", "txx", "txy", "tyy", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
 
 
 class State:

@@ -3,6 +3,8 @@
 ``monaghan`` (SPHysics 2D; Monaghan & Kos 1999):
     dt = CFL * min(dt_f, dt_cv),  dt_f = min_a sqrt(h / |f_a|),
     dt_cv = min_a h / (c_a + max_b |h u_ab.r_ab / (r_ab^2 + eta^2)|)
+With laminar viscosity or SPS on, the viscous limit 0.125 h^2 / max(nu0 + nu_t)
+also applies (Morris et al. 1997).
 ``courant`` (the paper's written form, dt <= C dx / V_max, with the sound speed
 included so that it is an acoustic limit):
     dt = CFL * h / max_a (c_a + |u_a|)
@@ -18,11 +20,11 @@ from wcsph._jit import njit
 
 #: deck ``time.dt_criterion`` -> internal id
 CRITERIA = {"monaghan": 0, "courant": 1}
-LIMITERS = ("force", "acoustic")
+LIMITERS = ("force", "acoustic", "viscous")
 
 
 @njit
-def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion):
+def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion, nu_max):
     """(dt, limiter, particle index) over fluid particles, and max position rate |U| over all."""
     umax2 = 0.0
     dt_f = np.inf
@@ -48,6 +50,10 @@ def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion):
         if t < dt_c:
             dt_c = t
             i_c = a
+    if nu_max > 0.0:
+        t_v = 0.125 * h * h / nu_max
+        if t_v < dt_f and t_v < dt_c:
+            return cfl * t_v, 2, i_c, math.sqrt(umax2)
     if dt_f < dt_c:
         return cfl * dt_f, 0, i_f, math.sqrt(umax2)
     return cfl * dt_c, 1, i_c, math.sqrt(umax2)

@@ -16,9 +16,9 @@ from wcsph.solver import Solver
 
 def _dispatchers():
     import wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep  # noqa
-    import wcsph.physics.eos, wcsph.physics.filters  # noqa
+    import wcsph.physics.eos, wcsph.physics.filters, wcsph.boundaries.wavemakers  # noqa
     mods = [wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep,
-            wcsph.physics.eos, wcsph.physics.filters]
+            wcsph.physics.eos, wcsph.physics.filters, wcsph.boundaries.wavemakers]
     out = []
     for m in mods:
         for v in vars(m).values():
@@ -42,9 +42,9 @@ def tiny_deck(deck):
         time=dict(data["time"], t_end=1.0),
         output=dict(data["output"], every=1.0),
         gauges=[],
-        domain=None,
     )
-    data.pop("domain")
+    data.pop("domain", None)
+    data.pop("wavemaker", None)
     data.pop("derived", None)
     data["physics"]["density_filter"] = dict(data["physics"]["density_filter"], every=1)
     data["physics"]["eos"].pop("v_max", None)
@@ -53,8 +53,11 @@ def tiny_deck(deck):
 
 def warm_up(deck, steps=2):
     """Run the tiny scene; returns (seconds, compiled: bool)."""
+    import numpy as np
+
+    from wcsph.boundaries.wavemakers import place
     from wcsph.checks import first_bad
-    from wcsph.gauges import _max_fluid_x
+    from wcsph.gauges import _max_fluid_x, _shepard_at, _top_in_window
 
     before = cache_misses()
     t0 = time.perf_counter()
@@ -64,5 +67,10 @@ def warm_up(deck, steps=2):
     s = solver.state
     first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, -1.0, 1.0, -1.0, 1.0, 0.0, 1e9)
     _max_fluid_x(s.x, s.kind)
+    _top_in_window(s.x, s.y, s.kind, 0.0, 1.0)
+    _shepard_at(s.x, s.y, s.kind, s.p, s.u, s.v, 0.01, 0.01, solver.h, solver.kernel)
+    if deck.wavemaker is not None:
+        x = np.zeros(s.n)
+        place(s.kind, s.x_ref, s.y_ref, True, 0.0, 0.0, 0.0, 0.0, x, x.copy(), x.copy(), x.copy())
     s.by_id()
     return time.perf_counter() - t0, cache_misses() > before

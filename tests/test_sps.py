@@ -1,0 +1,149 @@
+"""Laminar viscosity and SPS turbulence: NumPy twins, rigid rotation, linear fields."""
+import numpy as np
+import pytest
+
+from tests import twins
+from wcsph.kernels import KERNELS
+from wcsph.neighbors import Grid, NeighborSearch
+from wcsph.physics.eos import tait, tait_B
+from wcsph.physics.sps import strain
+from wcsph.rhs import rates
+
+DX = 0.01
+H = 1.3 * DX
+RHO0, GAMMA, C0 = 1000.0, 7.0, 10.0
+B = tait_B(C0, RHO0, GAMMA)
+CSD2 = (0.12 * DX) ** 2
+CID2 = 0.0066 * DX * DX
+
+
+def _lattice(n=16, jitter=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    g = (np.arange(n) + 0.5) * DX
+    x, y = (a.ravel() for a in np.meshgrid(g, g))
+    x = x + rng.uniform(-jitter, jitter, x.size) * DX
+    y = y + rng.uniform(-jitter, jitter, y.size) * DX
+    ns = NeighborSearch(Grid.covering(-0.05, 0.25, -0.05, 0.25, 2.2 * H), x.size, 2.2 * H, columns=64)
+    perm = ns.sort(x, y)
+    x, y = x[perm].copy(), y[perm].copy()
+    ns.build(x, y)
+    return x, y, ns
+
+
+def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):
+    n = x.size
+    out = [np.empty(n) for _ in range(4)]
+    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, *out)
+    return out
+
+
+def _twin_strain(x, y, u, v, rho, m, kind, kernel="cubic_spline"):
+    dx, dy, r, mask = twins.pairs(x, y, 2 * H)
+    rs = np.where(mask, r, 1.0)
+    dW = np.where(mask, twins.kernel_dWdr(kernel, rs, H), 0.0)
+    gx, gy = dW * dx / rs, dW * dy / rs
+    V = (m / rho)[None, :]
+    du = u[None, :] - u[:, None]
+    dv = v[None, :] - v[:, None]
+    dudx, dudy = np.sum(V * du * gx, 1), np.sum(V * du * gy, 1)
+    dvdx, dvdy = np.sum(V * dv * gx, 1), np.sum(V * dv * gy, 1)
+    sxx, syy, sxy = dudx, dvdy, 0.5 * (dudy + dvdx)
+    S2 = 2 * (sxx**2 + syy**2 + 2 * sxy**2)
+    nut = CSD2 * np.sqrt(S2)
+    tr = (sxx + syy) / 3
+    txx = 2 * nut * (sxx - tr) - 2 / 3 * CID2 * S2
+    tyy = 2 * nut * (syy - tr) - 2 / 3 * CID2 * S2
+    txy = 2 * nut * sxy
+    wall = kind != 0
+    return [np.where(wall, 0.0, a) for a in (txx, txy, tyy, nut)]
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_strain_matches_twin(kernel):
+    x, y, ns = _lattice(jitter=0.2, seed=1)
+    rng = np.random.default_rng(2)
+    u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
+    rho = 1000 * (1 + rng.uniform(0, 0.01, x.size))
+    m = rho * DX * DX
+    kind = (y < 2 * DX).astype(np.int8)
+    got = _strain(x, y, u, v, rho, m, kind, ns, kernel)
+    want = _twin_strain(x, y, u, v, rho, m, kind, kernel)
+    for g, w in zip(got, want):
+        assert np.allclose(g, w, rtol=1e-10, atol=1e-14 * np.abs(w).max())
+
+
+def test_rigid_rotation_has_no_strain_and_no_eddy_viscosity():
+    x, y, ns = _lattice(n=20)
+    omega = 3.0
+    xc, yc = x.mean(), y.mean()
+    u, v = -omega * (y - yc), omega * (x - xc)
+    rho = np.full(x.size, 1000.0)
+    m = rho * DX * DX
+    kind = np.zeros(x.size, np.int8)
+    txx, txy, tyy, nut = _strain(x, y, u, v, rho, m, kind, ns)
+    interior = (np.abs(x - xc) < 0.06) & (np.abs(y - yc) < 0.06)
+    scale = CSD2 * omega  # nu_t of a shear of rate omega
+    assert np.abs(nut[interior]).max() < 1e-9 * scale
+    assert np.abs(txy[interior]).max() < 1e-9 * scale * omega
+    # a pure shear of the same rate does have eddy viscosity (the test can fail)
+    _, _, _, nut_shear = _strain(x, y, omega * (y - yc), 0 * x, rho, m, kind, ns)
+    assert nut_shear[interior].min() > 0.5 * scale
+
+
+def _full_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps):
+    n = x.size
+    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
+    tait(rho, RHO0, B, GAMMA, C0, p, c, pr2)
+    txx, txy, tyy, nut = _strain(x, y, u, v, rho, m, kind, ns) if use_sps else [np.zeros(n)] * 4
+    out = [np.empty(n) for _ in range(6)]
+    rates(x, y, u, v, rho, pr2, c, m, kind, ns.nbr, ns.nn, H, 0, 0.0, 0.01 * H * H, 0.0, 0.0, 0.0,
+          nu0, use_sps, txx, txy, tyy, *out)
+    return out, (txx, txy, tyy)
+
+
+def test_laminar_and_sps_terms_match_twin():
+    x, y, ns = _lattice(jitter=0.2, seed=3)
+    rng = np.random.default_rng(4)
+    u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
+    rho = 1000 * (1 + rng.uniform(0, 0.01, x.size))
+    m = rho * DX * DX
+    kind = (y < 2 * DX).astype(np.int8)
+    u[kind == 1] = v[kind == 1] = 0.0
+    nu0 = 1e-3
+    (ax, ay, *_), tau = _full_rates(x, y, u, v, rho, m, kind, ns, nu0, True)
+    (ax0, ay0, *_), _ = _full_rates(x, y, u, v, rho, m, kind, ns, 0.0, False)
+    dx, dy, r, mask = twins.pairs(x, y, 2 * H)
+    rs = np.where(mask, r, 1.0)
+    dW = np.where(mask, twins.kernel_dWdr("cubic_spline", rs, H), 0.0)
+    gx, gy = dW * dx / rs, dW * dy / rs
+    rdotg = dx * gx + dy * gy
+    lam = m[None, :] * 4 * nu0 * rdotg / ((rho[:, None] + rho[None, :]) * (r**2 + 0.01 * H * H))
+    lx = np.sum(lam * (u[:, None] - u[None, :]), 1)
+    ly = np.sum(lam * (v[:, None] - v[None, :]), 1)
+    txx, txy, tyy = (t / rho for t in tau)
+    sxx, sxy, syy = (t[:, None] + t[None, :] for t in (txx, txy, tyy))
+    px = np.sum(m[None, :] * (sxx * gx + sxy * gy), 1)
+    py = np.sum(m[None, :] * (sxy * gx + syy * gy), 1)
+    fl = kind == 0
+    assert np.allclose((ax - ax0)[fl], (lx + px)[fl], rtol=1e-9, atol=1e-12 * np.abs(lx + px).max())
+    assert np.allclose((ay - ay0)[fl], (ly + py)[fl], rtol=1e-9, atol=1e-12 * np.abs(ly + py).max())
+
+
+def test_laminar_operator_vanishes_on_a_linear_field_in_the_interior():
+    x, y, ns = _lattice(n=20)
+    u = 0.3 + 2.0 * x - 1.0 * y
+    v = -0.1 + 0.5 * x + 3.0 * y
+    rho = np.full(x.size, 1000.0)
+    m = rho * DX * DX
+    kind = np.zeros(x.size, np.int8)
+    nu0 = 1e-3
+    (ax, ay, *_), _ = _full_rates(x, y, u, v, rho, m, kind, ns, nu0, False)
+    (ax0, ay0, *_), _ = _full_rates(x, y, u, v, rho, m, kind, ns, 0.0, False)
+    interior = (x > 4 * H) & (x < x.max() - 4 * H) & (y > 4 * H) & (y < y.max() - 4 * H)
+    # scale: the operator on a quadratic field of the same size (the test can fail)
+    (aq, _, *_), _ = _full_rates(x, y, 100.0 * x * x, v, rho, m, kind, ns, nu0, False)
+    (aq0, _, *_), _ = _full_rates(x, y, 100.0 * x * x, v, rho, m, kind, ns, 0.0, False)
+    quad = np.abs((aq - aq0)[interior]).mean()
+    assert quad == pytest.approx(2 * nu0 * 100.0, rel=0.1)  # nu0 d2u/dx2 = 2 nu0 * 100
+    assert np.abs((ax - ax0)[interior]).max() < 1e-9 * quad
+    assert np.abs((ay - ay0)[interior]).max() < 1e-9 * quad

@@ -1,0 +1,67 @@
+"""Laminar viscosity and sub-particle-scale (SPS) turbulence.
+
+Laminar term (Lo & Shao 2002; Morris et al. 1997), added to du_a/dt:
+    sum_b m_b 4 nu0 (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r_ab^2 + eta^2)) u_ab        [m/s^2]
+SPS stress (Gotoh et al. 2001; Dalrymple & Rogers 2006), Favre-averaged, per unit density:
+    tau_ij / rho = 2 nu_t (S_ij - S_kk delta_ij / 3) - (2/3) C_I Delta^2 |S|^2 delta_ij      [m^2/s^2]
+    nu_t = (C_s Delta)^2 |S|,  |S| = sqrt(2 S_ij S_ij),  S_ij = (du_i/dx_j + du_j/dx_i) / 2
+with the SPH velocity gradient du_i/dx_j|_a = sum_b (m_b/rho_b) (u_b - u_a)_i (grad_a W_ab)_j,
+and the SPS acceleration  sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab  (in the RHS loop).
+C_s = 0.12 (Smagorinsky), C_I = 0.0066 (Blin et al.), Delta = dx (the paper) by default.
+
+``strain`` is its own pass (the velocity gradient of every particle is needed
+before the pair loop can use tau_b); it runs only when SPS is switched on.
+Boundary particles carry no SPS stress.
+"""
+import math
+
+from wcsph._jit import njit, prange
+from wcsph.kernels import kernel_f
+
+#: deck ``physics.viscosity.kind`` values handled here
+KINDS = ("laminar_sps",)
+
+
+@njit(parallel=True)
+def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, txx, txy, tyy, nu_t):
+    """tau/rho (xx, xy, yy) and nu_t of every fluid particle from its SPH velocity gradient."""
+    support2 = 4.0 * h * h
+    inv_h = 1.0 / h
+    for a in prange(x.shape[0]):
+        if kind[a] != 0:
+            txx[a] = 0.0
+            txy[a] = 0.0
+            tyy[a] = 0.0
+            nu_t[a] = 0.0
+            continue
+        dudx = 0.0
+        dudy = 0.0
+        dvdx = 0.0
+        dvdy = 0.0
+        for k in range(nn[a]):
+            b = nbr[a, k]
+            dx = x[a] - x[b]
+            dy = y[a] - y[b]
+            r2 = dx * dx + dy * dy
+            if r2 >= support2:
+                continue
+            f = kernel_f(kernel, math.sqrt(r2) * inv_h, h)   # grad_a W_ab = f r_ab
+            vb = m[b] / rho[b] * f
+            du = u[b] - u[a]
+            dv = v[b] - v[a]
+            dudx += vb * du * dx
+            dudy += vb * du * dy
+            dvdx += vb * dv * dx
+            dvdy += vb * dv * dy
+        sxx = dudx
+        syy = dvdy
+        sxy = 0.5 * (dudy + dvdx)
+        s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)     # |S|^2
+        s_abs = math.sqrt(s2)
+        nt = cs_delta2 * s_abs
+        tr = (sxx + syy) / 3.0
+        iso = 2.0 / 3.0 * ci_delta2 * s2
+        txx[a] = 2.0 * nt * (sxx - tr) - iso
+        tyy[a] = 2.0 * nt * (syy - tr) - iso
+        txy[a] = 2.0 * nt * sxy
+        nu_t[a] = nt

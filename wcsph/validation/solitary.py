@@ -1,0 +1,134 @@
+"""The paper's case 4: a piston-generated solitary wave against the sech^2 solitary wave.
+
+``score(run_dir, deck)`` measures, from the run's gauges and frames:
+  crest_ratio_10h  max elevation at the gauge ten depths from the paddle / H0   (goal: within 3 %)
+  celerity_ratio   crest speed (least squares over 5 h0 < x_crest < 20 h0) / sqrt(g (h0 + H0))   (within 2 %)
+  profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %)
+``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
+"""
+import argparse
+import json
+import math
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DECK = ROOT / "decks" / "solitary_piston.toml"
+
+
+def surface_profile(vtu, dx, level, x_range):
+    """(x, eta) of the free surface from a frame: the top fluid particle per dx bin, + dx/2."""
+    import meshio
+
+    m = meshio.read(vtu)
+    fl = m.point_data["kind"] == 0
+    x, y = m.points[fl, 0], m.points[fl, 1]
+    edges = np.arange(x_range[0], x_range[1] + dx, dx)
+    idx = np.digitize(x, edges) - 1
+    top = np.full(len(edges) - 1, np.nan)
+    for i in range(len(top)):
+        sel = idx == i
+        if sel.any():
+            top[i] = y[sel].max() + 0.5 * dx - level
+    return 0.5 * (edges[:-1] + edges[1:]), top
+
+
+def score(run_dir, deck, derived):
+    from wcsph.reference import read_csv
+
+    run_dir = Path(run_dir)
+    w = deck.wavemaker
+    H, h, g = w.height, w.depth, math.hypot(*deck.physics.gravity)
+    k = derived.wavemaker["k"]
+    c_th = math.sqrt(g * (h + H))
+    level = next(f.level for f in deck.fluid if f.kind == "still_water")
+    _, e10 = read_csv(run_dir / "eta_10h.csv")
+    _, cr = read_csv(run_dir / "crest.csv")
+    crest_ratio = float(np.nanmax(e10["eta"]) / H)
+    x0 = w.x0
+    sel = (cr["x_crest"] > x0 + 5 * h) & (cr["x_crest"] < x0 + 20 * h) & (cr["eta_crest"] > 0.5 * H)
+    slope = float(np.polyfit(cr["t"][sel], cr["x_crest"][sel], 1)[0]) if sel.sum() > 5 else float("nan")
+    # profile at the frame whose crest is nearest 15 h0 from the paddle
+    entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
+    target = x0 + 15 * h
+    xc_at = lambda t: np.interp(t, cr["t"], cr["x_crest"])  # noqa: E731
+    t_prof, f_prof = min(entries, key=lambda e: abs(xc_at(e[0]) - target) if e[0] > 0.5 else np.inf)
+    half = 3.8 / k
+    xs, eta = surface_profile(run_dir / f_prof, deck.particles.dx, level, (x0, deck.fluid[0].x[1]))
+    xc = xs[np.nanargmax(eta)]
+    win = (xs > xc - half) & (xs < xc + half) & np.isfinite(eta)
+    theory = H / np.cosh(k * (xs - xc)) ** 2
+    rms = float(np.sqrt(np.mean((eta[win] - theory[win]) ** 2)) / H)
+    return dict(crest_ratio_10h=crest_ratio, celerity=slope, celerity_theory=c_th, celerity_ratio=slope / c_th,
+                profile_rms=rms, profile_time=t_prof, profile_crest_x=float(xc), H0=H, h0=h, k=k,
+                profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
+                crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()))
+
+
+def plot(result, path, label=""):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    H, h, k = result["H0"], result["h0"], result["k"]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8), dpi=120)
+    xs = np.array(result["profile"]["x"])
+    eta = np.array([np.nan if v is None else v for v in result["profile"]["eta"]])
+    xc = result["profile_crest_x"]
+    a.plot((xs - xc) / h, eta / H, ".", ms=3, label=f"wcsph {label}".strip())
+    xx = np.linspace(-12, 12, 400)
+    a.plot(xx, 1 / np.cosh(k * h * xx) ** 2, "k-", lw=1, label="sech$^2$ (crest-aligned)")
+    a.set(xlabel="(x - x_crest) / h0", ylabel="eta / H0", xlim=(-12, 12), ylim=(-0.2, 1.2),
+          title=f"profile at t = {result['profile_time']:.2f} s: RMS {result['profile_rms']:.1%} of H0")
+    a.legend(fontsize=8)
+    a.grid(alpha=0.3)
+    cr = result["crest"]
+    x = np.array(cr["x"])
+    sel = (np.array(cr["eta"]) > 0.2 * H) & (x > 2 * h)
+    b.plot(x[sel] / h, np.array(cr["eta"])[sel] / H, "-", label="crest height")
+    b.axhline(1.0, color="k", lw=1, label="H0")
+    b.axvline(10, color="0.6", ls=":")
+    b.set(xlabel="crest position x / h0", ylabel="crest height / H0",
+          title=f"at 10 h0: {result['crest_ratio_10h']:.3f} H0; celerity {result['celerity_ratio']:.3f} of theory")
+    b.legend(fontsize=8)
+    b.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv=None):
+    import wcsph  # noqa: F401
+    from wcsph.deck_load import load_deck
+    from wcsph.progress import Reporter
+    from wcsph.scene import build
+    from wcsph.simulation import run
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
+    ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
+    ap.add_argument("--set", dest="sets", action="append", default=[])
+    args = ap.parse_args(argv)
+    deck = load_deck(DECK, args.sets)
+    scene = build(deck, DECK.parent)
+    out = args.runs / "solitary_piston"
+    out.mkdir(parents=True, exist_ok=True)
+    for f in out.glob("*"):
+        f.unlink()
+    info = run(scene, out, Reporter("plain"))
+    res = score(out, deck, scene.derived)
+    res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx)
+    args.out.mkdir(parents=True, exist_ok=True)
+    plot(res, args.out / "solitary_piston.png", f"dx = h0/{res['h0'] / deck.particles.dx:.0f}")
+    small = {k: v for k, v in res.items() if k not in ("profile", "crest")}
+    (args.out / "solitary_piston.json").write_text(json.dumps(small, indent=2))
+    print(json.dumps(small, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
