@@ -20,9 +20,11 @@ def _msg(data, sets=()):
 
 @pytest.mark.parametrize("path", sorted(DECKS.glob("*.toml")), ids=lambda p: p.name)
 def test_shipped_decks_validate_and_build(path):
-    deck = load_deck(path, ["particles.dx=0.005"])
-    scene = build(deck)
+    deck = load_deck(path)
+    coarse = load_deck(path, [f"particles.dx={4 * deck.particles.dx!r}"])
+    scene = build(coarse, path.parent)
     assert scene.derived.n_fluid > 0 and scene.derived.n_boundary > 0
+    assert scene.warnings == [] or all("coef" not in w for w in scene.warnings)
 
 
 def test_misspelt_key_suggests_the_right_one(dam_data):

@@ -21,5 +21,5 @@ def read_csv(path):
             rows.append(line)
     reader = csv.reader(io.StringIO("\n".join(rows)))
     header = next(reader)
-    data = np.array([[float(v) for v in r] for r in reader], dtype=float)
+    data = np.array([[float(v) if v.strip() else np.nan for v in r] for r in reader], dtype=float)
     return comments, {name: data[:, i] for i, name in enumerate(header)}

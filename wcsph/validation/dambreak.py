@@ -1,4 +1,4 @@
-"""``make validate``: the paper's case 1 at its resolution, scored against Martin & Moyce.
+"""``make validate``: the paper's dam breaks (cases 1 and 2), scored against Martin & Moyce.
 
 Runs ``decks/dam_break_martin_moyce.toml`` (a/dx = 50, the paper's table 1)
 and, for the convergence picture, the same deck at a/dx = 20, 33 and 100.
@@ -41,6 +41,57 @@ def run_case(a_over_dx, out, frames):
     return deck, info
 
 
+ISSA = ROOT / "decks" / "dam_break_issa.toml"
+MM_SQUARE = "mm1952_n1_square_a2.25in_surge_front.csv"
+
+
+def issa(out_dir, runs_dir):
+    """Case 2: the square column (laminar + SPS) at the paper's dx = 0.5 cm, against MM's n = 1 data."""
+    import wcsph  # noqa: F401
+    from wcsph.deck_load import load_deck
+    from wcsph.progress import Reporter
+    from wcsph.reference import read_csv
+    from wcsph.render import render_frames
+    from wcsph.scene import build
+    from wcsph.simulation import run
+    from wcsph.validation.surge import nondimensional, score
+
+    deck = load_deck(ISSA)
+    run_dir = runs_dir / "dam_break_issa"
+    run_dir.mkdir(parents=True, exist_ok=True)
+    for f in run_dir.glob("*"):
+        f.unlink()
+    info = run(build(deck, ISSA.parent), run_dir, Reporter("plain"))
+    a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
+    _, d = read_csv(run_dir / "surge_front.csv")
+    T, Z = nondimensional(d["t"], d["x_front"], a, a)
+    s = score(T, Z, reference=MM_SQUARE, z_max=3.0)
+    res = dict(s.as_dict(), n_particles=info["n_particles"], steps=info["steps"], wall_s=info["wall_s"],
+               particle_steps_per_s=info["particle_steps_per_s"], dx=deck.particles.dx)
+    (out_dir / "dam_break_issa.json").write_text(json.dumps(res, indent=2))
+    print(f"Issa square column: RMS {s.rms:.2%}, max {s.max:.2%} (no shift); shift {s.shift:+.3f}: RMS "
+          f"{s.rms_shifted:.2%}; {info['wall_s']:.0f} s", flush=True)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    _, mm = read_csv(MM_SQUARE)
+    fig, ax = plt.subplots(figsize=(6.0, 4.2), dpi=120)
+    ax.plot(T, Z, label=f"wcsph laminar + SPS, dx = 0.5 cm: RMS {s.rms:.1%} ({s.rms_shifted:.1%} after {s.shift:+.2f})")
+    ax.plot(mm["T"], mm["Z"], "ko", ms=4, label="Martin & Moyce 1952, square column")
+    ax.set(xlabel="T = t sqrt(g/a)", ylabel="Z = x_front / a", xlim=(0, 2.6), ylim=(1, 3.1),
+           title="Case 2: square column a = 30 cm, tank 90 cm")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    fig.savefig(out_dir / "dam_break_issa_surge_front.png")
+    plt.close(fig)
+    for t in (0.16, 0.485, 0.89):
+        render_frames(run_dir, [t], field="pressure", out=out_dir / f"dam_break_issa_t{t:g}.png", size=(900, 600))
+    return res
+
+
 def main(argv=None):
     from wcsph.reference import read_csv
     from wcsph.validation.surge import MM_TABLE2, nondimensional, score
@@ -49,8 +100,13 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
     ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
     ap.add_argument("--only-paper", action="store_true", help="skip the other resolutions")
+    ap.add_argument("--case", choices=["martin_moyce", "issa", "all"], default="all")
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.case in ("issa", "all"):
+        issa(args.out, args.runs)
+        if args.case == "issa":
+            return 0
     _, mm = read_csv(MM_TABLE2)
     results, curves = {}, {}
     for n, frames in RESOLUTIONS.items():

@@ -1,0 +1,143 @@
+"""Wavemakers and wave geometry: laws, strict motion files, paddle placement, sweep checks, a solitary wave."""
+import copy
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+from tests.conftest import DECKS, WCSPH
+from wcsph import geometry, waves
+from wcsph.boundaries.wavemakers import FromFile, make_law, place
+from wcsph.deck_load import load_deck, read_toml, validate
+from wcsph.errors import DeckError
+from wcsph.scene import build, resolved
+
+SOL = DECKS / "solitary_piston.toml"
+
+
+def _motion_deck(tmp_path, text, motion="piston"):
+    (tmp_path / "motion.csv").write_text(text)
+    data = read_toml(SOL)
+    data["wavemaker"] = {"kind": "file", "x0": 0.0, "y": [0.0, 0.45], "path": "motion.csv", "motion": motion}
+    return validate(data, ["particles.dx=0.02"])
+
+
+@pytest.mark.parametrize("text,fragment", [
+    ("x,t\n0,0\n1,0.1\n", "header 't,x'"),
+    ("t,x\n0,0\n", "at least two data rows"),
+    ("t,x\n0,0\n1,abc\n", "data row 3 '1,abc': two numbers expected"),
+    ("t,x\n0,0\n1,nan\n", "values must be finite"),
+    ("t,x\n0,0\n1,0.1\n1,0.2\n", "time must increase strictly"),
+    ("t,x\n0,0\n1,0.1,7\n", "two numbers expected"),
+])
+def test_motion_file_is_parsed_strictly(tmp_path, text, fragment):
+    deck = _motion_deck(tmp_path, text)
+    with pytest.raises(DeckError) as e:
+        build(deck, tmp_path)
+    msg = e.value.render()
+    assert msg.startswith("wavemaker.path") and fragment in msg, msg
+
+
+def test_missing_motion_file_exits_2_naming_the_key(tmp_path):
+    data = read_toml(SOL)
+    data["wavemaker"] = {"kind": "file", "x0": 0.0, "y": [0.0, 0.45], "path": "nowhere.csv"}
+    import tomli_w
+
+    (tmp_path / "deck.toml").write_text(tomli_w.dumps(data))
+    r = subprocess.run([*WCSPH, "run", str(tmp_path / "deck.toml"), "--out", str(tmp_path / "out")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "wavemaker.path" in r.stderr and "motion file not found" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "out").exists()
+
+
+def test_motion_file_interpolates_and_resolved_path_is_absolute(tmp_path):
+    deck = _motion_deck(tmp_path, "# a comment\nt,x\n0,0\n1,0.1\n3,0.1\n")
+    law = make_law(deck.wavemaker, 9.81, tmp_path)
+    assert isinstance(law, FromFile)
+    assert law.at(0.5) == pytest.approx((0.05, 0.1)) and law.at(2.0) == pytest.approx((0.1, 0.0))
+    assert law.at(10.0) == (0.1, 0.0)
+    scene = build(deck, tmp_path)
+    assert resolved(deck, scene.derived)["wavemaker"]["path"] == str(tmp_path / "motion.csv")
+
+
+@pytest.mark.parametrize("motion", ["piston", "flap"])
+def test_regular_laws_follow_biesel_and_dispersion(motion):
+    data = read_toml(DECKS / "flap_waves.toml")
+    data["wavemaker"]["kind"] = f"{motion}_regular"
+    deck = validate(data)
+    law = make_law(deck.wavemaker, 9.81)
+    k = waves.wavenumber(4.7, 4.0)
+    assert law.k == pytest.approx(k) and 2 * math.pi / law.k == pytest.approx(25.8541, abs=1e-3)
+    assert law.stroke * waves.BIESEL[motion](k * 4.0) == pytest.approx(1.02)
+    # after the ramp: amplitude S/2 (piston) or atan(S/2 / d) (flap), period T
+    ts = np.linspace(5 * 4.7, 6 * 4.7, 2001)
+    q = np.array([law.at(t)[0] for t in ts])
+    amp = 0.5 * law.stroke if motion == "piston" else math.atan(0.5 * law.stroke / 4.0)
+    assert q.max() == pytest.approx(amp, rel=1e-5) and q.min() == pytest.approx(-amp, rel=1e-5)
+    rate = np.array([law.at(t)[1] for t in ts])
+    assert np.allclose(np.gradient(q, ts)[2:-2], rate[2:-2], atol=1e-4 * np.abs(rate).max())
+
+
+def test_paddle_placement_matches_a_rigid_motion():
+    rng = np.random.default_rng(0)
+    n = 50
+    xr, yr = rng.uniform(-0.1, 0.0, n), rng.uniform(0.0, 0.5, n)
+    kind = np.full(n, 2, np.int8)
+    kind[:5] = 1
+    x, y, u, v = xr.copy(), yr.copy(), np.zeros(n), np.zeros(n)
+    place(kind, xr, yr, False, 0.07, 0.3, 0.0, 0.0, x, y, u, v)
+    assert np.allclose(x[5:], xr[5:] + 0.07) and np.allclose(u[5:], 0.3) and np.array_equal(x[:5], xr[:5])
+    th, om, xh, yh = 0.2, -0.5, 0.0, 0.0
+    place(kind, xr, yr, True, th, om, xh, yh, x, y, u, v)
+    px, py = xr - xh, yr - yh
+    ex = xh + px * np.cos(th) + py * np.sin(th)
+    ey = yh - px * np.sin(th) + py * np.cos(th)
+    assert np.allclose(x[5:], ex[5:]) and np.allclose(y[5:], ey[5:])
+    # velocity is omega x r (clockwise positive), i.e. the time derivative of the placement
+    e = 1e-6
+    x2, y2 = x.copy(), y.copy()
+    place(kind, xr, yr, True, th + om * e, om, xh, yh, x2, y2, u.copy(), v.copy())
+    assert np.allclose((x2 - x)[5:] / e, u[5:], atol=1e-5) and np.allclose((y2 - y)[5:] / e, v[5:], atol=1e-5)
+    assert np.allclose(np.hypot(x - xh, y - yh)[5:], np.hypot(px, py)[5:])  # rigid
+
+
+def test_paddle_that_would_hit_the_tank_wall_is_refused():
+    data = read_toml(DECKS / "dam_break_martin_moyce.toml")
+    data["wavemaker"] = {"kind": "piston_regular", "x0": 0.01, "y": [0.0, 0.15], "height": 0.05, "period": 1.0,
+                         "depth": 0.114}
+    data["fluid"][0]["x"] = [0.01, 0.06]
+    with pytest.raises(DeckError) as e:
+        build(validate(data))
+    assert "wavemaker.x0" in e.value.render() and "would hit the tank wall" in e.value.render()
+
+
+def test_still_water_fills_above_a_sloping_bed():
+    deck = load_deck(DECKS / "solitary_beach.toml", ["particles.dx=0.02"])
+    scene = build(deck, DECKS)
+    s, dx = scene.state, 0.02
+    fl = s.kind == 0
+    bed = [np.asarray(deck.boundaries.walls[0].points, float)]
+    dist = geometry.signed_distance(s.x[fl], s.y[fl], bed)
+    assert dist.min() >= 0.5 * dx - 1e-9          # clear of the bed, on the water side
+    assert s.y[fl].max() < 0.2 and s.x[fl].min() > 0.0 and s.x[fl].max() < 7.0
+    area = 4.0 * 0.2 + 0.5 * 3.0 * 0.2           # flat part + the wet triangle of the 1:15 slope
+    assert fl.sum() * dx * dx == pytest.approx(area, rel=0.06)
+    assert np.count_nonzero(s.kind == 2) > 0
+
+
+def test_coarse_solitary_wave(tmp_path):
+    """dx = h0/10 (the shipped deck: h0/20, `make validate`); bounds are what this resolution gives."""
+    from wcsph.progress import Reporter
+    from wcsph.simulation import run
+    from wcsph.validation.solitary import score
+
+    deck = load_deck(SOL, ["particles.dx=0.02", "output.every=0.1"])
+    scene = build(deck, DECKS)
+    info = run(scene, tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    r = score(tmp_path, deck, scene.derived)
+    # measured at dx = h0/10: crest 0.772 H0 at 10 h0, celerity 0.967, profile RMS 12.7 % of H0
+    assert 0.74 < r["crest_ratio_10h"] < 1.0
+    assert 0.95 < r["celerity_ratio"] < 1.01
+    assert r["profile_rms"] < 0.15
