@@ -32,7 +32,7 @@ def _numba_rates(f, ns, h, kernel, alpha, eps, g):
     tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
     out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
-          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, p * 0, p * 0, p * 0,
+          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, p * 0, p * 0, p * 0, 0.0,
           out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"])
     return out, p, c
 
@@ -79,9 +79,9 @@ def test_filters_match_twins(kernel):
     f, ns = _setup(h, seed=4)
     n = len(f["x"])
     out, fb = np.empty(n), np.zeros(n, np.int8)
-    filters.shepard(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out)
+    filters.shepard(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out)
     assert np.allclose(out, twins.shepard(f["x"], f["y"], f["rho"], f["m"], f["kind"], h, kernel), rtol=1e-12)
-    filters.mls(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out, fb)
+    filters.mls(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out, fb)
     assert fb.sum() == 0
     assert np.allclose(out, twins.mls(f["x"], f["y"], f["rho"], f["m"], f["kind"], h, kernel), rtol=1e-10)
 
@@ -93,12 +93,12 @@ def test_mls_reproduces_a_linear_field(kernel):
     rho = 1000.0 + 300.0 * f["x"] - 200.0 * f["y"]    # linear density field, irregular particles
     m = rho * DX * DX * np.random.default_rng(2).uniform(0.8, 1.2, len(rho))  # volumes vary too
     out, fb = np.empty(len(rho)), np.zeros(len(rho), np.int8)
-    filters.mls(f["x"], f["y"], rho, m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out, fb)
+    filters.mls(f["x"], f["y"], rho, m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out, fb)
     ok = fb == 0
     assert ok.sum() > 0.9 * len(rho)
     assert np.abs(out[ok] - rho[ok]).max() < 1e-9 * rho.max()
     # Shepard keeps a constant field exactly, but not a linear one at the edges
-    filters.shepard(f["x"], f["y"], np.full_like(rho, 1000.0), m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], out)
+    filters.shepard(f["x"], f["y"], np.full_like(rho, 1000.0), m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out)
     assert np.allclose(out, 1000.0, rtol=1e-13)
 
 
@@ -114,7 +114,7 @@ def test_mls_falls_back_to_shepard_when_singular():
     ns.sort(x, y)
     ns.build(x, y)
     out, fb = np.empty(10), np.zeros(10, np.int8)
-    filters.mls(x, y, rho, m, kind, ns.nbr, ns.nn, h, 0, out, fb)
+    filters.mls(x, y, rho, m, kind, ns.nbr, ns.nn, h, 0, 0.0, out, fb)
     assert fb.all()
     assert np.allclose(out, twins.shepard(x, y, rho, m, kind, h, "cubic_spline"), rtol=1e-12)
 

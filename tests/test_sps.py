@@ -33,7 +33,7 @@ def _lattice(n=16, jitter=0.0, seed=0):
 def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):
     n = x.size
     out = [np.empty(n) for _ in range(4)]
-    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, *out)
+    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, 0.0, *out)
     return out
 
 
@@ -97,7 +97,7 @@ def _full_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps):
     txx, txy, tyy, nut = _strain(x, y, u, v, rho, m, kind, ns) if use_sps else [np.zeros(n)] * 4
     out = [np.empty(n) for _ in range(6)]
     rates(x, y, u, v, rho, pr2, c, m, kind, ns.nbr, ns.nn, H, 0, 0.0, 0.01 * H * H, 0.0, 0.0, 0.0,
-          nu0, use_sps, txx, txy, tyy, *out)
+          nu0, use_sps, txx, txy, tyy, 0.0, *out)
     return out, (txx, txy, tyy)
 
 

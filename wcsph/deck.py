@@ -232,8 +232,11 @@ Wavemaker = Annotated[Union[PistonSolitary, PistonRegular, FlapRegular, MotionFi
 
 
 class Domain(Model):
+    """The box particles must stay in; ``periodic_x`` wraps x around (period x1 - x0)."""
+
     x: Span
     y: Span
+    periodic_x: Bool = Field(False, description="periodic in x: walls must tile the period exactly")
 
 
 class SurgeFront(Model):

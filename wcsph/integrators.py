@@ -72,3 +72,13 @@ def finish(x0, y0, u0, v0, rho_n, kind, clamp, rho0, B, gamma, c0, x, y, u, v, r
             r = rho0
         rho[i] = r
         p[i], c[i], pr2[i] = tait_one(r, rho0, B, gamma, c0)
+
+
+@njit(parallel=True)
+def wrap_x(x, xmin, period):
+    """Positions back into [xmin, xmin + period) in a domain periodic in x."""
+    for i in prange(x.shape[0]):
+        if x[i] < xmin:
+            x[i] += period
+        elif x[i] >= xmin + period:
+            x[i] -= period

@@ -21,21 +21,44 @@ import numpy as np
 from wcsph._jit import njit, prange
 
 
+@njit(inline="always")
+def min_image(dx, period):
+    """dx folded into [-period/2, period/2] when the domain is periodic in x (period > 0)."""
+    if period > 0.0:
+        if dx > 0.5 * period:
+            return dx - period
+        if dx < -0.5 * period:
+            return dx + period
+    return dx
+
+
 @dataclass(frozen=True)
 class Grid:
-    """Cell grid over the domain ``[xmin, xmin + ncx*cell) x [ymin, ymin + ncy*cell)``."""
+    """Cell grid over the domain ``[xmin, xmin + ncx*cell) x [ymin, ymin + ncy*cell)``.
+
+    With ``period > 0`` the grid is periodic in x: ``ncx`` cells of width
+    ``period / ncx >= cell`` tile exactly one period.
+    """
 
     xmin: float
     ymin: float
     cell: float
     ncx: int
     ncy: int
+    period: float = 0.0
+    cellx: float = 0.0
 
     @classmethod
-    def covering(cls, xmin, xmax, ymin, ymax, cell):
-        ncx = max(1, int(np.ceil((xmax - xmin) / cell)))
+    def covering(cls, xmin, xmax, ymin, ymax, cell, periodic=False):
         ncy = max(1, int(np.ceil((ymax - ymin) / cell)))
-        return cls(float(xmin), float(ymin), float(cell), ncx, ncy)
+        if periodic:
+            period = float(xmax - xmin)
+            ncx = int(np.floor(period / cell))
+            if ncx < 3:
+                raise ValueError(f"a periodic domain needs at least 3 cells of {cell:.4g} m across, has {period:.4g} m")
+            return cls(float(xmin), float(ymin), float(cell), ncx, ncy, period, period / ncx)
+        ncx = max(1, int(np.ceil((xmax - xmin) / cell)))
+        return cls(float(xmin), float(ymin), float(cell), ncx, ncy, 0.0, float(cell))
 
     @property
     def ncell(self):
@@ -43,10 +66,10 @@ class Grid:
 
 
 @njit(parallel=True)
-def bin_particles(x, y, xmin, ymin, inv_cell, ncx, ncy, cell):
+def bin_particles(x, y, xmin, ymin, inv_cellx, inv_cell, ncx, ncy, cell):
     """cell[i] = row-major index of the cell holding particle i (clipped to the grid)."""
     for i in prange(x.shape[0]):
-        cx = int(np.floor((x[i] - xmin) * inv_cell))
+        cx = int(np.floor((x[i] - xmin) * inv_cellx))
         cy = int(np.floor((y[i] - ymin) * inv_cell))
         cx = min(max(cx, 0), ncx - 1)
         cy = min(max(cy, 0), ncy - 1)
@@ -87,12 +110,12 @@ def gather(src, perm, dst):
 
 
 @njit(parallel=True)
-def build_list(x, y, cell, start, ncx, ncy, radius2, nbr, nn):
+def build_list(x, y, cell, start, ncx, ncy, radius2, period, nbr, nn):
     """Fill ``nbr[a, :nn[a]]`` with every b != a closer than sqrt(radius2).
 
     Particles must be sorted by cell.  Returns the largest neighbour count;
     if it exceeds ``nbr.shape[1]`` the list is incomplete and must be rebuilt
-    with more columns.
+    with more columns.  With ``period > 0`` the x direction wraps around.
     """
     n = x.shape[0]
     kmax = nbr.shape[1]
@@ -103,19 +126,26 @@ def build_list(x, y, cell, start, ncx, ncy, radius2, nbr, nn):
         xa = x[a]
         ya = y[a]
         cnt = 0
+        wrap = period > 0.0 and (cx == 0 or cx == ncx - 1)
         lo = max(cx - 1, 0)
         hi = min(cx + 1, ncx - 1)
         for yy in range(max(cy - 1, 0), min(cy + 1, ncy - 1) + 1):
             row = yy * ncx
-            for b in range(start[row + lo], start[row + hi + 1]):
-                if b == a:
-                    continue
-                dx = xa - x[b]
-                dy = ya - y[b]
-                if dx * dx + dy * dy < radius2:
-                    if cnt < kmax:
-                        nbr[a, cnt] = b
-                    cnt += 1
+            for part in range(3 if wrap else 1):
+                if wrap:  # the three cells one at a time, their x index wrapped
+                    cc = (cx - 1 + part + ncx) % ncx
+                    b0, b1 = start[row + cc], start[row + cc + 1]
+                else:
+                    b0, b1 = start[row + lo], start[row + hi + 1]
+                for b in range(b0, b1):
+                    if b == a:
+                        continue
+                    dx = min_image(xa - x[b], period)
+                    dy = ya - y[b]
+                    if dx * dx + dy * dy < radius2:
+                        if cnt < kmax:
+                            nbr[a, cnt] = b
+                        cnt += 1
         nn[a] = cnt
     big = 0
     for a in range(n):
@@ -143,7 +173,7 @@ class NeighborSearch:
     def sort(self, x, y):
         """Bin and counting-sort; returns the permutation to apply to every field."""
         g = self.grid
-        bin_particles(x, y, g.xmin, g.ymin, 1.0 / g.cell, g.ncx, g.ncy, self.cell)
+        bin_particles(x, y, g.xmin, g.ymin, 1.0 / g.cellx, 1.0 / g.cell, g.ncx, g.ncy, self.cell)
         counting_sort(self.cell, self.start, self.fill, self.perm)
         return self.perm
 
@@ -151,7 +181,7 @@ class NeighborSearch:
         """Build the neighbour list for sorted particles, growing it if it overflowed."""
         g = self.grid
         while True:
-            big = build_list(x, y, self.cell, self.start, g.ncx, g.ncy, self.radius ** 2, self.nbr, self.nn)
+            big = build_list(x, y, self.cell, self.start, g.ncx, g.ncy, self.radius ** 2, g.period, self.nbr, self.nn)
             if big <= self.nbr.shape[1]:
                 return big
             self.nbr = np.zeros((x.shape[0], int(big * 1.25) + 4), np.uint32)

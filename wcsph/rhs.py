@@ -24,6 +24,7 @@ import math
 
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_wf
+from wcsph.neighbors import min_image
 from wcsph.physics.viscosity import monaghan_pi, mu_ab
 
 FLUID = 0
@@ -33,7 +34,7 @@ PADDLE = 2
 
 @njit(parallel=True)
 def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
-          h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, txx, txy, tyy,
+          h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, txx, txy, tyy, period,
           ax, ay, drho, xu, xv, vsig):
     """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass, tau/rho from ``sps.strain``."""
     n = x.shape[0]
@@ -62,7 +63,7 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
         mu_max = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
-            dx = xa - x[b]
+            dx = min_image(xa - x[b], period)
             dy = ya - y[b]
             r2 = dx * dx + dy * dy
             if r2 >= support2:

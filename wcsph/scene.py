@@ -197,6 +197,15 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
             problems.append(("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
     problems += _check_wavemaker(deck, d, warnings, deck_dir)
+    if deck.domain is not None and deck.domain.periodic_x:
+        period = deck.domain.x[1] - deck.domain.x[0]
+        if abs(period / dx - round(period / dx)) > 1e-6:
+            problems.append(("domain.x", deck.domain.x, f"a periodic period must be a whole number of dx = {dx:g} m"))
+        if deck.boundaries.layout != "lattice":
+            problems.append(("boundaries.layout", deck.boundaries.layout, "periodic_x needs the 'lattice' layout"))
+        if period < 3 * d.cell:
+            problems.append(("domain.x", deck.domain.x, f"a periodic domain must be at least 3 cells = "
+                             f"{3 * d.cell:.4g} m wide"))
     if deck.output.every > deck.time.t_end:
         problems.append(("output.every", deck.output.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     for i, gauge in enumerate(deck.gauges):

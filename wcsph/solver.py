@@ -16,7 +16,7 @@ import numpy as np
 
 from wcsph.boundaries.wavemakers import make_law, place
 from wcsph.errors import InstabilityError
-from wcsph.integrators import advance, finish
+from wcsph.integrators import advance, finish, wrap_x
 from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
@@ -56,12 +56,15 @@ class Solver:
         self.criterion = CRITERIA[deck.time.dt_criterion]
         self.dt_min = deck.time.dt_floor * d.dt0
         xmin, xmax, ymin, ymax = d.domain
-        grid = Grid.covering(xmin, xmax, ymin, ymax, d.cell)
+        periodic = deck.domain is not None and deck.domain.periodic_x
+        grid = Grid.covering(xmin, xmax, ymin, ymax, d.cell, periodic)
+        self.period = grid.period
+        self.xmin = xmin
         self.search = NeighborSearch(grid, self.state.n, d.cell, columns=self._columns(deck))
         self.step_no = 0
         self.t = 0.0
         self.dt = 0.0
-        self.limiter_counts = dict.fromkeys(LIMITER_NAMES[:2], 0)
+        self.limiter_counts = dict.fromkeys(LIMITER_NAMES, 0)
         self.moved = np.inf          # bound on the motion since the last list build [m]
         self.expect = 0.0            # motion expected in the next step [m]
         self.rebuilds = 0
@@ -97,10 +100,10 @@ class Solver:
         s, ns = self.state, self.search
         if self.use_sps:
             strain(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                   self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, s.nu_t)
+                   self.cs_delta2, self.ci_delta2, self.period, s.txx, s.txy, s.tyy, s.nu_t)
         rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
               self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
-              self.nu0, self.use_sps, s.txx, s.txy, s.tyy,
+              self.nu0, self.use_sps, s.txx, s.txy, s.tyy, self.period,
               s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig)
 
     def _nu_max(self):
@@ -122,10 +125,11 @@ class Solver:
     def apply_filter(self):
         s, ns = self.state, self.search
         if self.filter == "mls":
-            filters.mls(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, s.tmp, s.fallback)
+            filters.mls(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period, s.tmp,
+                        s.fallback)
             self.filter_fallbacks += int(s.fallback.sum())
         else:
-            filters.shepard(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, s.tmp)
+            filters.shepard(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period, s.tmp)
         s.rho[:] = s.tmp
         self._eos()
 
@@ -203,6 +207,8 @@ class Solver:
         self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
         self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
         self._place(self.t + dt)
+        if self.period > 0.0:
+            wrap_x(s.x, self.xmin, self.period)
         umax_half = max_rate(s.xu, s.xv)
         self.moved += dt * umax_half
         self.expect = 1.5 * dt * max(umax, umax_half)

@@ -19,6 +19,7 @@ import math
 
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_w
+from wcsph.neighbors import min_image
 
 #: deck ``physics.density_filter.kind`` values
 FILTERS = ("none", "shepard", "mls")
@@ -27,7 +28,7 @@ DET_MIN = 1e-6
 
 
 @njit(parallel=True)
-def shepard(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new):
+def shepard(x, y, rho, m, kind, nbr, nn, h, kernel, period, rho_new):
     w0 = kernel_w(kernel, 0.0, h)
     support2 = 4.0 * h * h
     for a in prange(x.shape[0]):
@@ -38,7 +39,7 @@ def shepard(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new):
         den = m[a] / rho[a] * w0
         for k in range(nn[a]):
             b = nbr[a, k]
-            dx = x[a] - x[b]
+            dx = min_image(x[a] - x[b], period)
             dy = y[a] - y[b]
             r2 = dx * dx + dy * dy
             if r2 >= support2:
@@ -50,7 +51,7 @@ def shepard(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new):
 
 
 @njit(parallel=True)
-def mls(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new, fallback):
+def mls(x, y, rho, m, kind, nbr, nn, h, kernel, period, rho_new, fallback):
     w0 = kernel_w(kernel, 0.0, h)
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
@@ -68,7 +69,7 @@ def mls(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new, fallback):
         a22 = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
-            dx = x[a] - x[b]
+            dx = min_image(x[a] - x[b], period)
             dy = y[a] - y[b]
             r2 = dx * dx + dy * dy
             if r2 >= support2:
@@ -95,7 +96,7 @@ def mls(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new, fallback):
             num = m[a] * b0 * w0
             for k in range(nn[a]):
                 b = nbr[a, k]
-                dx = x[a] - x[b]
+                dx = min_image(x[a] - x[b], period)
                 dy = y[a] - y[b]
                 r2 = dx * dx + dy * dy
                 if r2 >= support2:
@@ -108,7 +109,7 @@ def mls(x, y, rho, m, kind, nbr, nn, h, kernel, rho_new, fallback):
             num = m[a] * w0
             for k in range(nn[a]):
                 b = nbr[a, k]
-                dx = x[a] - x[b]
+                dx = min_image(x[a] - x[b], period)
                 dy = y[a] - y[b]
                 r2 = dx * dx + dy * dy
                 if r2 >= support2:

@@ -17,13 +17,14 @@ import math
 
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_f
+from wcsph.neighbors import min_image
 
 #: deck ``physics.viscosity.kind`` values handled here
 KINDS = ("laminar_sps",)
 
 
 @njit(parallel=True)
-def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, txx, txy, tyy, nu_t):
+def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, period, txx, txy, tyy, nu_t):
     """tau/rho (xx, xy, yy) and nu_t of every fluid particle from its SPH velocity gradient."""
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
@@ -40,7 +41,7 @@ def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, t
         dvdy = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
-            dx = x[a] - x[b]
+            dx = min_image(x[a] - x[b], period)
             dy = y[a] - y[b]
             r2 = dx * dx + dy * dy
             if r2 >= support2:
