@@ -31,11 +31,12 @@ bench: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.bench --long 100000
 
-## validation (cases 1, 2, 4 at the paper's resolution; case 1 also at a/dx = 20, 33, 100):
+## validation (cases 1, 2, 4 at the paper's resolution, case 3 at d/dx = 20; case 1 also at a/dx = 20, 33, 100):
 ## CSV, PNG, JSON under docs/validation/ and the report docs/validation.md (about 10 minutes)
 validate: $(STAMP)
 	$(PY) -m wcsph.validation.dambreak
 	$(PY) -m wcsph.validation.solitary
+	$(PY) -m wcsph.validation.flap
 	$(PY) -m wcsph.validation.report
 
 ## the deck JSON Schema shipped for editors

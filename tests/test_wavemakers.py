@@ -137,7 +137,8 @@ def test_coarse_solitary_wave(tmp_path):
     info = run(scene, tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     r = score(tmp_path, deck, scene.derived)
-    # measured at dx = h0/10: crest 0.772 H0 at 10 h0, celerity 0.967, profile RMS 12.7 % of H0
-    assert 0.74 < r["crest_ratio_10h"] < 1.0
-    assert 0.95 < r["celerity_ratio"] < 1.01
-    assert r["profile_rms"] < 0.15
+    # measured at dx = h0/10 with laminar + SPS: crest 0.934 H0 at 10 h0, celerity 1.005, profile RMS 7.1 % of H0
+    # (with artificial viscosity alpha = 0.1 instead: crest 0.77, the damping this test guards against)
+    assert 0.90 < r["crest_ratio_10h"] < 1.03
+    assert 0.97 < r["celerity_ratio"] < 1.03
+    assert r["profile_rms"] < 0.09

@@ -5,12 +5,12 @@ With OpenMP's default busy-wait a static ``prange`` split then spins on the
 descheduled thread (a 20k-particle step went from 3.5 ms to 49 ms in
 ``PERFORMANCE.md``).  We therefore ask for the passive wait policy and prefer
 the OpenMP layer, falling back to numba's own workqueue (which never spins).
-Measured here by ``make bench`` (20k particles, 2 cores): passive keeps about
-75 % of its quiet speed with one core taken by another process, while the
-active default drops to about half; a bounded spin (``GOMP_SPINCOUNT=20000``,
-honoured if you set it) is ~30 % faster on a quiet machine but loses more
-under load.  Robustness under load wins the default.  Everything here is only
-a default, set before numba creates its thread pool.
+Measured by ``make bench`` (20k particles, 2 cores, two runs), in M particle-steps/s
+with one core taken by a busy loop: active wait 1.29 / 0.98, passive 1.51 / 1.24,
+workqueue 1.50 / 1.50, a bounded spin (``GOMP_SPINCOUNT=20000``, honoured if set)
+1.29; quiet, passive is as fast as any (2.0 / 2.7).  The active default is the
+worst under load in both runs, so it is not ours.  Everything here is only a
+default, set before numba creates its thread pool.
 
 Every kernel is compiled with ``cache=True`` (a second run does not recompile)
 and without ``fastmath`` so that results do not depend on the thread count.

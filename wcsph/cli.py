@@ -1,8 +1,10 @@
 """The ``wcsph`` command line.
 
     wcsph run DECK [--set key.path=value ...] [--out DIR] [--force] [--quiet]
+    wcsph run DECK --resume DIR [--set time.t_end=...]
     wcsph check DECK [--set ...]
     wcsph schema [--out FILE]
+    wcsph render RUN_DIR --time T [--time T ...] [--field F] [--out PATH]
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
 unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file

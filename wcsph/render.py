@@ -12,16 +12,15 @@ are raised as :class:`wcsph.errors.DeckError` with the option named, so the
 CLI reports them in one line with exit code 2.
 """
 import math
-import os
-import tempfile
-import tomllib
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from wcsph.deck_load import tomllib  # tomli on Python 3.10
 from wcsph.errors import MISSING, DeckError
+from wcsph.io.atomic import replace_atomic
 
 #: field name -> (label on the scalar bar)
 FIELDS = {
@@ -222,18 +221,7 @@ def _spacing(run_dir, frames_data):
 
 def _write_png(plotter, path):
     """Screenshot to a temporary file in the target folder, then rename onto ``path``."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".tmp.png", dir=path.parent)
-    os.close(fd)
-    try:
-        plotter.screenshot(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    replace_atomic(path, plotter.screenshot, suffix=".tmp.png")
 
 
 def _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, time, path):

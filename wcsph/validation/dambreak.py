@@ -22,22 +22,14 @@ RESOLUTIONS = {20: False, 33: False, 50: True, 100: False}  # a/dx -> the paper'
 
 
 def run_case(a_over_dx, out, frames):
-    import wcsph  # noqa: F401
     from wcsph.deck_load import load_deck
-    from wcsph.progress import Reporter
-    from wcsph.scene import build
-    from wcsph.simulation import run
+    from wcsph.validation.common import fresh_run
 
     deck = load_deck(DECK)
     a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
     sets = [] if a_over_dx == 50 else [f"particles.dx={a / a_over_dx!r}"]
     sets += ["output.every=0.02"] if frames else ["output.enabled=false"]
-    deck = load_deck(DECK, sets)
-    out.mkdir(parents=True, exist_ok=True)
-    for f in out.glob("*"):
-        if f.is_file():
-            f.unlink()
-    info = run(build(deck), out, Reporter("plain"))
+    deck, _, info = fresh_run(DECK, sets, out)
     return deck, info
 
 
@@ -47,21 +39,13 @@ MM_SQUARE = "mm1952_n1_square_a2.25in_surge_front.csv"
 
 def issa(out_dir, runs_dir):
     """Case 2: the square column (laminar + SPS) at the paper's dx = 0.5 cm, against MM's n = 1 data."""
-    import wcsph  # noqa: F401
-    from wcsph.deck_load import load_deck
-    from wcsph.progress import Reporter
     from wcsph.reference import read_csv
     from wcsph.render import render_frames
-    from wcsph.scene import build
-    from wcsph.simulation import run
+    from wcsph.validation.common import fresh_run
     from wcsph.validation.surge import nondimensional, score
 
-    deck = load_deck(ISSA)
     run_dir = runs_dir / "dam_break_issa"
-    run_dir.mkdir(parents=True, exist_ok=True)
-    for f in run_dir.glob("*"):
-        f.unlink()
-    info = run(build(deck, ISSA.parent), run_dir, Reporter("plain"))
+    deck, _, info = fresh_run(ISSA, [], run_dir)
     a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
     _, d = read_csv(run_dir / "surge_front.csv")
     T, Z = nondimensional(d["t"], d["x_front"], a, a)

@@ -44,20 +44,33 @@ def main():
             if (VAL / f"dam_break_issa_t{t}.png").exists():
                 out.append(f"![t = {t} s](validation/dam_break_issa_t{t}.png)")
         out.append("")
+    flap = _load("flap_waves.json")
+    if flap:
+        hr = flap.get("H_ratio", [float("nan")] * 2)
+        tr = flap.get("T_ratio", [float("nan")] * 2)
+        out += ["## Case 3: flap wavemaker against linear theory (the paper's figure 6 and table 3)", "",
+                "![flap](validation/flap_waves.png)", "",
+                f"d = 4 m, T = 4.7 s, target H = 1.02 m. The derived wavelength is {flap['wavelength']:.2f} m, from the "
+                f"dispersion relation (the paper's 27.3 m does not satisfy it). The derived stroke at the still-water "
+                f"level is {flap['stroke']:.3f} m (the paper has 2.11 m). dx = {flap['dx']:g} m, "
+                f"{flap['n_particles']:,} particles, {flap['wall_s']:.0f} s.", "",
+                "| wave at the gauge one wavelength out | H / H_target | T / T_target |", "|---|---|---|",
+                f"| 2nd | {hr[0]:.3f} | {tr[0]:.4f} |", f"| 3rd | {hr[1]:.3f} | {tr[1]:.4f} |", "",
+                "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %.", ""]
     sol = _load("solitary_piston.json")
     if sol:
         out += ["## Case 4: solitary wave from a Goring piston, H0/h0 = 0.285 (the paper's figure 8)", "",
                 "![solitary](validation/solitary_piston.png)", "",
                 "| quantity | measured | goal |", "|---|---|---|",
                 f"| crest height 10 h0 from the paddle / H0 | {sol['crest_ratio_10h']:.3f} | 0.97 to 1.03 |",
-                f"| celerity / sqrt(g (h0 + H0)) | {sol['celerity_ratio']:.3f} | 0.98 to 1.02 |",
+                f"| celerity / sqrt(g (h0 + H0)), crest-gauge fit | {sol['celerity_ratio']:.3f} | 0.98 to 1.02 |",
+                f"| the same from the crest passage at 10 h0 and 15 h0 | {sol['celerity_gauges_ratio']:.3f} | |",
                 f"| profile RMS vs sech^2, crest-aligned, / H0 | {sol['profile_rms']:.1%} | at most 5 % |", "",
                 f"dx = {sol['dx']:g} m (h0/{sol['h0'] / sol['dx']:.0f}), {sol['n_particles']:,} particles, "
                 f"{sol['wall_s']:.0f} s.", ""]
     out += ["## Not yet reproduced", "",
-            "Cases 3 (flap, `decks/flap_waves.toml`) and 5 to 7 (`decks/solitary_beach.toml`) have decks but",
-            "no validation run yet; their figures (6, 9, 10, 11) are still to come, with the Pareto chart and the",
-            "stability map.", ""]
+            "Cases 5 to 7 (`decks/solitary_beach.toml`) have a deck but no validation run yet. Their figures",
+            "(9, 10 and 11) are still to come, along with the Pareto chart and the stability map.", ""]
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
     return 0

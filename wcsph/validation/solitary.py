@@ -2,8 +2,11 @@
 
 ``score(run_dir, deck)`` measures, from the run's gauges and frames:
   crest_ratio_10h  max elevation at the gauge ten depths from the paddle / H0   (goal: within 3 %)
-  celerity_ratio   crest speed (least squares over 5 h0 < x_crest < 20 h0) / sqrt(g (h0 + H0))   (within 2 %)
-  profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %)
+  celerity_ratio   crest speed (least squares over 5 h0 < x_crest < 20 h0) / sqrt(g (h0 + H0))   (within 2 %);
+                   the crest-passage timing between the gauges at 10 h0 and 15 h0 is reported beside it
+                   (celerity_gauges_ratio); the two differ by a few per cent where the top particle flickers
+  profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %),
+                   the surface read like the elevation gauge: the top fluid particle within +-dx of each x
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
 """
 import argparse
@@ -20,20 +23,38 @@ DECK = ROOT / "decks" / "solitary_piston.toml"
 
 
 def surface_profile(vtu, dx, level, x_range):
-    """(x, eta) of the free surface from a frame: the top fluid particle per dx bin, + dx/2."""
+    """(x, eta) of the free surface from a frame, every dx: the top fluid particle within +-dx, + dx/2.
+
+    The +-dx window is the elevation gauge's; a window of one dx misses the
+    surface particle where the particles are disordered (spikes of -0.5 H0).
+    """
     import meshio
 
     m = meshio.read(vtu)
     fl = m.point_data["kind"] == 0
     x, y = m.points[fl, 0], m.points[fl, 1]
-    edges = np.arange(x_range[0], x_range[1] + dx, dx)
-    idx = np.digitize(x, edges) - 1
-    top = np.full(len(edges) - 1, np.nan)
-    for i in range(len(top)):
-        sel = idx == i
-        if sel.any():
-            top[i] = y[sel].max() + 0.5 * dx - level
-    return 0.5 * (edges[:-1] + edges[1:]), top
+    xs = np.arange(x_range[0] + 0.5 * dx, x_range[1], dx)
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    lo = np.searchsorted(x, xs - dx)
+    hi = np.searchsorted(x, xs + dx)
+    top = np.array([y[a:b].max() + 0.5 * dx - level if b > a else np.nan for a, b in zip(lo, hi)])
+    return xs, top
+
+
+def _peak_time(t, eta):
+    """Time of the crest passage: the eta-weighted mean time of the samples above 0.7 of the peak,
+    in the run of samples around the maximum (robust to the flicker of the top particle)."""
+    e = np.nan_to_num(eta, nan=0.0)
+    i = int(np.argmax(e))
+    lo = i
+    while lo > 0 and e[lo - 1] > 0.7 * e[i]:
+        lo -= 1
+    hi = i
+    while hi < len(e) - 1 and e[hi + 1] > 0.7 * e[i]:
+        hi += 1
+    w = e[lo:hi + 1]
+    return float(np.sum(t[lo:hi + 1] * w) / np.sum(w))
 
 
 def score(run_dir, deck, derived):
@@ -46,11 +67,15 @@ def score(run_dir, deck, derived):
     c_th = math.sqrt(g * (h + H))
     level = next(f.level for f in deck.fluid if f.kind == "still_water")
     _, e10 = read_csv(run_dir / "eta_10h.csv")
+    _, e15 = read_csv(run_dir / "eta_15h.csv")
     _, cr = read_csv(run_dir / "crest.csv")
     crest_ratio = float(np.nanmax(e10["eta"]) / H)
     x0 = w.x0
     sel = (cr["x_crest"] > x0 + 5 * h) & (cr["x_crest"] < x0 + 20 * h) & (cr["eta_crest"] > 0.5 * H)
-    slope = float(np.polyfit(cr["t"][sel], cr["x_crest"][sel], 1)[0]) if sel.sum() > 5 else float("nan")
+    fit = float(np.polyfit(cr["t"][sel], cr["x_crest"][sel], 1)[0]) if sel.sum() > 5 else float("nan")
+    gauge_x = [spec.x for spec in deck.gauges if spec.name in ("eta_10h", "eta_15h")]
+    t10, t15 = (_peak_time(g["t"], g["eta"]) for g in (e10, e15))
+    gauges_speed = (gauge_x[1] - gauge_x[0]) / (t15 - t10)
     # profile at the frame whose crest is nearest 15 h0 from the paddle
     entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
     target = x0 + 15 * h
@@ -62,7 +87,8 @@ def score(run_dir, deck, derived):
     win = (xs > xc - half) & (xs < xc + half) & np.isfinite(eta)
     theory = H / np.cosh(k * (xs - xc)) ** 2
     rms = float(np.sqrt(np.mean((eta[win] - theory[win]) ** 2)) / H)
-    return dict(crest_ratio_10h=crest_ratio, celerity=slope, celerity_theory=c_th, celerity_ratio=slope / c_th,
+    return dict(crest_ratio_10h=crest_ratio, celerity=fit, celerity_theory=c_th, celerity_ratio=fit / c_th,
+                celerity_gauges_ratio=gauges_speed / c_th,
                 profile_rms=rms, profile_time=t_prof, profile_crest_x=float(xc), H0=H, h0=h, k=k,
                 profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
                 crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()))
@@ -102,24 +128,15 @@ def plot(result, path, label=""):
 
 
 def main(argv=None):
-    import wcsph  # noqa: F401
-    from wcsph.deck_load import load_deck
-    from wcsph.progress import Reporter
-    from wcsph.scene import build
-    from wcsph.simulation import run
+    from wcsph.validation.common import fresh_run
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
     ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
     ap.add_argument("--set", dest="sets", action="append", default=[])
     args = ap.parse_args(argv)
-    deck = load_deck(DECK, args.sets)
-    scene = build(deck, DECK.parent)
     out = args.runs / "solitary_piston"
-    out.mkdir(parents=True, exist_ok=True)
-    for f in out.glob("*"):
-        f.unlink()
-    info = run(scene, out, Reporter("plain"))
+    deck, scene, info = fresh_run(DECK, args.sets, out)
     res = score(out, deck, scene.derived)
     res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx)
     args.out.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,93 @@
+"""The paper's case 3: regular waves from a bottom-hinged flap against linear (Biesel) theory.
+
+Wave heights come from zero up-crossing analysis of the elevation gauge one
+wavelength from the paddle: wave n is the trace between up-crossings n and
+n + 1 after the wave front arrives, H_n = max - min, T_n = the crossing
+interval.  Scored: waves 2 and 3 (the paper's second and third periods)
+against the target H (goal: within 5 %) and T (within 1 %).
+``make validate`` writes docs/validation/flap_waves.{png,json}.
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DECK = ROOT / "decks" / "flap_waves.toml"
+
+
+def zero_up_crossings(t, eta):
+    ok = np.isfinite(eta)
+    t, eta = t[ok], eta[ok]
+    s = np.sign(eta)
+    i = np.flatnonzero((s[:-1] < 0) & (s[1:] >= 0))
+    return t[i] - eta[i] * (t[i + 1] - t[i]) / (eta[i + 1] - eta[i]), t, eta  # linear interpolation
+
+
+def waves_at(t, eta, threshold):
+    """[(t_start, H, T)] for every wave between consecutive up-crossings, from the first above threshold."""
+    ups, t, eta = zero_up_crossings(t, eta)
+    out = []
+    for a, b in zip(ups[:-1], ups[1:]):
+        sel = (t >= a) & (t <= b)
+        if sel.sum() > 3:
+            out.append((float(a), float(eta[sel].max() - eta[sel].min()), float(b - a)))
+    first = next((i for i, w in enumerate(out) if w[1] > threshold), None)
+    return out[first:] if first is not None else []
+
+
+def score(run_dir, deck):
+    from wcsph.reference import read_csv
+
+    _, g = read_csv(Path(run_dir) / "eta_1L.csv")
+    w = deck.wavemaker
+    found = waves_at(g["t"], g["eta"], 0.2 * w.height)
+    pick = found[1:3]
+    res = dict(target_H=w.height, target_T=w.period, waves=[dict(t=a, H=h, T=T) for a, h, T in found])
+    if len(pick) == 2:
+        res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
+    return res, g
+
+
+def main(argv=None):
+    from wcsph.validation.common import fresh_run
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
+    ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
+    ap.add_argument("--set", dest="sets", action="append", default=[])
+    args = ap.parse_args(argv)
+    out = args.runs / "flap_waves"
+    deck, scene, info = fresh_run(DECK, args.sets, out)
+    res, g = score(out, deck)
+    res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
+               stroke=scene.derived.wavemaker["stroke"], wavelength=scene.derived.wavemaker["wavelength"])
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 3.4), dpi=120)
+    ax.plot(g["t"], g["eta"], label="wcsph, gauge one wavelength from the flap")
+    if "eta_theory" in g:
+        ax.plot(g["t"], g["eta_theory"], "k--", lw=0.8, label="linear theory (target H, ramped)")
+    for wv in res["waves"][1:3]:
+        ax.axvspan(wv["t"], wv["t"] + wv["T"], color="C1", alpha=0.12)
+    hr = res.get("H_ratio", [float("nan")] * 2)
+    ax.set(xlabel="t [s]", ylabel="eta [m]",
+           title=f"Case 3: flap, d = 4 m, T = 4.7 s, H = 1.02 m; waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    args.out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.out / "flap_waves.png")
+    plt.close(fig)
+    (args.out / "flap_waves.json").write_text(json.dumps(res, indent=2))
+    print(json.dumps({k: v for k, v in res.items() if k != "waves"}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
