@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long validate schema clean
+.PHONY: venv run test bench bench-long bench-viscosity validate schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,10 @@ test: $(STAMP)
 ## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
 bench: $(STAMP)
 	$(PY) -m wcsph.bench
+
+## cost of laminar + SPS against artificial viscosity (20k particles, one process)
+bench-viscosity: $(STAMP)
+	$(PY) -m wcsph.bench --viscosity
 
 ## memory and file growth over 1e5 steps (a few minutes)
 bench-long: $(STAMP)

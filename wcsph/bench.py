@@ -28,14 +28,14 @@ SIZES = {"5k": A / 50, "20k": A / 100, "80k": A / 200}
 T_START = 0.03  # [s] measure in the flowing column (T = 0.56), not in the still start
 
 
-def _measure(dx, steps, repeats=3):
+def _measure(dx, steps, repeats=3, sets=()):
     """In this process: (n, median particle-steps/s, all rates), timed after t = T_START."""
     import wcsph  # noqa: F401
     from wcsph.deck_load import load_deck
     from wcsph.scene import build
     from wcsph.solver import Solver
 
-    deck = load_deck(DECK, [f"particles.dx={dx}", "output.enabled=false"])
+    deck = load_deck(DECK, [f"particles.dx={dx}", "output.enabled=false", *sets])
     solver = Solver(build(deck))
     n = solver.state.n
     while solver.t < T_START:  # a fluid at rest never takes the viscosity's branches: flow first
@@ -108,6 +108,25 @@ POLICIES = {
 }
 
 
+VISCOSITY = {
+    "artificial (alpha = 0.3)": [],
+    "laminar only": ['physics.viscosity={kind="laminar_sps", sps=false}'],
+    "laminar + SPS": ['physics.viscosity={kind="laminar_sps"}'],
+}
+
+
+def viscosity_cost(steps=40):
+    """Cost of a step with each viscosity model at 20k particles, in one process (ratios are what count)."""
+    base = None
+    out = {}
+    for label, sets in VISCOSITY.items():
+        n, med, _ = _measure(SIZES["20k"], steps, 3, sets)
+        base = base or med
+        out[label] = dict(particle_steps_per_s=med, cost_vs_artificial=base / med)
+        print(f"{label:26s}: {med / 1e6:5.2f} M particle-steps/s, step cost x{base / med:.2f} of artificial", flush=True)
+    return out
+
+
 def _rss():
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
@@ -160,9 +179,14 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=ROOT / "bench")
     ap.add_argument("--no-load", action="store_true", help="skip the threading-policy / foreign-load part")
     ap.add_argument("--long", type=int, metavar="STEPS", help="only the long-run memory/file-growth check")
+    ap.add_argument("--viscosity", action="store_true", help="only the cost of laminar / SPS against artificial")
     args = ap.parse_args(argv)
     if args.child:
         return _child(args)
+    if args.viscosity:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "viscosity.json").write_text(json.dumps(viscosity_cost(), indent=2))
+        return None
     if args.long:
         args.out.mkdir(parents=True, exist_ok=True)
         res = long_run(args.long, args.out / "long_run")
