@@ -7,7 +7,6 @@ interval.  Scored: waves 2 and 3 (the paper's second and third periods)
 against the target H (goal: within 5 %) and T (within 1 %).
 ``make validate`` writes docs/validation/flap_waves.{png,json}.
 """
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -52,13 +51,9 @@ def score(run_dir, deck):
 
 
 def main(argv=None):
-    from wcsph.validation.common import fresh_run
+    from wcsph.validation.common import case_args, fresh_run
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
-    ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
-    ap.add_argument("--set", dest="sets", action="append", default=[])
-    args = ap.parse_args(argv)
+    args = case_args(__doc__, argv)
     out = args.runs / "flap_waves"
     deck, scene, info = fresh_run(DECK, args.sets, out)
     res, g = score(out, deck)

@@ -9,7 +9,6 @@
                    the surface read like the elevation gauge: the top fluid particle within +-dx of each x
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
 """
-import argparse
 import json
 import math
 import sys
@@ -128,13 +127,9 @@ def plot(result, path, label=""):
 
 
 def main(argv=None):
-    from wcsph.validation.common import fresh_run
+    from wcsph.validation.common import case_args, fresh_run
 
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
-    ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
-    ap.add_argument("--set", dest="sets", action="append", default=[])
-    args = ap.parse_args(argv)
+    args = case_args(__doc__, argv)
     out = args.runs / "solitary_piston"
     deck, scene, info = fresh_run(DECK, args.sets, out)
     res = score(out, deck, scene.derived)
