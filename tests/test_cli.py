@@ -165,3 +165,31 @@ def test_output_path_that_is_a_file_is_a_clear_error(tmp_path):
     r = wcsph("run", DAM, *SMALL, "--out", str(f / "sub"))
     assert r.returncode == 5 and "cannot create" in r.stderr and "Traceback" not in r.stderr
     assert f.read_text() == "x"
+
+
+def test_compare_scores_the_run_against_its_deck_reference(small_run):
+    from wcsph.reference import read_csv
+    from wcsph.validation.surge import nondimensional, score
+
+    out, _ = small_run
+    r = wcsph("compare", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "against surge_front" in r.stdout and "rms" in r.stdout
+    metrics = json.loads((out / "metrics.json").read_text())["metrics"]
+    _, d = read_csv(out / "surge_front.csv")
+    T, Z = nondimensional(d["t"], d["x_front"], 0.057, 0.114)
+    want = score(T, Z)
+    assert metrics["rms"] == pytest.approx(want.rms) and metrics["shift"] == pytest.approx(want.shift)
+
+
+def test_compare_without_a_reference_or_a_run_exits_2(small_run, tmp_path):
+    r = wcsph("compare", str(tmp_path))
+    assert r.returncode == 2 and "not a wcsph run folder" in r.stderr and "Traceback" not in r.stderr
+    import shutil
+
+    run = tmp_path / "noref"
+    shutil.copytree(small_run[0], run)
+    text = (run / "resolved.toml").read_text()
+    (run / "resolved.toml").write_text(text.split("[reference]")[0])
+    r = wcsph("compare", str(run))
+    assert r.returncode == 2 and "names no [reference]" in r.stderr

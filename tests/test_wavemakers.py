@@ -140,5 +140,8 @@ def test_coarse_solitary_wave(tmp_path):
     # measured at dx = h0/10 with laminar + SPS: crest 0.934 H0 at 10 h0, celerity 1.005, profile RMS 7.1 % of H0
     # (with artificial viscosity alpha = 0.1 instead: crest 0.77, the damping this test guards against)
     assert 0.90 < r["crest_ratio_10h"] < 1.03
+    from wcsph.compare import compare
+
+    assert compare(tmp_path)["metrics"]["crest_ratio_10h"] == pytest.approx(r["crest_ratio_10h"])
     assert 0.97 < r["celerity_ratio"] < 1.03
     assert r["profile_rms"] < 0.09

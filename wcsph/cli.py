@@ -5,6 +5,7 @@
     wcsph check DECK [--set ...]
     wcsph schema [--out FILE]
     wcsph render RUN_DIR --time T [--time T ...] [--field F] [--out PATH]
+    wcsph compare RUN
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
 unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file
@@ -189,6 +190,26 @@ def render(run_dir, times, field, fluid_only, out, clim, size):
 
     render_frames(run_dir, times, field=field, fluid_only=fluid_only, out=out,
                   clim=clim, size=size, log=click.echo)
+
+
+@main.command()
+@click.argument("run_dir", metavar="RUN", type=click.Path(file_okay=False, path_type=Path))
+@_guard
+def compare(run_dir):
+    """Score the run in RUN against the reference its deck names; writes RUN/metrics.json."""
+    from wcsph.compare import compare as score_run
+
+    out = score_run(run_dir)
+    click.echo(f"{run_dir}: against {out['reference']['kind']}" +
+               (f" ({out['reference'].get('file')})" if out["reference"].get("file") else ""))
+    for key, value in out["metrics"].items():
+        if isinstance(value, float):
+            click.echo(f"  {key:>24}: {value:.6g}")
+        elif isinstance(value, (int, str)):
+            click.echo(f"  {key:>24}: {value}")
+        elif isinstance(value, list) and value and not isinstance(value[0], dict):
+            click.echo(f"  {key:>24}: {', '.join(f'{v:.6g}' for v in value)}")
+    click.echo(f"wrote {run_dir / 'metrics.json'}")
 
 
 if __name__ == "__main__":

@@ -290,6 +290,34 @@ class Runup(Model):
 Gauge = Annotated[Union[SurgeFront, Elevation, Probe, Crest, Runup], Field(discriminator="kind")]
 
 
+# --- reference data a run is scored against (wcsph compare) --------------------------------------
+class SurgeReference(Model):
+    """Surge front Z = x/a against T = t sqrt(n^2 g / a) from a reference CSV with columns T, Z."""
+
+    kind: Literal["surge_front"]
+    file: Text = Field(description="CSV in decks/reference (or a path)")
+    a: Pos = Field(description="column width [m]")
+    height: Pos = Field(description="column height [m]")
+    z_max: Pos = Field(4.0, description="score the points with Z <= z_max (the far wall)")
+    gauge: Text = "surge_front"
+
+
+class SolitaryReference(Model):
+    """The wavemaker's solitary wave: crest height at 10 h0, celerity, sech^2 profile (gauges eta_10h, eta_15h, crest)."""
+
+    kind: Literal["solitary"]
+
+
+class WaveHeightReference(Model):
+    """Wave height and period at an elevation gauge against the regular wavemaker's target (waves 2 and 3)."""
+
+    kind: Literal["wave_height"]
+    gauge: Text
+
+
+Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference], Field(discriminator="kind")]
+
+
 class Deck(Model):
     name: Text
     description: Text = ""
@@ -303,5 +331,6 @@ class Deck(Model):
     checkpoint: Checkpoint = Checkpoint()
     domain: Optional[Domain] = None
     wavemaker: Optional[Wavemaker] = None
+    reference: Optional[Reference] = None
     gauges: list[Gauge] = []
     derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")

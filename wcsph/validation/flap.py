@@ -37,10 +37,10 @@ def waves_at(t, eta, threshold):
     return out[first:] if first is not None else []
 
 
-def score(run_dir, deck):
+def score(run_dir, deck, gauge="eta_1L"):
     from wcsph.reference import read_csv
 
-    _, g = read_csv(Path(run_dir) / "eta_1L.csv")
+    _, g = read_csv(Path(run_dir) / f"{gauge}.csv")
     w = deck.wavemaker
     found = waves_at(g["t"], g["eta"], 0.2 * w.height)
     pick = found[1:3]

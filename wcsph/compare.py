@@ -1,0 +1,58 @@
+"""``wcsph compare RUN``: score a finished run against the reference its deck names.
+
+The deck's ``[reference]`` table says what to compare (``kind``):
+  surge_front  surge front against an experiment (RMS and max relative error, with and without the best shift)
+  solitary     crest height, celerity and profile of a piston-made solitary wave against sech^2
+  wave_height  wave heights and periods at a gauge against a regular wavemaker's target
+The numbers are printed and written to ``RUN/metrics.json`` (atomically).
+"""
+from pathlib import Path
+
+from wcsph.deck_load import load_deck
+from wcsph.errors import MISSING, DeckError
+from wcsph.io import atomic
+
+
+def _surge(run_dir, deck, ref):
+    from wcsph.reference import read_csv
+    from wcsph.validation.surge import nondimensional, score
+
+    _, d = read_csv(run_dir / f"{ref.gauge}.csv")
+    T, Z = nondimensional(d["t"], d["x_front"], ref.a, ref.height, g=abs(deck.physics.gravity[1]))
+    return score(T, Z, reference=ref.file, z_max=ref.z_max).as_dict()
+
+
+def _solitary(run_dir, deck, ref, derived):
+    from wcsph.validation.solitary import score
+
+    res = score(run_dir, deck, derived)
+    return {k: v for k, v in res.items() if not isinstance(v, dict)}
+
+
+def _wave_height(run_dir, deck, ref):
+    from wcsph.validation.flap import score
+
+    res, _ = score(run_dir, deck, gauge=ref.gauge)
+    return res
+
+
+def compare(run_dir):
+    run_dir = Path(run_dir)
+    deck_file = run_dir / "resolved.toml"
+    if not deck_file.exists():
+        raise DeckError(("RUN", str(run_dir), "not a wcsph run folder (no resolved.toml)"))
+    deck = load_deck(deck_file)
+    ref = deck.reference
+    if ref is None:
+        raise DeckError(("reference", MISSING, "the run's deck names no [reference] to compare with"))
+    if ref.kind == "surge_front":
+        metrics = _surge(run_dir, deck, ref)
+    elif ref.kind == "solitary":
+        from wcsph.scene import derive
+
+        metrics = _solitary(run_dir, deck, ref, derive(deck))
+    else:
+        metrics = _wave_height(run_dir, deck, ref)
+    out = dict(reference=ref.model_dump(), metrics=metrics)
+    atomic.write_json(run_dir / "metrics.json", out)
+    return out
