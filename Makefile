@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long bench-viscosity validate schema clean
+.PHONY: venv run test bench bench-long bench-viscosity validate validate-beach schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -41,6 +41,11 @@ validate: $(STAMP)
 	$(PY) -m wcsph.validation.dambreak
 	$(PY) -m wcsph.validation.solitary
 	$(PY) -m wcsph.validation.flap
+	$(PY) -m wcsph.validation.report
+
+## cases 5-7, the breaking beach (H0/h0 = 0.4 at dx = 1 cm, ~8 minutes; the paper's dx = 0.5 cm: --set particles.dx=0.005)
+validate-beach: $(STAMP)
+	$(PY) -m wcsph.validation.beach --set particles.dx=0.01
 	$(PY) -m wcsph.validation.report
 
 ## the deck JSON Schema shipped for editors

@@ -68,9 +68,21 @@ def main():
                 f"| profile RMS vs sech^2, crest-aligned, / H0 | {sol['profile_rms']:.1%} | at most 5 % |", "",
                 f"dx = {sol['dx']:g} m (h0/{sol['h0'] / sol['dx']:.0f}), {sol['n_particles']:,} particles, "
                 f"{sol['wall_s']:.0f} s.", ""]
+    beach = _load("solitary_beach.json")
+    if beach:
+        out += ["## Cases 5 to 7: solitary wave on a 1:15 beach (the paper's figures 9 and 11), first results", "",
+                "![beach](validation/solitary_beach.png)", "",
+                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev. |",
+                "|---|---|---|---|---|---|---|"]
+        for r in beach:
+            out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m | {r['x_b']:.2f} | {r['h_b']:.3f} | {r['Hb_over_hb']:.2f} "
+                       f"({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} ({r['grilli_type']}) | "
+                       f"{r.get('green_max_rel_dev', float('nan')):.1%} |")
+        out += ["", "Only H0/h0 = 0.4, at twice the paper's dx, has been run so far (`python -m wcsph.validation.beach",
+                "--set particles.dx=0.01`). Goal for Green's law: within 10 % before breaking. The variants 0.2 and 0.3,",
+                "the jet-tip velocity (figure 10) and figure 11's three-wave comparison are still to come.", ""]
     out += ["## Not yet reproduced", "",
-            "Cases 5 to 7 (`decks/solitary_beach.toml`) have a deck but no validation run yet. Their figures",
-            "(9, 10 and 11) are still to come, along with the Pareto chart and the stability map.", ""]
+            "Figure 10 (jet-tip velocity), figure 11 (three wave heights), the Pareto chart and the stability map.", ""]
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
     return 0

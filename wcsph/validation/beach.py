@@ -1,0 +1,170 @@
+"""The paper's cases 5 to 7: a solitary wave shoaling and breaking on a 1:15 beach.
+
+From a run of ``decks/solitary_beach.toml`` (gauges ``crest``; frames):
+  crest height along the slope  against Green's law H ~ h^(-1/4), anchored at the toe
+  breaking point x_b, depth h_b  where the crest is highest before it collapses (the usual breaking
+                                 point); x_face: the first frame whose front face is steeper than
+                                 3 (72 deg, the surface dropping 3 dx per dx ahead of the crest)
+  breaker type                   plunging if a jet overturns: fluid above still-water level over an air
+                                 gap of more than 4 dx, in a column 1.5 dx wide ahead of the crest
+and compares them with Grilli et al. (1997): S0 = 1.521 s / sqrt(H0/h0) (plunging for
+0.025 < S0 < 0.30), Hb/hb = 0.841 exp(6.421 S0)  [constants recalled in ANALYTIC.md; verify].
+"""
+import json
+import math
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DECK = ROOT / "decks" / "solitary_beach.toml"
+
+
+def _beach(deck):
+    pts = np.asarray(deck.boundaries.walls[0].points, float)
+    (x0, y0), (x1, y1) = pts[1], pts[2]
+    return float(x0), float((y1 - y0) / (x1 - x0))
+
+
+def _frame_state(vtu):
+    import meshio
+
+    m = meshio.read(vtu)
+    fl = m.point_data["kind"] == 0
+    return m.points[fl, 0], m.points[fl, 1]
+
+
+def _surface(x, y, dx, xs):
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    lo, hi = np.searchsorted(x, xs - dx), np.searchsorted(x, xs + dx)
+    return np.array([y[a:b].max() if b > a else np.nan for a, b in zip(lo, hi)])
+
+
+def _overturned(x, y, dx, x_c, bed, level):
+    """True where a column ahead of the crest has fluid above still water over an air gap > 4 dx."""
+    for xc in np.arange(x_c, x_c + 0.3, dx):
+        sel = np.abs(x - xc) < 0.75 * dx
+        ys = np.sort(y[sel])
+        ys = ys[ys > bed(xc) + 2 * dx]
+        if ys.size > 3:
+            gaps = np.diff(ys)
+            j = int(np.argmax(gaps))
+            if gaps[j] > 4 * dx and ys[j + 1] > level:
+                return True
+    return False
+
+
+def score(run_dir, deck):
+    from wcsph.reference import read_csv
+
+    run_dir = Path(run_dir)
+    dx = deck.particles.dx
+    w = deck.wavemaker
+    H0, h0 = w.height, w.depth
+    level = next(f.level for f in deck.fluid if f.kind == "still_water")
+    x_toe, s = _beach(deck)
+    bed = lambda x: max(0.0, (x - x_toe) * s)  # noqa: E731
+    depth = lambda x: level - bed(x)           # noqa: E731
+    entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
+    _, cr = read_csv(run_dir / "crest.csv")
+    x_face = t_face = None
+    plunging = False
+    track = []
+    for t, f in entries:
+        if t < 0.5:
+            continue
+        x, y = _frame_state(run_dir / f)
+        i = int(np.argmax(np.where(x > w.x0 + 0.5, y, -np.inf)))
+        x_c, y_c = float(x[i]), float(y[i])
+        if x_c < x_toe:
+            continue
+        track.append((t, x_c, y_c - level))
+        xs = np.arange(x_c, x_c + 0.4, dx)
+        eta = _surface(x, y, dx, xs)
+        drop = -np.nanmin(np.diff(eta)) / dx if np.isfinite(eta).sum() > 2 else 0.0
+        if x_face is None and drop > 3.0:
+            x_face, t_face = x_c, t
+        if _overturned(x, y, dx, x_c, bed, level):
+            plunging = True
+        if depth(x_c) <= 0.0:
+            break
+    x_b = t_b = None
+    if track:
+        tr = np.array(track)
+        k = int(np.argmax(tr[:, 2]))
+        t_b, x_b = float(tr[k, 0]), float(tr[k, 1])
+    S0 = 1.521 * s / math.sqrt(H0 / h0)
+    grilli_type = "spilling" if S0 < 0.025 else "plunging" if S0 < 0.30 else "surging" if S0 < 0.37 else "none"
+    res = dict(H0=H0, h0=h0, slope=s, x_toe=x_toe, S0=S0, grilli_type=grilli_type,
+               grilli_Hb_over_hb=0.841 * math.exp(6.421 * S0), x_b=x_b, t_b=t_b, x_face=x_face, t_face=t_face,
+               breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"))
+    # crest height along the slope, Green's law anchored at the toe
+    ok = np.isfinite(cr["eta_crest"]) & (cr["x_crest"] > w.x0 + 0.5) & (cr["eta_crest"] > 0.5 * H0)
+    if t_b is not None:
+        ok &= cr["t"] <= t_b  # the incoming wave only, not the run-up tongue
+    xc, hc = cr["x_crest"][ok], cr["eta_crest"][ok]
+    order = np.argsort(xc)
+    xc, hc = xc[order], hc[order]
+    H_toe = float(np.interp(x_toe, xc, hc))
+    upto = x_b if x_b is not None else xc.max()
+    sel = (xc > x_toe + 0.1) & (xc < upto - 0.1)
+    green = H_toe * (np.array([depth(v) for v in xc[sel]]) / depth(x_toe)) ** -0.25
+    if sel.any():
+        res.update(green_max_rel_dev=float(np.max(np.abs(hc[sel] / green - 1))), H_toe=H_toe)
+    if x_b is not None:
+        h_b = depth(x_b)
+        H_b = float(np.interp(x_b, xc, hc))
+        res.update(h_b=h_b, H_b=H_b, Hb_over_hb=H_b / h_b if h_b > 0 else float("inf"))
+    res["crest"] = dict(x=xc.tolist(), H=hc.tolist())
+    return res
+
+
+def plot(results, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    for r in results:
+        x, H = np.array(r["crest"]["x"]), np.array(r["crest"]["H"])
+        line, = ax.plot(x, H / r["h0"], label=f"H0/h0 = {r['H0'] / r['h0']:.1f}" +
+                        (f", breaks at x = {r['x_b']:.2f} m" if r["x_b"] else ""))
+        if r["x_b"]:
+            ax.axvline(r["x_b"], color=line.get_color(), ls=":")
+        toe = r["x_toe"]
+        xg = np.linspace(toe, r["x_b"] or x.max(), 50)
+        d = r["h0"] - (xg - toe) * r["slope"]
+        ax.plot(xg, r.get("H_toe", r["H0"]) * (d / r["h0"]) ** -0.25 / r["h0"], "--", color=line.get_color(), lw=0.8)
+    ax.axvline(results[0]["x_toe"], color="0.5", lw=0.8)
+    ax.set(xlabel="x [m] (toe of the 1:15 slope at the grey line)", ylabel="crest height / h0",
+           title="Cases 5-7: crest height along the slope (dashed: Green's law)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv=None):
+    from wcsph.validation.common import case_args, fresh_run
+
+    args = case_args(__doc__, argv)
+    results = []
+    for ratio in (0.4,) if not args.sets else (None,):
+        sets = list(args.sets) + ([f"wavemaker.height={ratio * 0.2!r}"] if ratio else [])
+        deck, scene, info = fresh_run(DECK, sets, args.runs / "solitary_beach")
+        res = score(args.runs / "solitary_beach", deck)
+        res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx)
+        results.append(res)
+        print(json.dumps({k: v for k, v in res.items() if k != "crest"}, indent=2), flush=True)
+    plot(results, args.out / "solitary_beach.png")
+    (args.out / "solitary_beach.json").write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
