@@ -5,6 +5,7 @@ any particle is allocated or any file written; nothing is evaluated as code.
 """
 import copy
 import math
+import os
 import subprocess
 
 import pytest
@@ -146,7 +147,9 @@ _BAD = st.one_of(
 )
 
 
-@settings(max_examples=250, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+# random in development (new examples every run); a fixed seed under CI so a landing is not a lottery
+@settings(max_examples=250, deadline=2000, suppress_health_check=[HealthCheck.too_slow],
+          derandomize=bool(os.environ.get("CI")))
 @given(path=st.sampled_from(_PATHS), value=_BAD)
 def test_mutated_decks_are_rejected_cleanly_or_accepted(path, value):
     data = copy.deepcopy(BASE)
