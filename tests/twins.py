@@ -86,3 +86,13 @@ def mls(x, y, rho, m, kind, h, kernel):
         beta = np.linalg.solve(A, [1.0, 0.0, 0.0])
         out[a] = np.sum(m * (beta @ P) * W[a])
     return out
+
+
+def pressure_deviation(x, y, p, m, rho, kind, h, kernel):
+    """p_a minus the kernel average of the fluid pressures around a (a included), fluid a only."""
+    dx, dy, r, mask = pairs(x, y, 2 * h)
+    fluid = kind == 0
+    W = np.where((mask | np.eye(len(x), dtype=bool)) & fluid[None, :], kernel_W(kernel, r, h), 0.0)
+    vol = m / rho
+    mean = (W @ (vol * p)) / (W @ vol)
+    return np.where(fluid, p - mean, 0.0)

@@ -9,13 +9,14 @@ Cross-checks that need several keys at once (h/dx, c0 against 10 v_max, fluid
 inside the tank, output interval against t_end, memory) live in
 :mod:`wcsph.deck_checks`; the derived constants in :mod:`wcsph.scene`.
 """
-from typing import Annotated, Literal, Optional, Union
+from typing import Any, Annotated, Literal, Optional, Union
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
 
 Float = Annotated[float, Strict()]
 Pos = Annotated[float, Strict(), Field(gt=0)]
 NonNeg = Annotated[float, Strict(), Field(ge=0)]
+Fraction = Annotated[float, Strict(), Field(ge=0, le=1)]
 Int = Annotated[int, Strict()]
 Pair = Annotated[list[Float], Field(min_length=2, max_length=2)]
 
@@ -181,6 +182,11 @@ class Checkpoint(Model):
 
 class Checks(Model):
     rho_band: Span = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
+    noisy: Pos = Field(0.1, description="a run whose mean pressure noise (median over fluid particles of |p minus "
+                       "its kernel mean|, over rho0 v_max^2; sampled every output.every) exceeds this is classed noisy")
+    noise_stop: Pos = Field(0.5, description="stop (exit 3) when the pressure noise of a sample exceeds this")
+    leak_stop: Fraction = Field(0.001, description="stop (exit 3) when more than this fraction of the fluid "
+                                "particles is through a wall; any at all class the run leaking")
 
 
 # --- wavemakers ------------------------------------------------------------------------------
@@ -333,4 +339,7 @@ class Deck(Model):
     wavemaker: Optional[Wavemaker] = None
     reference: Optional[Reference] = None
     gauges: list[Gauge] = []
+    variants: dict[str, dict[str, Any]] = Field(
+        {}, description="named sets of overrides (key path = value, as --set); `wcsph run DECK --variant NAME` "
+        "applies one before any --set, e.g. the paper's resolution beside a cheaper default")
     derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")

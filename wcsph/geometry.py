@@ -97,6 +97,32 @@ def signed_distance(x, y, polylines):
     return sign * best
 
 
+def through_walls(x, y, polylines, depth):
+    """True where a point lies more than ``depth`` on the wall side (right) of the nearest wall segment.
+
+    A point whose nearest wall point is a free end of a polyline (fluid thrown
+    over the top of a tank wall) is not through the wall.  At a corner the
+    nearest segment is the first one found; inside the wedge outside a convex
+    corner both agree.
+    """
+    best = np.full(x.shape, np.inf)
+    through = np.zeros(x.shape, bool)
+    for line in polylines:
+        p = np.asarray(line, float)
+        last = len(p) - 2
+        for k, (a, b) in enumerate(zip(p[:-1], p[1:])):
+            d = b - a
+            t_raw = ((x - a[0]) * d[0] + (y - a[1]) * d[1]) / (d @ d)
+            t = np.clip(t_raw, 0.0, 1.0)
+            dist = np.hypot(x - a[0] - t * d[0], y - a[1] - t * d[1])
+            cross = d[0] * (y - a[1]) - d[1] * (x - a[0])
+            free_end = ((k == 0) & (t_raw < 0.0)) | ((k == last) & (t_raw > 1.0))
+            closer = dist < best - 1e-15
+            best = np.where(closer, dist, best)
+            through = np.where(closer, (cross < 0) & (dist > depth) & ~free_end, through)
+    return through
+
+
 def still_water_points(x_span, level, dx, y_base, polylines):
     """Lattice points from x0 to x1 below ``level``, on the fluid side of every wall, dx/2 clear of it."""
     nx = int(round((x_span[1] - x_span[0]) / dx))

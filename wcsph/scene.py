@@ -56,7 +56,8 @@ class Derived:
         return math.hypot(self.gx, self.gy)
 
 
-def _polylines(deck):
+def wall_lines(deck):
+    """The static walls as polylines with the fluid on their left (tanks unfolded)."""
     lines = []
     for w in deck.boundaries.walls:
         lines.append(geometry.tank_polyline(w.x, w.y) if isinstance(w, Tank) else np.asarray(w.points, float))
@@ -69,7 +70,7 @@ _COUNT_CAP = 10**15
 
 def _bed(deck):
     """Lowest wall point: the base of the still-water lattice."""
-    return min(float(np.min(line[:, 1])) for line in _polylines(deck))
+    return min(float(np.min(line[:, 1])) for line in wall_lines(deck))
 
 
 def _fluid_rect(f, deck):
@@ -93,7 +94,7 @@ def _paddle_lines(deck):
 def _wall_count_estimate(deck, dx):
     s = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
     n = 0
-    for line in _polylines(deck) + _paddle_lines(deck):
+    for line in wall_lines(deck) + _paddle_lines(deck):
         length = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
         n += min(length / dx + len(line), _COUNT_CAP) * deck.boundaries.layers
     return int(min(n, _COUNT_CAP)), s
@@ -140,7 +141,7 @@ def derive(deck: Deck, deck_dir=".") -> Derived:
 def _domain(deck, h):
     if deck.domain is not None:
         return [*deck.domain.x, *deck.domain.y]
-    lines = _polylines(deck)
+    lines = wall_lines(deck)
     x0, x1, y0, y1 = geometry.segments_bbox(lines)
     fy = max(_fluid_rect(b, deck)[1][1] for b in deck.fluid)
     pad = 4.0 * h + deck.boundaries.layers * deck.particles.dx
@@ -191,7 +192,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         elif not (xmin <= b.x[0] and b.x[1] <= xmax and ymin <= b.y[0] and b.y[1] <= ymax):
             problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside the domain {d.domain}"))
     if deck.domain is not None:
-        x0, x1, y0, y1 = geometry.segments_bbox(_polylines(deck))
+        x0, x1, y0, y1 = geometry.segments_bbox(wall_lines(deck))
         if xmin >= xmax or ymin >= ymax:
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
@@ -291,7 +292,7 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     d = derive(deck, deck_dir)
     warnings = cross_check(deck, d, deck_dir)
     dx, rho0, g = d.dx, d.rho0, d.g
-    walls = _polylines(deck)
+    walls = wall_lines(deck)
     xs, ys, rhos, vols, kinds = [], [], [], [], []
     for b in deck.fluid:
         if isinstance(b, StillWater):

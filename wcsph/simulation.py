@@ -9,6 +9,9 @@
   run.json               version, commit, deck hash, threads, counts, timings, status
 A run that goes unstable writes its last good state as a final frame, marks
 ``run.json`` failed with the reason and raises :class:`InstabilityError`.
+On the frame schedule :class:`wcsph.health.Health` measures pressure noise and
+particles through walls; ``run.json["health"]`` classes the run stable, noisy,
+leaking or blown_up.
 SIGINT / SIGTERM finish the step, write a frame and a checkpoint, and raise
 :class:`Interrupted`.  ``resume=True`` continues from ``checkpoint.npz``.
 """
@@ -22,6 +25,7 @@ from wcsph import _jit
 from wcsph.checks import QUANTITY, first_bad
 from wcsph.errors import DeckError, InstabilityError, Interrupted
 from wcsph.gauges import make_gauges
+from wcsph.health import LEAK, Health
 from wcsph.io import atomic, checkpoint
 from wcsph.io.runinfo import base_info
 from wcsph.io.vtu import PVDWriter, frame_name, write_frame
@@ -89,7 +93,8 @@ class Run:
                     wall_s=round(time.perf_counter() - self.t_start, 3), step_wall_s=round(self.step_wall, 3),
                     compile_s=round(self.compile_s, 3), particle_steps_per_s=round(mps, 1),
                     dt_limited_by=dict(solver.limiter_counts), neighbour_rebuilds=solver.rebuilds,
-                    mls_shepard_fallbacks=solver.filter_fallbacks, resumed_at_step=self.resumed_at)
+                    mls_shepard_fallbacks=solver.filter_fallbacks, resumed_at_step=self.resumed_at,
+                    health=self.health.summary(stopped_by=extra.get("failed_quantity") if status == "failed" else None))
         info.update(extra)
         atomic.write_json(self.out / "run.json", info)
         return info
@@ -148,6 +153,7 @@ class Run:
         layer, threads = _jit.threading_info()
         self.info = base_info(deck, d, text, threads, layer)
         solver = Solver(self.scene)
+        self.health = Health(self.scene)
         gauges = self._start_resumed(solver) if self.resume else self._start_fresh(solver)
         atomic.write_text(self.out / "resolved.toml", text)
         self.first_step = solver.step_no
@@ -190,6 +196,9 @@ class Run:
                 rep.step(solver.t, solver.step_no, (solver.step_no - self.first_step) / self.step_wall)
                 last = solver.t >= t_end - 1e-12 * t_end
                 if solver.t >= self.next_frame - 1e-12 or last:
+                    sick = self.health.sample(solver)
+                    if sick:
+                        raise InstabilityError(solver.step_no, solver.t, *sick)
                     self._frame(solver)
                     while self.next_frame <= solver.t + 1e-12:
                         self.next_frame += every
@@ -208,6 +217,8 @@ class Run:
             rep.stop()
             if exc.t_last_good is not None:
                 self._frame(solver, level_n=True, t=exc.t_last_good)
+            elif exc.quantity in ("pressure noise", LEAK):
+                self._frame(solver)  # the state that was judged, for a look in ParaView
             self._info(solver, "failed", reason=str(exc), failed_step=exc.step, failed_particle=exc.particle,
                        failed_quantity=exc.quantity)
             raise
@@ -221,6 +232,13 @@ class Run:
         rep.stop()
         self._checkpoint(solver, gauges)
         info = self._info(solver, "done")
+        h = info["health"]
+        if h["class"] == "noisy":
+            rep.warn(f"the run is noisy: mean pressure noise {h['pressure_noise_mean']:.3g} over checks.noisy = "
+                     f"{h['noisy_threshold']:g} (add viscosity or a density filter, or lower time.cfl)")
+        elif h["class"] == "leaking":
+            rep.warn(f"fluid leaked through a wall: up to {h['leaked_max']} particles (add boundary layers "
+                     f"or lower time.cfl)")
         limits = ", ".join(f"{k} {v}" for k, v in solver.limiter_counts.items())
         rep.say(f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
                 f"(stepping {self.step_wall:.1f} s, {info['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s, "
