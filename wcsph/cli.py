@@ -1,11 +1,12 @@
 """The ``wcsph`` command line.
 
-    wcsph run DECK [--set key.path=value ...] [--out DIR] [--force] [--quiet]
+    wcsph run DECK [--variant NAME] [--set key.path=value ...] [--out DIR] [--force] [--quiet]
     wcsph run DECK --resume DIR [--set time.t_end=...]
     wcsph check DECK [--set ...]
     wcsph schema [--out FILE]
     wcsph render RUN_DIR --time T [--time T ...] [--field F] [--out PATH]
     wcsph compare RUN
+    wcsph sweep SWEEP [--out DIR] [--scheduler ADDRESS] [--workers N] [--threads N] [--rerun-failed]
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
 unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file
@@ -64,10 +65,13 @@ def main():
     """wcsph: 2D weakly-compressible SPH for dam breaks and coastal waves."""
 
 
-def _load(deck_path, sets):
+def _load(deck_path, sets, variant=None):
     from wcsph.deck_load import load_deck
 
-    return load_deck(deck_path, sets)
+    return load_deck(deck_path, sets, variant=variant)
+
+
+VARIANT_HELP = "apply the deck's [variants.NAME] overrides (before any --set), e.g. --variant paper"
 
 
 def _prepare_out(out, deck, force, resume):
@@ -100,6 +104,7 @@ def _prepare_out(out, deck, force, resume):
 @main.command()
 @click.argument("deck", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--variant", default=None, metavar="NAME", help=VARIANT_HELP)
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), help="output folder [runs/<deck name>/]")
 @click.option("--force", is_flag=True, help="replace an earlier run in the output folder")
 @click.option("--resume", type=click.Path(file_okay=False, path_type=Path), default=None, metavar="DIR",
@@ -108,13 +113,13 @@ def _prepare_out(out, deck, force, resume):
 @click.option("--progress", type=click.Choice(["auto", "bar", "plain"]), default="auto",
               help="progress display [auto: a bar on a terminal, a line per frame otherwise]")
 @_guard
-def run(deck, sets, out, force, resume, quiet, progress):
+def run(deck, sets, variant, out, force, resume, quiet, progress):
     """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
     from wcsph.progress import Reporter
     from wcsph.scene import build
     from wcsph.simulation import run as run_scene
 
-    d = _load(deck, sets)
+    d = _load(deck, sets, variant)
     scene = build(d, deck.parent)
     if resume and out and Path(out) != Path(resume):
         _fail("error: --resume DIR writes into DIR; leave out --out", 2)
@@ -127,12 +132,13 @@ def run(deck, sets, out, force, resume, quiet, progress):
 @main.command()
 @click.argument("deck", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
+@click.option("--variant", default=None, metavar="NAME", help=VARIANT_HELP)
 @_guard
-def check(deck, sets):
+def check(deck, sets, variant):
     """Validate DECK and print what a run would be, without running it."""
     from wcsph.scene import build
 
-    d = _load(deck, sets)
+    d = _load(deck, sets, variant)
     scene = build(d, deck.parent)
     k = scene.derived
     rows = [
@@ -210,6 +216,34 @@ def compare(run_dir):
         elif isinstance(value, list) and value and not isinstance(value[0], dict):
             click.echo(f"  {key:>24}: {', '.join(f'{v:.6g}' for v in value)}")
     click.echo(f"wrote {run_dir / 'metrics.json'}")
+
+
+@main.command()
+@click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="sweep folder [the sweep file's out, or runs/<name>]")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="run on an existing Dask cluster (e.g. tcp://host:8786) instead of a local one")
+@click.option("--workers", type=click.IntRange(1, 1024), default=None, help="local workers [cores // threads]")
+@click.option("--threads", type=click.IntRange(1, 256), default=None, help="numba threads per point [1]")
+@click.option("--rerun-failed", is_flag=True, help="run again the points that did not finish done")
+@click.option("--dry-run", is_flag=True, help="list the points and their overrides, run nothing")
+@_guard
+def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, dry_run):
+    """Run every point of SWEEP (a base deck and a grid of overrides) on Dask; writes table.csv."""
+    from wcsph.sweep.execute import execute
+    from wcsph.sweep.plan import load_plan
+
+    plan = load_plan(sweep_file, out=out, workers=workers, threads=threads)
+    if dry_run:
+        for p in plan.points:
+            click.echo(f"{p.label}: " + " ".join(f"--set {s}" for s in p.sets))
+        return
+    rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo)
+    counts = {}
+    for r in rows:
+        counts[r.get("status")] = counts.get(r.get("status"), 0) + 1
+    click.echo(f"table: {plan.out / 'table.csv'} (" + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + ")")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ import re
 import typing
 from pathlib import Path
 
+import tomli_w
 from pydantic import BaseModel, ValidationError
 
 from wcsph.deck import Deck
@@ -86,9 +87,31 @@ def read_toml(path):
         raise DeckError((str(path), MISSING, f"not valid TOML: {e}")) from None
 
 
-def load_deck(path, overrides=()):
-    """Deck from a TOML file with ``key.path=value`` overrides applied."""
+def literal(value):
+    """A value as the TOML literal an override parses back to (tables inline)."""
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{_bare(k)} = {literal(v)}" for k, v in value.items()) + " }"
+    return tomli_w.dumps({"v": value}).strip()[len("v = "):]
+
+
+def _bare(key):
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else literal(str(key))
+
+
+def variant_overrides(data, variant):
+    """The ``[variants.NAME]`` table of a deck as override strings."""
+    table = data.get("variants", {}) if isinstance(data.get("variants", {}), dict) else {}
+    if variant not in table or not isinstance(table[variant], dict):
+        allowed = ", ".join(sorted(table)) or "none: the deck has no [variants]"
+        raise DeckError(("--variant", variant, f"no such variant in the deck; its variants: {allowed}"))
+    return [f"{k}={literal(v)}" for k, v in table[variant].items()]
+
+
+def load_deck(path, overrides=(), variant=None):
+    """Deck from a TOML file with a variant's and then ``key.path=value`` overrides applied."""
     data = read_toml(path)
+    if variant:
+        overrides = variant_overrides(data, variant) + list(overrides)
     return validate(data, overrides)
 
 
