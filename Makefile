@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long bench-viscosity validate validate-beach schema clean
+.PHONY: venv run test bench bench-long bench-viscosity validate validate-beach pareto stability schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,18 +35,42 @@ bench-viscosity: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.bench --long 100000
 
-## validation (cases 1, 2, 4 at the paper's resolution, case 3 at d/dx = 20; case 1 also at a/dx = 20, 33, 100):
-## CSV, PNG, JSON under docs/validation/ and the report docs/validation.md (about 10 minutes)
-validate: $(STAMP)
+## validation (cases 1, 2, 4 at the paper's resolution, case 3 at d/dx = 20; case 1 also at a/dx = 20, 33, 100),
+## then the Pareto charts and the stability map (their points already run are skipped):
+## CSV, PNG, JSON under docs/validation/ and the report docs/validation.md (about 15 minutes, 45 the first time)
+validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.validation.dambreak
 	$(PY) -m wcsph.validation.solitary
 	$(PY) -m wcsph.validation.flap
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(PY) -m wcsph.validation.report
 
-## cases 5-7, the breaking beach (H0/h0 = 0.4 at dx = 1 cm, ~8 minutes; the paper's dx = 0.5 cm: --set particles.dx=0.005)
+## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip
+## (~10 minutes each; the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer)
+BEACH_DX ?= 0.01
 validate-beach: $(STAMP)
-	$(PY) -m wcsph.validation.beach --set particles.dx=0.01
+	$(PY) -m wcsph.validation.beach --set particles.dx=$(BEACH_DX) --set output.every=0.02
 	$(PY) -m wcsph.validation.report
+
+## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (it compiles; ~10 minutes once)
+PYSPH_VENV ?= .pysph-venv
+$(PYSPH_VENV)/.installed:
+	$(PYTHON) -m venv $(PYSPH_VENV)
+	$(PYSPH_VENV)/bin/python -m pip install -q --upgrade pip
+	$(PYSPH_VENV)/bin/python -m pip install -q "pysph==1.0b2"
+	touch $@
+
+## error against solve time, wcsph's options and resolutions beside PySPH's dam break, on Dask (~15 min),
+## and the solitary wave's (~20 min): docs/validation/pareto_*.{png,csv,json}; points already run are skipped
+pareto: $(STAMP) $(PYSPH_VENV)/.installed
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
+
+## the stability map: CFL, c0/v_max, alpha with and without a filter, h/dx, each point classed by the solver
+stability: $(STAMP)
+	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 
 ## the deck JSON Schema shipped for editors
 schema: $(STAMP)

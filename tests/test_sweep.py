@@ -108,3 +108,18 @@ def test_several_grids_make_the_union_of_their_points(tmp_path):
     assert len(plan.points) == 4 + 3
     assert plan.keys == ["particles.dx", "time.cfl", "physics.eos.coef"]
     assert sum(1 for p in plan.points if set(p.overrides) == {"physics.eos.coef"}) == 3
+
+
+def test_a_changed_base_deck_runs_its_points_again(tmp_path):
+    deck = tmp_path / "deck.toml"
+    deck.write_text((DECKS / "dam_break_martin_moyce.toml").read_text())
+    text = SWEEP.replace(str(DECKS / "dam_break_martin_moyce.toml"), str(deck)).split("[[cases]]")[0]
+    text = text.replace("[0.0057, 0.00475]", "[0.0057]")
+    path = _write(tmp_path, text)
+    out = tmp_path / "out"
+    assert wcsph("sweep", str(path), "--out", str(out), "--workers", "1").returncode == 0
+    again = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    assert "1 done before, 0 to run" in again.stdout
+    deck.write_text(deck.read_text().replace("alpha = 0.3", "alpha = 0.5"))
+    changed = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    assert changed.returncode == 0 and "0 done before, 1 to run" in changed.stdout

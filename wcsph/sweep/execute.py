@@ -10,7 +10,8 @@ existing cluster instead (its workers must see the same file system).
 
 A finished point leaves ``point.json`` in its folder; a second run of the
 sweep reuses it and only runs the points without one (or, with
-``rerun_failed``, those that did not finish ``done``).  ``table.csv`` is
+``rerun_failed``, those that did not finish ``done``).  A point whose base
+deck has changed since (its text's hash) is run again.  ``table.csv`` is
 rewritten (atomically) as each point arrives.
 """
 import csv
@@ -60,7 +61,7 @@ def run_point(point, deck, run_opts):
                     "pressure_noise": health.get("pressure_noise_mean"), "leaked_max": health.get("leaked_max")})
     if status == "done" and run_opts.get("compare", True):
         row.update(_score(folder))
-    atomic.write_json(folder / "point.json", dict(row, sets=point["sets"]))
+    atomic.write_json(folder / "point.json", dict(row, sets=point["sets"], deck_sha=point.get("deck_sha", "")))
     return row
 
 
@@ -80,7 +81,7 @@ def _score(folder):
 def _rescore(point, row):
     row = {k: v for k, v in row.items() if k != "compare" and not k.startswith("m_")}
     row.update(_score(Path(point.folder)))
-    atomic.write_json(Path(point.folder) / "point.json", dict(row, sets=point.sets))
+    atomic.write_json(Path(point.folder) / "point.json", dict(row, sets=point.sets, deck_sha=point.deck_sha))
     return row
 
 
@@ -93,11 +94,12 @@ def previous(point, rerun_failed=False):
         row = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError):
         return None
-    if row.get("sets") != point.sets:
-        return None
+    if row.get("sets") != point.sets or row.get("deck_sha") != point.deck_sha:
+        return None  # another point, or the same overrides on a changed deck
     if row.get("status") not in (("done",) if rerun_failed else FINAL):
         return None
     row.pop("sets", None)
+    row.pop("deck_sha", None)
     return row
 
 
@@ -155,7 +157,8 @@ def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None):
     try:
         opts = plan.run.model_dump()
         futures = [client.submit(run_point, dict(label=p.label, overrides=p.overrides, sets=p.sets,
-                                                 folder=str(p.folder.resolve())), str(plan.deck), opts,
+                                                 folder=str(p.folder.resolve()), deck_sha=p.deck_sha),
+                                 str(plan.deck), opts,
                                  key=f"point-{plan.name}-{p.label}", pure=False) for p in todo]
         futures += [client.submit(fn, *args, key=f"task-{plan.name}-{label}", pure=False)
                     for label, fn, args in extra]

@@ -77,6 +77,7 @@ class Point:
     overrides: dict            # key path -> value (what distinguishes this point)
     sets: list                 # every --set string, the fixed [set] first
     folder: Path
+    deck_sha: str = ""         # of the base deck's text: a point run from another deck is run again
 
 
 @dataclass
@@ -128,6 +129,7 @@ def load_plan(path, out=None, workers=None, threads=None):
         spec.cluster.workers = workers
     out_dir = Path(out) if out else Path(spec.out) if spec.out else Path("runs") / spec.name
     base = read_toml(deck_path)
+    deck_sha = hashlib.sha1(deck_path.read_bytes()).hexdigest()[:12]
     fixed = [f"{k}={literal(v)}" for k, v in spec.set.items()]
     keys = []
     for grid in grids:
@@ -151,7 +153,7 @@ def load_plan(path, out=None, workers=None, threads=None):
                 validate(_copy(base), sets)
             except DeckError as e:
                 raise DeckError([(f"point {label}: {p}", v, a) for p, v, a in e.problems]) from None
-            points.append(Point(label, over, sets, out_dir / "points" / label))
+            points.append(Point(label, over, sets, out_dir / "points" / label, deck_sha))
     return Plan(spec.name, deck_path, out_dir, points, spec.run, spec.cluster, keys, spec.report)
 
 

@@ -81,11 +81,62 @@ def main():
         out += ["", "Only H0/h0 = 0.4, at twice the paper's dx, has been run so far (`python -m wcsph.validation.beach",
                 "--set particles.dx=0.01`). Goal for Green's law: within 10 % before breaking. The variants 0.2 and 0.3,",
                 "the jet-tip velocity (figure 10) and figure 11's three-wave comparison are still to come.", ""]
-    out += ["## Not yet reproduced", "",
-            "Figure 10 (jet-tip velocity), figure 11 (three wave heights), the Pareto chart and the stability map.", ""]
+    out += _pareto_section()
+    out += _stability_section()
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
     return 0
+
+
+def _pct(v):
+    return "" if v is None else f"{v:.1%}"
+
+
+def _pareto_section():
+    out = []
+    for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_solitary", "case 4, the solitary wave")):
+        res = _load(f"{name}.json")
+        if not res:
+            continue
+        out += [f"## Speed against accuracy: {case} (`make pareto`)", "",
+                f"![pareto](validation/{name}.png)", "",
+                "Each point is one run, on one thread, its solve time without compilation. The front joins the "
+                "points that no other point beats on both time and error. Full table: "
+                f"[`{name}.csv`](validation/{name}.csv).", ""]
+        for panel in res["panels"]:
+            c = panel["cheapest_within_goal"]
+            out += [f"**{panel['label']}** (goal {_pct(panel['goal'])}): the front is "
+                    + ", ".join(f"`{p['point'].rsplit('-', 1)[0]}` ({p['step_wall_s']:.2f} s, {_pct(p['error'])})"
+                                for p in panel["front"]) + ".", "",
+                    (f"Cheapest point within the goal: `{c['point'].rsplit('-', 1)[0]}`, {c['step_wall_s']:.2f} s, "
+                     f"{_pct(c['error'])}." if c else "No point meets the goal."), ""]
+            ratios = panel.get("pysph_over_wcsph_at_equal_error", [])
+            if ratios:
+                out += ["| PySPH point | PySPH error | PySPH time | cheapest wcsph point as accurate | wcsph time | "
+                        "PySPH / wcsph |", "|---|---|---|---|---|---|"]
+                for q in ratios:
+                    sp = f"{q['speedup']:.2f}" if q["speedup"] else "none as accurate"
+                    wt = f"{q['wcsph_step_wall_s']:.2f} s" if q["wcsph_step_wall_s"] else ""
+                    wp = f"`{q['wcsph_point'].rsplit('-', 1)[0]}`" if q["wcsph_point"] else ""
+                    out.append(f"| `{q['pysph_point']}` | {_pct(q['pysph_error'])} | {q['pysph_step_wall_s']:.2f} s | "
+                               f"{wp} | {wt} | {sp} |")
+                out.append("")
+    return out
+
+
+def _stability_section():
+    md = VAL / "stability_dam_break.md"
+    if not md.exists():
+        return []
+    return ["## The stability map (`make stability`)", "",
+            "![stability](validation/stability_dam_break.png)", "",
+            "The dam break at a/20, one grid at a time, every other setting as the shipped deck. Each point is "
+            "classed by the solver (`run.json` \"health\"): *blown_up* = stopped by a check with exit code 3 "
+            "(non-finite value, density out of band, particle out of the domain, pressure noise over "
+            "`checks.noise_stop` = 0.5); *leaking* = fluid through a wall; *noisy* = mean pressure noise (the median "
+            "over fluid particles of |p - kernel mean of p| / (rho0 g H)) over `checks.noisy` = 0.1; else "
+            "*stable*. The number in brackets is the mean pressure noise.", "",
+            md.read_text(), ""]
 
 
 if __name__ == "__main__":

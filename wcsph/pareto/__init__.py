@@ -1,0 +1,1 @@
+"""Speed against accuracy: the Pareto chart (``make pareto``) and its PySPH competitor."""
