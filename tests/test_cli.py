@@ -85,7 +85,7 @@ def test_bit_identical_with_one_and_two_threads(small_run, tmp_path):
 
 
 def test_check_prints_the_numbers_a_user_needs():
-    r = wcsph("check", DAM)
+    r = wcsph("check", DAM, "--variant", "paper")  # the paper's table 1: a/dx = 50
     assert r.returncode == 0, r.stderr
     for word in ("particles: 6,", "5,000 fluid", "h: 0.001482 m", "c0: 10.5752", "B: 15976", "mass:", "first dt:",
                  "steps: ~"):

@@ -91,7 +91,9 @@ def test_resolved_deck_round_trips(dam_data):
 
 
 def test_derived_constants_follow_the_paper(dam_data):
-    d = derive(validate(dam_data))
+    from wcsph.deck_load import variant_overrides
+
+    d = derive(validate(dam_data, variant_overrides(dam_data, "paper")))
     assert d.h == pytest.approx(1.3 * 0.00114)
     assert d.v_max == pytest.approx((9.81 * 0.114) ** 0.5)
     assert d.c0 == pytest.approx(10 * d.v_max)

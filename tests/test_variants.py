@@ -23,7 +23,7 @@ def test_a_variant_applies_its_overrides_and_set_wins(tmp_path):
     base = load_deck(path)
     coarse = load_deck(path, variant="coarse")
     assert coarse.particles.dx == 0.0057 and coarse.physics.viscosity.alpha == 0.5
-    assert base.particles.dx == 0.00114
+    assert base.particles.dx == 0.00285
     both = load_deck(path, ["particles.dx=0.00475"], variant="coarse")
     assert both.particles.dx == 0.00475 and both.physics.viscosity.alpha == 0.5
 
@@ -31,9 +31,9 @@ def test_a_variant_applies_its_overrides_and_set_wins(tmp_path):
 def test_an_unknown_variant_names_the_ones_there(tmp_path):
     with pytest.raises(DeckError) as e:
         load_deck(_deck(tmp_path), variant="paperr")
-    assert "coarse, fine" in e.value.render()
+    assert "coarse, fine, paper" in e.value.render()
     r = wcsph("check", str(_deck(tmp_path)), "--variant", "paperr")
-    assert r.returncode == 2 and "coarse, fine" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 2 and "coarse, fine, paper" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_check_shows_the_variant(tmp_path):

@@ -1,6 +1,6 @@
 """``make validate``: the paper's dam breaks (cases 1 and 2), scored against Martin & Moyce.
 
-Runs ``decks/dam_break_martin_moyce.toml`` (a/dx = 50, the paper's table 1)
+Runs ``decks/dam_break_martin_moyce.toml --variant paper`` (a/dx = 50, the paper's table 1)
 and, for the convergence picture, the same deck at a/dx = 20, 33 and 100.
 Writes under ``--out`` (default ``docs/validation``):
   dam_break_surge_front.csv   T, Z simulated (each resolution) and Martin & Moyce table 2, relative errors
@@ -22,12 +22,13 @@ RESOLUTIONS = {20: False, 33: False, 50: True, 100: False}  # a/dx -> the paper'
 
 
 def run_case(a_over_dx, out, frames):
-    from wcsph.deck_load import load_deck
+    from wcsph.deck_load import load_deck, read_toml, variant_overrides
     from wcsph.validation.common import fresh_run
 
     deck = load_deck(DECK)
     a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
-    sets = [] if a_over_dx == 50 else [f"particles.dx={a / a_over_dx!r}"]
+    sets = variant_overrides(read_toml(DECK), "paper")  # the paper's settings; a/dx = 50 is its resolution
+    sets += [] if a_over_dx == 50 else [f"particles.dx={a / a_over_dx!r}"]
     sets += ["output.every=0.02"] if frames else ["output.enabled=false"]
     deck, _, info = fresh_run(DECK, sets, out)
     return deck, info
