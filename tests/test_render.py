@@ -70,6 +70,22 @@ def test_python_api_fluid_only_clim_and_folder_out(run_dir, tmp_path):
     assert mpimg.imread(paths[0]).shape[:2] == (100, 200)
 
 
+def test_window_draws_only_the_particles_inside(run_dir, tmp_path):
+    from wcsph.render import render_frames
+
+    full = render_frames(run_dir, [0.03], field="kind", out=tmp_path / "full.png", size=(300, 300))[0]
+    # the left half of the column, walls left out: fewer colours than the whole tank with its walls
+    part = render_frames(run_dir, [0.03], field="kind", out=tmp_path / "part.png", size=(300, 300),
+                         fluid_only=True, window=(0.0, 0.02, 0.0, 0.05))[0]
+    img_full, img_part = mpimg.imread(full)[..., :3], mpimg.imread(part)[..., :3]
+    assert img_part.shape == img_full.shape
+    assert not np.array_equal(img_full, img_part)
+    # zoomed in on 2 cm, each particle covers more pixels: the share of non-background pixels grows
+    def covered(img):
+        return float(np.mean(np.any(img < 0.95, axis=-1)))
+    assert covered(img_part) > covered(img_full)
+
+
 def test_one_colour_range_over_all_chosen_frames(run_dir):
     from wcsph.render import _colour_range, _read, _values, select_frames
 
@@ -100,6 +116,7 @@ def test_output_names():
     (["--time", "-0.05"], "--time"),
     (["--time", "0.01", "--field", "vorticity"], "--field"),
     (["--time", "0.01", "--clim", "5", "1"], "--clim"),
+    (["--time", "0.01", "--window", "0.1", "0.0", "0", "0.1"], "--window"),
 ])
 def test_errors_exit_2_naming_the_option(run_dir, tmp_path, args, key):
     target = tmp_path if key == "RUN_DIR" else run_dir

@@ -4,7 +4,7 @@
     wcsph run DECK --resume DIR [--set time.t_end=...]
     wcsph check DECK [--set ...]
     wcsph schema [--out FILE]
-    wcsph render RUN_DIR --time T [--time T ...] [--field F] [--out PATH]
+    wcsph render RUN_DIR --time T [--time T ...] [--field F] [--window X0 X1 Y0 Y1] [--out PATH]
     wcsph compare RUN
     wcsph sweep SWEEP [--out DIR] [--scheduler ADDRESS] [--workers N] [--threads N] [--rerun-failed]
 
@@ -189,13 +189,15 @@ def schema(out):
               help="colour range [min..max over the fluid of all chosen frames]")
 @click.option("--size", type=int, nargs=2, default=(1200, 500), show_default=True, metavar="W H",
               help="image size in pixels")
+@click.option("--window", type=float, nargs=4, default=None, metavar="X0 X1 Y0 Y1",
+              help="draw only this rectangle [m] (e.g. the breaking zone) [every particle]")
 @_guard
-def render(run_dir, times, field, fluid_only, out, clim, size):
+def render(run_dir, times, field, fluid_only, out, clim, size, window):
     """Draw the frames of RUN_DIR nearest to the --time values as PNG images."""
     from wcsph.render import render_frames
 
     render_frames(run_dir, times, field=field, fluid_only=fluid_only, out=out,
-                  clim=clim, size=size, log=click.echo)
+                  clim=clim, size=size, log=click.echo, window=window)
 
 
 @main.command()

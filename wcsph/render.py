@@ -140,6 +140,18 @@ def _check_options(field, clim, size):
     return clim, (w, h)
 
 
+def _check_window(window):
+    if window is None:
+        return None
+    try:
+        x0, x1, y0, y1 = (float(v) for v in window)
+    except (TypeError, ValueError):
+        raise DeckError(("--window", window, "four numbers X0 X1 Y0 Y1 [m]")) from None
+    if not all(math.isfinite(v) for v in (x0, x1, y0, y1)) or not (x0 < x1 and y0 < y1):
+        raise DeckError(("--window", [x0, x1, y0, y1], "finite, with X0 < X1 and Y0 < Y1"))
+    return (x0, x1, y0, y1)
+
+
 def _time_tag(t):
     return f"{t:g}"
 
@@ -292,7 +304,7 @@ def _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, time, pa
 
 
 def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, clim=None,
-                  size=(1200, 500), log=None):
+                  size=(1200, 500), log=None, window=None):
     """Render the frames of a run nearest to ``times`` as PNG images; return their paths.
 
     Parameters
@@ -320,6 +332,9 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
         Image size in pixels.
     log : callable, optional
         Called with one line per picture saying which frame (and time) was used.
+    window : (x0, x1, y0, y1), optional
+        Draw only the particles inside this rectangle [m], and frame the view on it
+        (e.g. the breaking zone of a long flume).  Default: every particle drawn.
 
     Returns
     -------
@@ -335,6 +350,7 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
     """
     run_dir = Path(run_dir)
     clim, size = _check_options(field, clim, size)
+    window = _check_window(window)
     if isinstance(times, (int, float)):
         times = [times]
     unique = []
@@ -350,7 +366,13 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
         key = c.frame.path
         if key not in cache:
             pts, data = _read(key)
-            cache[key] = (pts, data, _values(data, field, key))
+            values = _values(data, field, key)
+            if window is not None:
+                inside = ((pts[:, 0] >= window[0]) & (pts[:, 0] <= window[1])
+                          & (pts[:, 1] >= window[2]) & (pts[:, 1] <= window[3]))
+                pts, values = pts[inside], values[inside]
+                data = {k: v[inside] for k, v in data.items()}
+            cache[key] = (pts, data, values)
         frames_data.append(cache[key])
     if clim is None:
         clim = _colour_range(list(cache.values()), field)
@@ -368,7 +390,7 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
     x0, y0 = allpts.min(axis=0)
     x1, y1 = allpts.max(axis=0)
     dx = _spacing(run_dir, list(cache.values()))
-    bounds = (x0 - dx, x1 + dx, y0 - dx, y1 + dx)
+    bounds = (x0 - dx, x1 + dx, y0 - dx, y1 + dx) if window is None else window
 
     for path in paths:
         path.parent.mkdir(parents=True, exist_ok=True)
