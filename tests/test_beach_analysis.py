@@ -31,3 +31,34 @@ def test_a_jet_over_an_air_gap_is_a_plunging_breaker():
     x2, y2 = _layer(0.0, 1.0, LEVEL)
     x2, y2 = np.concatenate([x2, jx]), np.concatenate([y2, jy])
     assert not _overturned(x2, y2, DX, 0.5, lambda x: 0.0, LEVEL)
+
+
+def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
+    from tests.conftest import DECKS
+    from wcsph.deck_load import load_deck
+    from wcsph.io.vtu import PVDWriter, frame_name, write_frame
+    from wcsph.validation.beach import jet_tip
+
+    deck = load_deck(DECKS / "solitary_beach.toml")
+    H0 = deck.wavemaker.height
+    pvd = PVDWriter(tmp_path / "particles.pvd")
+    u_jet, x_crest = 1.7, 5.5
+    times = np.arange(0.0, 0.2001, 0.02)
+    for k, t in enumerate(times):
+        x, y = _layer(1.0, 6.0, LEVEL)
+        # crest at x_crest (highest point), the jet ahead of it: it advances at u_jet and falls after t = 0.12
+        cx, cy = _layer(x_crest - 0.05, x_crest, LEVEL + 1.2 * H0, bottom=LEVEL)
+        y_jet = LEVEL + (0.8 * H0 if t <= 0.12 + 1e-9 else 0.1 * H0)
+        jx, jy = _layer(x_crest, x_crest + 0.1 + u_jet * t, y_jet, bottom=y_jet - 2 * DX)
+        xs, ys = np.concatenate([x, cx, jx]), np.concatenate([y, cy, jy])
+        u = np.concatenate([np.zeros(x.size + cx.size), np.full(jx.size, u_jet)])
+        n = xs.size
+        fields = dict(x=xs, y=ys, u=u, v=np.zeros(n), rho=np.full(n, 1000.0), kind=np.zeros(n, np.int8),
+                      id=np.arange(n))
+        write_frame(tmp_path / frame_name(k), fields, np.zeros(n))
+        pvd.add(float(t), frame_name(k))
+    track = jet_tip(tmp_path, deck, {"t_b": 0.0})
+    assert len(track) == 7                                   # t = 0 .. 0.12; at 0.14 the jet is below H0/4
+    assert np.allclose([j["u_tip"] for j in track], u_jet)
+    speed = (track[-1]["x_tip"] - track[0]["x_tip"]) / (track[-1]["t"] - track[0]["t"])
+    assert abs(speed / u_jet - 1) < 0.1                       # the tip moves as its particles do (lattice steps)

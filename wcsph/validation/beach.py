@@ -68,7 +68,7 @@ def score(run_dir, deck):
     x_toe, s = _beach(deck)
     bed = lambda x: max(0.0, (x - x_toe) * s)  # noqa: E731
     depth = lambda x: level - bed(x)           # noqa: E731
-    entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
+    entries = _frames(run_dir)
     _, cr = read_csv(run_dir / "crest.csv")
     x_face = t_face = None
     plunging = False
@@ -141,7 +141,7 @@ def plot(results, path):
         ax.plot(xg, r.get("H_toe", r["H0"]) * (d / r["h0"]) ** -0.25 / r["h0"], "--", color=line.get_color(), lw=0.8)
     ax.axvline(results[0]["x_toe"], color="0.5", lw=0.8)
     ax.set(xlabel="x [m] (toe of the 1:15 slope at the grey line)", ylabel="crest height / h0",
-           title="Cases 5-7: crest height along the slope (dashed: Green's law)")
+           title="Cases 5 and 7: crest height along the slope (dashed: Green's law; dotted: x_b)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -149,20 +149,118 @@ def plot(results, path):
     plt.close(fig)
 
 
+def jet_tip(run_dir, deck, res):
+    """Horizontal velocity of the plunging jet's tip after the breaking point (the paper's figure 10).
+
+    In each frame from t_b on, the crest is the highest fluid particle; the jet is the fluid ahead of
+    it (within 0.5 m) higher than H0/4 above still water, and its tip the mean of its 5 foremost
+    particles, whose mean u is the tip velocity.  The track ends when no such fluid is left (the jet
+    has fallen into the water ahead), the tip stops advancing or it reaches the still shoreline.
+    """
+    import meshio
+
+    if res.get("t_b") is None:
+        return []
+    level = next(f.level for f in deck.fluid if f.kind == "still_water")
+    w = deck.wavemaker
+    x_toe, slope = _beach(deck)
+    x_shore = x_toe + level / slope  # past it the tip is the run-up tongue, not a jet
+    out = []
+    for t, f in _frames(run_dir):
+        if t < res["t_b"] - 1e-9:
+            continue
+        m = meshio.read(run_dir / f)
+        fl = m.point_data["kind"] == 0
+        x, y = m.points[fl, 0], m.points[fl, 1]
+        u = m.point_data["velocity"][fl, 0]
+        i = int(np.argmax(np.where(x > w.x0 + 0.5, y, -np.inf)))
+        jet = np.flatnonzero((x >= x[i]) & (x < x[i] + 0.5) & (y > level + 0.25 * w.height))
+        if jet.size < 5:
+            break
+        tip = jet[np.argsort(x[jet])[-5:]]
+        x_tip = float(np.mean(x[tip]))
+        if (out and x_tip <= out[-1]["x_tip"]) or x_tip >= x_shore:
+            break
+        out.append(dict(t=t, x_tip=x_tip, y_tip=float(np.mean(y[tip])), u_tip=float(np.mean(u[tip]))))
+    return out
+
+
+def _frames(run_dir):
+    return [(float(d.get("timestep")), d.get("file"))
+            for d in ET.parse(Path(run_dir) / "particles.pvd").getroot().iter("DataSet")]
+
+
+def plot_jet(results, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4), dpi=120)
+    for r in results:
+        jet = r.get("jet") or []
+        if not jet or not r.get("h_b"):
+            continue
+        c = math.sqrt(9.81 * r["h_b"])
+        ax.plot([(j["x_tip"] - r["x_b"]) / r["h_b"] for j in jet], [j["u_tip"] / c for j in jet], "o-",
+                label=f"H0/h0 = {r['H0'] / r['h0']:.1f} (dx = {r['dx']:g} m)")
+    ax.set(xlabel="(x_tip - x_b) / h_b", ylabel="u_tip / sqrt(g h_b)",
+           title="Case 6: horizontal velocity of the plunging jet tip")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def snapshots(run_dir, res, out):
+    """Particle pictures of the breaking zone, before, at and after the breaking point (the paper's figure 9)."""
+    from wcsph.render import render_frames
+
+    if res.get("t_b") is None:
+        return []
+    times = [round(res["t_b"] + dt, 3) for dt in (-0.2, 0.0, 0.15, 0.3)]
+    x_b = res["x_b"]
+    bed = (x_b - 0.6 - res["x_toe"]) * res["slope"]
+    window = (x_b - 0.6, x_b + 0.9, max(0.0, bed - 0.02), res["h0"] + 1.6 * res["H0"])
+    paths = render_frames(run_dir, times, field="velocity", fluid_only=True, out=out, size=(1000, 330),
+                          window=window)
+    return [p.name for p in paths]
+
+
+def merge(out):
+    """solitary_beach.json and the figures from every solitary_beach_<H0/h0>.json in ``out``."""
+    store = out / "solitary_beach.json"
+    known = {round(r["H0"] / r["h0"], 3): r for r in json.loads(store.read_text())} if store.exists() else {}
+    for f in out.glob("solitary_beach_*.json"):
+        r = json.loads(f.read_text())
+        known[round(r["H0"] / r["h0"], 3)] = r
+    results = [known[k] for k in sorted(known)]
+    if results:
+        plot(results, out / "solitary_beach.png")
+        plot_jet(results, out / "solitary_beach_jet.png")
+        store.write_text(json.dumps(results, indent=2))
+    return results
+
+
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
-    args = case_args(__doc__, argv)
-    results = []
-    for ratio in (0.4,) if not args.sets else (None,):
-        sets = list(args.sets) + ([f"wavemaker.height={ratio * 0.2!r}"] if ratio else [])
-        deck, scene, info = fresh_run(DECK, sets, args.runs / "solitary_beach")
-        res = score(args.runs / "solitary_beach", deck)
-        res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx)
-        results.append(res)
-        print(json.dumps({k: v for k, v in res.items() if k != "crest"}, indent=2), flush=True)
-    plot(results, args.out / "solitary_beach.png")
-    (args.out / "solitary_beach.json").write_text(json.dumps(results, indent=2))
+    args = case_args(__doc__, argv, extra=lambda ap: ap.add_argument(
+        "--heights", type=float, nargs="*", default=[0.2, 0.3, 0.4], help="H0/h0 of the runs [0.2 0.3 0.4]"))
+    for ratio in args.heights:  # each height its own JSON, so heights may run in parallel processes
+        sets = list(args.sets) + [f"wavemaker.height={ratio * 0.2!r}"]
+        run_dir = args.runs / f"solitary_beach_{ratio:g}"
+        deck, scene, info = fresh_run(DECK, sets, run_dir)
+        res = score(run_dir, deck)
+        res["jet"] = jet_tip(run_dir, deck, res)
+        res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
+                   frame_every=deck.output.every)
+        res["snapshots"] = snapshots(run_dir, res, args.out / f"solitary_beach_{ratio:g}.png")
+        (args.out / f"solitary_beach_{ratio:g}.json").write_text(json.dumps(res, indent=2))
+        print(json.dumps({k: v for k, v in res.items() if k not in ("crest", "jet")}, indent=2), flush=True)
+        merge(args.out)
+    merge(args.out)
     return 0
 
 

@@ -5,12 +5,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def case_args(doc, argv=None):
+def case_args(doc, argv=None, extra=None):
     """--out (figures, JSON), --runs (run folders), --set (deck overrides) of a validation case."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation")
     ap.add_argument("--runs", type=Path, default=ROOT / "runs" / "validation")
     ap.add_argument("--set", dest="sets", action="append", default=[], help="deck override key.path=value")
+    if extra:
+        extra(ap)
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     return args
