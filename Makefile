@@ -43,15 +43,19 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.validation.solitary
 	$(PY) -m wcsph.validation.flap
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(PY) -m wcsph.validation.report
 
-## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip
-## (~10 minutes each; the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer)
+## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip,
+## the three at once on one thread each, logs in runs/beach_*.log (~25 minutes on 2 cores;
+## the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer)
 BEACH_DX ?= 0.01
 validate-beach: $(STAMP)
-	$(PY) -m wcsph.validation.beach --set particles.dx=$(BEACH_DX) --set output.every=0.02
+	mkdir -p runs; for r in 0.2 0.3 0.4; do NUMBA_NUM_THREADS=1 $(PY) -m wcsph.validation.beach --heights $$r \
+	  --set particles.dx=$(BEACH_DX) --set output.every=0.02 > runs/beach_$$r.log 2>&1 & done; wait
+	$(PY) -m wcsph.validation.beach --heights
 	$(PY) -m wcsph.validation.report
 
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (it compiles; ~10 minutes once)
@@ -63,9 +67,11 @@ $(PYSPH_VENV)/.installed:
 	touch $@
 
 ## error against solve time, wcsph's options and resolutions beside PySPH's dam break, on Dask (~15 min),
-## and the solitary wave's (~20 min): docs/validation/pareto_*.{png,csv,json}; points already run are skipped
+## the square column's (~5 min) and the solitary wave's (~20 min): docs/validation/pareto_*.{png,csv,json};
+## points already run are skipped
 pareto: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 
 ## the stability map: CFL, c0/v_max, alpha with and without a filter, h/dx, each point classed by the solver

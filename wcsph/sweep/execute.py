@@ -10,8 +10,9 @@ existing cluster instead (its workers must see the same file system).
 
 A finished point leaves ``point.json`` in its folder; a second run of the
 sweep reuses it and only runs the points without one (or, with
-``rerun_failed``, those that did not finish ``done``).  A point whose base
-deck has changed since (its text's hash) is run again.  ``table.csv`` is
+``rerun_failed``, those that did not finish ``done``).  A point whose deck,
+overrides applied, has changed since (a hash of it) is run again; a comment,
+the name or the variants of the base deck do not count.  ``table.csv`` is
 rewritten (atomically) as each point arrives.
 """
 import csv

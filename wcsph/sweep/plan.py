@@ -31,6 +31,7 @@ the sweep at once with the sweep key and the deck key named.
 """
 import hashlib
 import itertools
+import json
 import os
 import re
 from dataclasses import dataclass, field
@@ -77,7 +78,7 @@ class Point:
     overrides: dict            # key path -> value (what distinguishes this point)
     sets: list                 # every --set string, the fixed [set] first
     folder: Path
-    deck_sha: str = ""         # of the base deck's text: a point run from another deck is run again
+    deck_sha: str = ""         # of the point's whole deck: a point whose deck changed is run again
 
 
 @dataclass
@@ -129,7 +130,6 @@ def load_plan(path, out=None, workers=None, threads=None):
         spec.cluster.workers = workers
     out_dir = Path(out) if out else Path(spec.out) if spec.out else Path("runs") / spec.name
     base = read_toml(deck_path)
-    deck_sha = hashlib.sha1(deck_path.read_bytes()).hexdigest()[:12]
     fixed = [f"{k}={literal(v)}" for k, v in spec.set.items()]
     keys = []
     for grid in grids:
@@ -150,11 +150,17 @@ def load_plan(path, out=None, workers=None, threads=None):
             seen.add(label)
             sets = fixed + [f"{k}={literal(v)}" for k, v in over.items()]
             try:
-                validate(_copy(base), sets)
+                deck = validate(_copy(base), sets)
             except DeckError as e:
                 raise DeckError([(f"point {label}: {p}", v, a) for p, v, a in e.problems]) from None
-            points.append(Point(label, over, sets, out_dir / "points" / label, deck_sha))
+            points.append(Point(label, over, sets, out_dir / "points" / label, deck_identity(deck)))
     return Plan(spec.name, deck_path, out_dir, points, spec.run, spec.cluster, keys, spec.report)
+
+
+def deck_identity(deck):
+    """A hash of what a point runs: its deck with the overrides applied, without names, comments or variants."""
+    data = deck.model_dump(mode="json", exclude={"name", "description", "variants", "derived"})
+    return hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()[:12]
 
 
 def _copy(data):

@@ -70,17 +70,29 @@ def main():
                 f"{sol['wall_s']:.0f} s.", ""]
     beach = _load("solitary_beach.json")
     if beach:
-        out += ["## Cases 5 to 7: solitary wave on a 1:15 beach (the paper's figures 9 and 11), first results", "",
+        out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
                 "![beach](validation/solitary_beach.png)", "",
-                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev. |",
-                "|---|---|---|---|---|---|---|"]
+                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev. | "
+                "jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|"]
         for r in beach:
+            jet = r.get("jet") or []
+            peak = (f"{max(j['u_tip'] for j in jet) / (9.81 * r['h_b']) ** 0.5:.2f} ({len(jet)} frames)"
+                    if jet and r.get("h_b") else "")
             out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m | {r['x_b']:.2f} | {r['h_b']:.3f} | {r['Hb_over_hb']:.2f} "
                        f"({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} ({r['grilli_type']}) | "
-                       f"{r.get('green_max_rel_dev', float('nan')):.1%} |")
-        out += ["", "Only H0/h0 = 0.4, at twice the paper's dx, has been run so far (`python -m wcsph.validation.beach",
-                "--set particles.dx=0.01`). Goal for Green's law: within 10 % before breaking. The variants 0.2 and 0.3,",
-                "the jet-tip velocity (figure 10) and figure 11's three-wave comparison are still to come.", ""]
+                       f"{r.get('green_max_rel_dev', float('nan')):.1%} | {peak} |")
+        xb = [(r["H0"] / r["h0"], r["x_b"]) for r in beach if r.get("x_b") is not None]
+        if len(xb) > 1:
+            order = all(b[1] < a[1] for a, b in zip(xb, xb[1:]))
+            out += ["", "Figure 11's finding, the higher wave breaks farther offshore: "
+                    + ("**reproduced**" if order else "**not reproduced**") + " (x_b = "
+                    + ", ".join(f"{x:.2f} m at {h:.1f}" for h, x in xb) + ")."]
+        if (VAL / "solitary_beach_jet.png").exists():
+            out += ["", "Figure 10, the horizontal velocity of the plunging jet's tip against its distance from the "
+                    "breaking point (no measured data ship with the project to compare with: Li & Raichlen 2003 and "
+                    "the paper's ISPH curve are in figures only):", "", "![jet](validation/solitary_beach_jet.png)"]
+        out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s). Goal for "
+                "Green's law: within 10 % before breaking.", ""]
     out += _pareto_section()
     out += _stability_section()
     (DOCS / "validation.md").write_text("\n".join(out))
@@ -94,7 +106,8 @@ def _pct(v):
 
 def _pareto_section():
     out = []
-    for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_solitary", "case 4, the solitary wave")):
+    for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_issa", "case 2, the square column"),
+                       ("pareto_solitary", "case 4, the solitary wave")):
         res = _load(f"{name}.json")
         if not res:
             continue
@@ -103,6 +116,22 @@ def _pareto_section():
                 "Each point is one run, on one thread, its solve time without compilation. The front joins the "
                 "points that no other point beats on both time and error. Full table: "
                 f"[`{name}.csv`](validation/{name}.csv).", ""]
+        req = res.get("cheapest_meeting_requirement")
+        bounds = ", ".join(f"{q.get('label', q['column'])} <= {_pct(q['goal'])}" for q in res.get("requirement", []))
+        out += [f"**Cheapest point meeting every goal** ({bounds}): "
+                + (f"`{req['point'].rsplit('-', 1)[0]}`, {req['step_wall_s']:.2f} s, errors "
+                   + ", ".join(f"{k} {_pct(v)}" for k, v in req["errors"].items()) + "; the shipped deck uses it."
+                   if req else "none."), ""]
+        same = res.get("same_resolution", [])
+        if same:
+            out += ["Like for like, PySPH and wcsph at the same dx (same physics; PySPH picks its own adaptive time step):",
+                    "", "| dx | wcsph point | PySPH time | wcsph time | PySPH / wcsph | steps, PySPH / wcsph | "
+                    "per particle-step, wcsph / PySPH |", "|---|---|---|---|---|---|---|"]
+            for q in same:
+                out.append(f"| {q['dx']:g} | `{q['wcsph_point'].split('_')[0]}` | {q['pysph_step_wall_s']:.2f} s | "
+                           f"{q['wcsph_step_wall_s']:.2f} s | {q['ratio']:.2f} | {q['pysph_steps']} / {q['wcsph_steps']} | "
+                           f"{q['per_particle_step_ratio']:.2f} |")
+            out.append("")
         for panel in res["panels"]:
             c = panel["cheapest_within_goal"]
             out += [f"**{panel['label']}** (goal {_pct(panel['goal'])}): the front is "
