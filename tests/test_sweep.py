@@ -120,6 +120,8 @@ def test_a_changed_base_deck_runs_its_points_again(tmp_path):
     assert wcsph("sweep", str(path), "--out", str(out), "--workers", "1").returncode == 0
     again = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
     assert "1 done before, 0 to run" in again.stdout
+    deck.write_text("# a comment does not change what runs\n" + deck.read_text())
+    assert "1 done before, 0 to run" in wcsph("sweep", str(path), "--out", str(out), "--workers", "1").stdout
     deck.write_text(deck.read_text().replace("alpha = 0.3", "alpha = 0.5"))
     changed = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
     assert changed.returncode == 0 and "0 done before, 1 to run" in changed.stdout
