@@ -148,3 +148,14 @@ def test_full_disk_is_a_clear_error_and_the_checkpoint_survives(tmp_path):
         ET.parse(out / "particles.pvd")
     finally:
         subprocess.run(["umount", str(mnt)], capture_output=True)
+
+
+def test_atomic_files_get_the_usual_permissions(tmp_path):
+    import os
+
+    from wcsph.io import atomic
+
+    atomic.write_text(tmp_path / "a.txt", "x")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask

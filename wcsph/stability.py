@@ -69,13 +69,9 @@ def plot(rows, plan, path):
         ax.set_ylabel(ykey)
     handles = [Patch(color=COLOURS[c], label=c) for c in CLASSES] + [Patch(color=COLOURS[None], label="timeout/error")]
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8)
-    fig.suptitle(f"{plan.name}: class of each point (others as the shipped deck)")
+    fig.suptitle(f"{plan.name}: class of each point (every other setting as in the sweep file)")
     fig.tight_layout(rect=(0, 0.06, 1, 1))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name("." + path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
+    atomic.save_figure(fig, path)
 
 
 def _order(v):

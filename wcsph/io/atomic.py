@@ -5,6 +5,10 @@ import tempfile
 from pathlib import Path
 
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
 def replace_atomic(path, write, suffix=".tmp"):
     """Call ``write(tmp_path)`` then rename onto ``path`` (same folder, so the rename is atomic).
 
@@ -15,6 +19,7 @@ def replace_atomic(path, write, suffix=".tmp"):
     os.close(fd)
     try:
         write(tmp)
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; a finished file gets the usual permissions
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -36,3 +41,13 @@ def write_text(path, text):
 
 def write_json(path, data):
     write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+
+
+def save_figure(fig, path, dpi=110):
+    """A matplotlib figure to PNG, atomically, and closed."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    replace_atomic(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format="png"), suffix=".png")
+    plt.close(fig)

@@ -144,11 +144,7 @@ def plot(rows, specs, path, title):
     axes[0][0].legend(fontsize=7, loc="best")
     fig.suptitle(title)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name("." + path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
+    atomic.save_figure(fig, path)
 
 
 def write_csv(rows, path):

@@ -128,7 +128,7 @@ def plot(results, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    fig, ax = plt.subplots(figsize=(7, 4))
     for r in results:
         x, H = np.array(r["crest"]["x"]), np.array(r["crest"]["H"])
         line, = ax.plot(x, H / r["h0"], label=f"H0/h0 = {r['H0'] / r['h0']:.1f}" +
@@ -142,11 +142,16 @@ def plot(results, path):
     ax.axvline(results[0]["x_toe"], color="0.5", lw=0.8)
     ax.set(xlabel="x [m] (toe of the 1:15 slope at the grey line)", ylabel="crest height / h0",
            title="Cases 5 and 7: crest height along the slope (dashed: Green's law; dotted: x_b)")
+    _finish(fig, ax, path)
+
+
+def _finish(fig, ax, path):
+    from wcsph.io.atomic import save_figure
+
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save_figure(fig, path, dpi=120)
 
 
 def jet_tip(run_dir, deck, res):
@@ -196,7 +201,7 @@ def plot_jet(results, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4), dpi=120)
+    fig, ax = plt.subplots(figsize=(6, 4))
     for r in results:
         jet = r.get("jet") or []
         if not jet or not r.get("h_b"):
@@ -206,11 +211,7 @@ def plot_jet(results, path):
                 label=f"H0/h0 = {r['H0'] / r['h0']:.1f} (dx = {r['dx']:g} m)")
     ax.set(xlabel="(x_tip - x_b) / h_b", ylabel="u_tip / sqrt(g h_b)",
            title="Case 6: horizontal velocity of the plunging jet tip")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _finish(fig, ax, path)
 
 
 def snapshots(run_dir, res, out):
