@@ -125,3 +125,16 @@ def test_a_changed_base_deck_runs_its_points_again(tmp_path):
     deck.write_text(deck.read_text().replace("alpha = 0.3", "alpha = 0.5"))
     changed = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
     assert changed.returncode == 0 and "0 done before, 1 to run" in changed.stdout
+
+
+def test_sweep_on_an_existing_scheduler(tmp_path):
+    from dask.distributed import LocalCluster
+
+    text = SWEEP.split("[[cases]]")[0].replace("[0.0057, 0.00475]", "[0.0057]")
+    path = _write(tmp_path, text)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        r = wcsph("sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler", cluster.scheduler_address)
+        assert r.returncode == 0, r.stderr
+        assert "point-tiny" in cluster.scheduler.task_prefixes  # the point ran as a task of that cluster
+    rows = list(csv.DictReader((tmp_path / "out" / "table.csv").open()))
+    assert [row["status"] for row in rows] == ["done"]

@@ -111,8 +111,9 @@ def plot(rows, specs, path, title):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
-    fig, axes = plt.subplots(1, len(specs), figsize=(6.2 * len(specs), 4.8), squeeze=False)
+    fig, axes = plt.subplots(1, len(specs), figsize=(5.6 * len(specs) + 2.2, 4.8), squeeze=False)
     variants = sorted({r["point"].split("_")[0] for r in rows if r.get("code", "wcsph") == "wcsph"})
     cmap = plt.get_cmap("tab10")
     for ax, spec in zip(axes[0], specs):
@@ -132,18 +133,23 @@ def plot(rows, specs, path, title):
             ax.step([p["step_wall_s"] for p in fr], [p["error"] for p in fr], where="post", color="crimson",
                     lw=2.2, alpha=0.5, label="wcsph Pareto front")
         if spec.get("goal"):
-            ax.axhline(spec["goal"], color="grey", ls=":", lw=1, label=f"goal {spec['goal']:.3g}")
+            ax.axhline(spec["goal"], color="grey", ls=":", lw=1, label="the case's goal")
         blown = [r for r in rows if r.get("status") not in ("done", None)]
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.yaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("solve time [s] (one thread, compilation excluded)")
         ax.set_ylabel(spec["label"])
         ax.grid(True, which="both", alpha=0.3)
+        note = f"goal {spec['goal']:.3g}" if spec.get("goal") else ""
         if blown:
-            ax.set_title(f"{len(blown)} point(s) did not finish (see the CSV)", fontsize=8)
-    axes[0][0].legend(fontsize=7, loc="best")
+            note += f"; {len(blown)} point(s) did not finish (see the CSV)"
+        ax.set_title(note, fontsize=9)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="center right")
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 0.84, 1))
     atomic.save_figure(fig, path)
 
 
