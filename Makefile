@@ -44,6 +44,7 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.validation.flap
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(PY) -m wcsph.validation.report
@@ -67,11 +68,12 @@ $(PYSPH_VENV)/.installed:
 	touch $@
 
 ## error against solve time, wcsph's options and resolutions beside PySPH's dam break, on Dask (~15 min),
-## the square column's (~5 min) and the solitary wave's (~20 min): docs/validation/pareto_*.{png,csv,json};
+## the square column's (~5 min), the flap's (~15 min) and the solitary wave's (~20 min): docs/validation/pareto_*;
 ## points already run are skipped
 pareto: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 
 ## the stability map: CFL, c0/v_max, alpha with and without a filter, h/dx, each point classed by the solver

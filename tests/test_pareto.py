@@ -43,3 +43,14 @@ def test_pysph_ratio_is_taken_at_equal_or_lower_error():
     (q,) = res["pysph_over_wcsph_at_equal_error"]
     assert q["wcsph_point"] == "a_2" and math.isclose(q["speedup"], 5.0)
     assert res["cheapest_within_goal"]["point"] == "b_2"
+
+
+def test_wave_height_scores_have_scalars_for_sweep_tables(monkeypatch):
+    import wcsph.validation.flap as flap
+    from wcsph.compare import _wave_height
+
+    monkeypatch.setattr(flap, "score", lambda run_dir, deck, gauge: ({"H_ratio": [0.9, 1.02], "T_ratio": [1.0, 0.995]},
+                                                                     None))
+    res = _wave_height("run", None, type("Ref", (), {"gauge": "g"})())
+    assert res["H_ratio_2"] == 0.9 and res["H_ratio_3"] == 1.02 and res["T_ratio_3"] == 0.995
+    assert math.isclose(res["H_error_max"], 0.1) and math.isclose(res["T_error_max"], 0.005)

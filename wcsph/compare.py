@@ -33,6 +33,11 @@ def _wave_height(run_dir, deck, ref):
     from wcsph.validation.flap import score
 
     res, _ = score(run_dir, deck, gauge=ref.gauge)
+    for key in ("H_ratio", "T_ratio"):  # scalars too, for sweep tables: waves 2 and 3, and the worst
+        vals = res.get(key, [])
+        for i, v in enumerate(vals):
+            res[f"{key}_{i + 2}"] = v
+        res[f"{key[0]}_error_max"] = max((abs(1 - v) for v in vals), default=float("nan"))
     return res
 
 

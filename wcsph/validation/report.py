@@ -107,6 +107,7 @@ def _pct(v):
 def _pareto_section():
     out = []
     for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_issa", "case 2, the square column"),
+                       ("pareto_flap", "case 3, the flap wavemaker"),
                        ("pareto_solitary", "case 4, the solitary wave")):
         res = _load(f"{name}.json")
         if not res:
