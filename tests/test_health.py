@@ -107,3 +107,17 @@ def test_a_lower_noise_limit_classes_the_default_deck_noisy(tmp_path):
     assert r.returncode == 0
     assert "noisy" in r.stderr
     assert json.loads((tmp_path / "run.json").read_text())["health"]["class"] == "noisy"
+
+
+def test_too_low_a_sound_speed_leaks_and_a_zero_leak_limit_stops_it_at_once(tmp_path):
+    # c0 = 3 v_max: the fluid is soft enough for particles to be pushed through the wall at impact;
+    # a leaked particle then leaves the domain (exit 3), and the run is classed by its cause
+    sets = ["--set", "particles.dx=0.00285", "--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.1"]
+    r = wcsph("run", DAM, *sets, "--out", str(tmp_path / "a"), "--quiet")
+    health = json.loads((tmp_path / "a" / "run.json").read_text())["health"]
+    assert r.returncode == 3 and "Traceback" not in r.stderr
+    assert health["class"] == "leaking" and health["leaked_max"] >= 1
+    r = wcsph("run", DAM, *sets, "--set", "checks.leak_stop=0.0", "--out", str(tmp_path / "b"), "--quiet")
+    assert r.returncode == 3
+    assert "particles through a wall" in r.stderr and "checks.leak_stop" in r.stderr
+    assert json.loads((tmp_path / "b" / "run.json").read_text())["health"]["class"] == "leaking"

@@ -185,8 +185,8 @@ class Checks(Model):
     noisy: Pos = Field(0.1, description="a run whose mean pressure noise (median over fluid particles of |p minus "
                        "its kernel mean|, over rho0 v_max^2; sampled every output.every) exceeds this is classed noisy")
     noise_stop: Pos = Field(0.5, description="stop (exit 3) when the pressure noise of a sample exceeds this")
-    leak_stop: Fraction = Field(0.001, description="stop (exit 3) when more than this fraction of the fluid "
-                                "particles is through a wall; any at all class the run leaking")
+    leak_stop: Fraction = Field(0.01, description="stop (exit 3) when more than this fraction of the fluid "
+                                "particles is through a wall; any at all class the run leaking (with a warning)")
 
 
 # --- wavemakers ------------------------------------------------------------------------------

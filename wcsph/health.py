@@ -19,10 +19,11 @@ particles through a wall
     a wall polyline (:func:`wcsph.geometry.through_walls`).
 
 The class of a run (``run.json["health"]["class"]``), worst first:
-  blown_up  stopped by a check (non-finite value, density band, domain,
-            too much pressure noise, step count): exit code 3
-  leaking   fluid particles went through a wall; more than ``checks.leak_stop``
-            of them stop the run (exit code 3)
+  leaking   fluid particles went through a wall, whether or not the run then
+            stopped (more than ``checks.leak_stop`` of them stop it; a leaked
+            particle usually goes on to leave the domain or its density band)
+  blown_up  stopped by a check without a leak before (non-finite value,
+            density band, domain, too much pressure noise, step count): exit 3
   noisy     the mean pressure noise of the samples exceeded ``checks.noisy``
   stable    none of these
 """
@@ -116,12 +117,10 @@ class Health:
         noise = np.asarray(self.noise, float)
         mean = float(np.mean(noise)) if noise.size else 0.0
         leaked_max = max(self.leaked, default=0)
-        if stopped_by == LEAK:
+        if stopped_by == LEAK or leaked_max > 0:  # what went through a wall is what then blows up
             cls = "leaking"
         elif stopped_by is not None:
             cls = "blown_up"
-        elif leaked_max > 0:
-            cls = "leaking"
         elif mean > self.noisy:
             cls = "noisy"
         else:

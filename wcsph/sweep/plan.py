@@ -158,8 +158,12 @@ def load_plan(path, out=None, workers=None, threads=None):
 
 
 def deck_identity(deck):
-    """A hash of what a point runs: its deck with the overrides applied, without names, comments or variants."""
-    data = deck.model_dump(mode="json", exclude={"name", "description", "variants", "derived"})
+    """A hash of what a point runs: its deck with the overrides applied.
+
+    Left out: names, comments, variants, and the run-time ``checks`` (they stop a run, they do not
+    change one that finishes; ``--rerun-failed`` retries the points they stopped).
+    """
+    data = deck.model_dump(mode="json", exclude={"name", "description", "variants", "derived", "checks"})
     return hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()[:12]
 
 
