@@ -2,11 +2,12 @@
 
 From a run of ``decks/solitary_beach.toml`` (gauges ``crest``; frames):
   crest height along the slope  against Green's law H ~ h^(-1/4), anchored at the toe
-  breaking point x_b, depth h_b  where the crest is highest before it collapses (the usual breaking
-                                 point); x_face: the first frame whose front face is steeper than
-                                 3 (72 deg, the surface dropping 3 dx per dx ahead of the crest)
+  breaking point x_b, depth h_b  the first frame whose front face is vertical: steeper than 3 (72 deg,
+                                 the surface dropping 3 dx per dx ahead of the crest); x_crest_max:
+                                 where the crest is highest (flat near breaking, so ill-conditioned)
   breaker type                   plunging if a jet overturns: fluid above still-water level over an air
-                                 gap of more than 4 dx, in a column 1.5 dx wide ahead of the crest
+                                 gap of more than 3 dx, in a column 1.5 dx wide ahead of the crest, in
+                                 two frames or more
 and compares them with Grilli et al. (1997): S0 = 1.521 s / sqrt(H0/h0) (plunging for
 0.025 < S0 < 0.30), Hb/hb = 0.841 exp(6.421 S0)  [constants recalled in ANALYTIC.md; verify].
 """
@@ -43,8 +44,8 @@ def _surface(x, y, dx, xs):
     return np.array([y[a:b].max() if b > a else np.nan for a, b in zip(lo, hi)])
 
 
-def _overturned(x, y, dx, x_c, bed, level):
-    """True where a column ahead of the crest has fluid above still water over an air gap > 4 dx."""
+def _overturned(x, y, dx, x_c, bed, level, gap=3.0):
+    """True where a column ahead of the crest has fluid above still water over an air gap > ``gap`` dx."""
     for xc in np.arange(x_c, x_c + 0.3, dx):
         sel = np.abs(x - xc) < 0.75 * dx
         ys = np.sort(y[sel])
@@ -52,7 +53,7 @@ def _overturned(x, y, dx, x_c, bed, level):
         if ys.size > 3:
             gaps = np.diff(ys)
             j = int(np.argmax(gaps))
-            if gaps[j] > 4 * dx and ys[j + 1] > level:
+            if gaps[j] > gap * dx and ys[j + 1] > level:
                 return True
     return False
 
@@ -71,7 +72,7 @@ def score(run_dir, deck):
     entries = _frames(run_dir)
     _, cr = read_csv(run_dir / "crest.csv")
     x_face = t_face = None
-    plunging = False
+    overturned = 0
     track = []
     for t, f in entries:
         if t < 0.5:
@@ -88,18 +89,22 @@ def score(run_dir, deck):
         if x_face is None and drop > 3.0:
             x_face, t_face = x_c, t
         if _overturned(x, y, dx, x_c, bed, level):
-            plunging = True
+            overturned += 1
         if depth(x_c) <= 0.0:
             break
-    x_b = t_b = None
+    x_peak = t_peak = None
     if track:
         tr = np.array(track)
         k = int(np.argmax(tr[:, 2]))
-        t_b, x_b = float(tr[k, 0]), float(tr[k, 1])
+        t_peak, x_peak = float(tr[k, 0]), float(tr[k, 1])
+    # the breaking point: the first vertical front face (the issue's definition); the highest crest otherwise
+    x_b, t_b = (x_face, t_face) if x_face is not None else (x_peak, t_peak)
+    plunging = overturned >= 2  # an air gap under a jet in two frames or more, not one stray particle
     S0 = 1.521 * s / math.sqrt(H0 / h0)
     grilli_type = "spilling" if S0 < 0.025 else "plunging" if S0 < 0.30 else "surging" if S0 < 0.37 else "none"
     res = dict(H0=H0, h0=h0, slope=s, x_toe=x_toe, S0=S0, grilli_type=grilli_type,
                grilli_Hb_over_hb=0.841 * math.exp(6.421 * S0), x_b=x_b, t_b=t_b, x_face=x_face, t_face=t_face,
+               x_crest_max=x_peak, t_crest_max=t_peak, overturned_frames=overturned,
                breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"))
     # crest height along the slope, Green's law anchored at the toe
     ok = np.isfinite(cr["eta_crest"]) & (cr["x_crest"] > w.x0 + 0.5) & (cr["eta_crest"] > 0.5 * H0)
@@ -113,7 +118,10 @@ def score(run_dir, deck):
     sel = (xc > x_toe + 0.1) & (xc < upto - 0.1)
     green = H_toe * (np.array([depth(v) for v in xc[sel]]) / depth(x_toe)) ** -0.25
     if sel.any():
-        res.update(green_max_rel_dev=float(np.max(np.abs(hc[sel] / green - 1))), H_toe=H_toe)
+        dev = np.abs(hc[sel] / green - 1)
+        gradual = np.array([depth(v) for v in xc[sel]]) >= 0.5 * h0  # before rapid shoaling (Synolakis 1993)
+        res.update(green_max_rel_dev=float(np.max(dev)), H_toe=H_toe,
+                   green_max_rel_dev_gradual=float(np.max(dev[gradual])) if gradual.any() else float("nan"))
     if x_b is not None:
         h_b = depth(x_b)
         H_b = float(np.interp(x_b, xc, hc))
@@ -155,22 +163,23 @@ def _finish(fig, ax, path):
 
 
 def jet_tip(run_dir, deck, res):
-    """Horizontal velocity of the plunging jet's tip after the breaking point (the paper's figure 10).
+    """Horizontal velocity of the plunging jet's tip (the paper's figure 10).
 
     In each frame from t_b on, the crest is the highest fluid particle; the jet is the fluid ahead of
     it (within 0.5 m) higher than H0/4 above still water, and its tip the mean of its 5 foremost
-    particles, whose mean u is the tip velocity.  The track ends when no such fluid is left (the jet
-    has fallen into the water ahead), the tip stops advancing or it reaches the still shoreline.
+    particles, whose mean u is the tip velocity.  The track runs from t_b to the last frame in which
+    the breaker analysis still finds an air gap under the jet (:func:`_overturned`): the jet is
+    only a few particles thick at dx = 1 cm, so the gap is the surer sign that it still flies.
     """
     import meshio
 
     if res.get("t_b") is None:
         return []
     level = next(f.level for f in deck.fluid if f.kind == "still_water")
-    w = deck.wavemaker
+    w, dx = deck.wavemaker, deck.particles.dx
     x_toe, slope = _beach(deck)
-    x_shore = x_toe + level / slope  # past it the tip is the run-up tongue, not a jet
-    out = []
+    bed = lambda v: max(0.0, (v - x_toe) * slope)  # noqa: E731
+    out, last_gap = [], -1
     for t, f in _frames(run_dir):
         if t < res["t_b"] - 1e-9:
             continue
@@ -183,11 +192,13 @@ def jet_tip(run_dir, deck, res):
         if jet.size < 5:
             break
         tip = jet[np.argsort(x[jet])[-5:]]
-        x_tip = float(np.mean(x[tip]))
-        if (out and x_tip <= out[-1]["x_tip"]) or x_tip >= x_shore:
+        out.append(dict(t=t, x_tip=float(np.mean(x[tip])), y_tip=float(np.mean(y[tip])),
+                        u_tip=float(np.mean(u[tip]))))
+        if _overturned(x, y, dx, float(x[i]), bed, level):
+            last_gap = len(out) - 1
+        elif len(out) - 1 - last_gap > 5:  # 5 frames without a gap: the jet has landed
             break
-        out.append(dict(t=t, x_tip=x_tip, y_tip=float(np.mean(y[tip])), u_tip=float(np.mean(u[tip]))))
-    return out
+    return out[:last_gap + 1]
 
 
 def _frames(run_dir):
@@ -218,9 +229,12 @@ def snapshots(run_dir, res, out):
     """Particle pictures of the breaking zone, before, at and after the breaking point (the paper's figure 9)."""
     from wcsph.render import render_frames
 
+    for old in out.parent.glob(f"{out.stem}_t*.png"):  # an earlier scoring's pictures
+        old.unlink()
     if res.get("t_b") is None:
         return []
-    times = [round(res["t_b"] + dt, 3) for dt in (-0.2, 0.0, 0.15, 0.3)]
+    last = _frames(run_dir)[-1][0]
+    times = sorted({min(round(res["t_b"] + dt, 3), last) for dt in (-0.2, 0.0, 0.15, 0.3)})
     x_b = res["x_b"]
     bed = (x_b - 0.6 - res["x_toe"]) * res["slope"]
     window = (x_b - 0.6, x_b + 0.9, max(0.0, bed - 0.02), res["h0"] + 1.6 * res["H0"])
@@ -247,14 +261,23 @@ def merge(out):
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
-    args = case_args(__doc__, argv, extra=lambda ap: ap.add_argument(
-        "--heights", type=float, nargs="*", default=[0.2, 0.3, 0.4], help="H0/h0 of the runs [0.2 0.3 0.4]"))
+    def extra(ap):
+        ap.add_argument("--heights", type=float, nargs="*", default=[0.2, 0.3, 0.4], help="H0/h0 [0.2 0.3 0.4]")
+        ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
+
+    args = case_args(__doc__, argv, extra=extra)
     for ratio in args.heights:  # each height its own JSON, so heights may run in parallel processes
-        sets = list(args.sets) + [f"wavemaker.height={ratio * 0.2!r}"]
+        sets = [f"wavemaker.height={ratio * 0.2!r}"] + (["time.t_end=7.0"] if ratio < 0.25 else []) + list(args.sets)
+        # (the lowest wave is the slowest: it breaks after the deck's t_end = 6 s)
         run_dir = args.runs / f"solitary_beach_{ratio:g}"
-        deck, scene, info = fresh_run(DECK, sets, run_dir)
+        if args.score_only:
+            from wcsph.deck_load import load_deck
+
+            deck, info = load_deck(run_dir / "resolved.toml"), json.loads((run_dir / "run.json").read_text())
+        else:
+            deck, scene, info = fresh_run(DECK, sets, run_dir)
         res = score(run_dir, deck)
-        res["jet"] = jet_tip(run_dir, deck, res)
+        res["jet"] = jet_tip(run_dir, deck, res) if res["breaker"] == "plunging" else []
         res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
                    frame_every=deck.output.every)
         res["snapshots"] = snapshots(run_dir, res, args.out / f"solitary_beach_{ratio:g}.png")

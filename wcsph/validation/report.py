@@ -72,21 +72,27 @@ def main():
     if beach:
         out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
                 "![beach](validation/solitary_beach.png)", "",
-                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev. | "
-                "jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|"]
+                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev.: "
+                "toe to x_b / where h >= h0/2 | jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|"]
         for r in beach:
             jet = r.get("jet") or []
             peak = (f"{max(j['u_tip'] for j in jet) / (9.81 * r['h_b']) ** 0.5:.2f} ({len(jet)} frames)"
                     if jet and r.get("h_b") else "")
-            out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m | {r['x_b']:.2f} | {r['h_b']:.3f} | {r['Hb_over_hb']:.2f} "
-                       f"({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} ({r['grilli_type']}) | "
-                       f"{r.get('green_max_rel_dev', float('nan')):.1%} | {peak} |")
-        xb = [(r["H0"] / r["h0"], r["x_b"]) for r in beach if r.get("x_b") is not None]
-        if len(xb) > 1:
-            order = all(b[1] < a[1] for a, b in zip(xb, xb[1:]))
-            out += ["", "Figure 11's finding, the higher wave breaks farther offshore: "
-                    + ("**reproduced**" if order else "**not reproduced**") + " (x_b = "
-                    + ", ".join(f"{x:.2f} m at {h:.1f}" for h, x in xb) + ")."]
+            how = "" if r.get("x_face") is not None else " (highest crest: no vertical face)"
+            out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m | {r['x_b']:.2f}{how} | {r['h_b']:.3f} | "
+                       f"{r['Hb_over_hb']:.2f} ({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} "
+                       f"({r['grilli_type']}) | {r.get('green_max_rel_dev', float('nan')):.1%} / "
+                       f"{r.get('green_max_rel_dev_gradual', float('nan')):.1%} | {peak} |")
+        faces = [(r["H0"] / r["h0"], r["x_face"]) for r in beach if r.get("x_face") is not None]
+        if len(faces) > 1:
+            order = all(b[1] < a[1] for a, b in zip(faces, faces[1:]))
+            out += ["", "Figure 11's finding, the higher wave breaks farther offshore, among the waves that form a "
+                    "vertical face: " + ("**reproduced**" if order else "**not reproduced**") + " (x_b = "
+                    + ", ".join(f"{x:.2f} m at H0/h0 = {h:.1f}" for h, x in faces) + ")."]
+        shots = sorted(VAL.glob("solitary_beach_0.4_t*.png"))
+        if shots:
+            out += ["", "Figure 9, H0/h0 = 0.4 before, at and after breaking (fluid coloured by speed):", ""]
+            out += [f"![{p.stem}](validation/{p.name})" for p in shots]
         if (VAL / "solitary_beach_jet.png").exists():
             out += ["", "Figure 10, the horizontal velocity of the plunging jet's tip against its distance from the "
                     "breaking point (no measured data ship with the project to compare with: Li & Raichlen 2003 and "
