@@ -46,7 +46,9 @@ def issa(out_dir, runs_dir):
     from wcsph.validation.surge import nondimensional, score
 
     run_dir = runs_dir / "dam_break_issa"
-    deck, _, info = fresh_run(ISSA, [], run_dir)
+    from wcsph.deck_load import read_toml, variant_overrides
+
+    deck, _, info = fresh_run(ISSA, variant_overrides(read_toml(ISSA), "paper"), run_dir)  # the paper's table 2
     a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
     _, d = read_csv(run_dir / "surge_front.csv")
     T, Z = nondimensional(d["t"], d["x_front"], a, a)
