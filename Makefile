@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long bench-viscosity validate validate-beach pareto stability schema clean
+.PHONY: venv run test bench bench-long bench-viscosity bench-pysph validate validate-beach pareto stability schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +46,7 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(PY) -m wcsph.validation.report
 
@@ -75,6 +76,11 @@ pareto: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
+
+## wcsph against PySPH at the paper's a/50, alone on the machine: medians of 3 alternating runs (~5 min)
+bench-pysph: $(STAMP) $(PYSPH_VENV)/.installed
+	$(PY) -m wcsph.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 
 ## the stability map: CFL, c0/v_max, alpha with and without a filter, h/dx, each point classed by the solver
 stability: $(STAMP)

@@ -132,7 +132,7 @@ def test_sweep_on_an_existing_scheduler(tmp_path):
 
     text = SWEEP.split("[[cases]]")[0].replace("[0.0057, 0.00475]", "[0.0057]")
     path = _write(tmp_path, text)
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
         r = wcsph("sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler", cluster.scheduler_address)
         assert r.returncode == 0, r.stderr
         assert "point-tiny" in cluster.scheduler.task_prefixes  # the point ran as a task of that cluster

@@ -4,6 +4,7 @@ The deck's ``[reference]`` table says what to compare (``kind``):
   surge_front  surge front against an experiment (RMS and max relative error, with and without the best shift)
   solitary     crest height, celerity and profile of a piston-made solitary wave against sech^2
   wave_height  wave heights and periods at a gauge against a regular wavemaker's target
+  breaking     breaking point, breaker type and Green's law shoaling of a solitary wave on a beach
 The numbers are printed and written to ``RUN/metrics.json`` (atomically).
 """
 from pathlib import Path
@@ -56,6 +57,13 @@ def compare(run_dir):
         from wcsph.scene import derive
 
         metrics = _solitary(run_dir, deck, ref, derive(deck))
+    elif ref.kind == "breaking":
+        from wcsph.validation.beach import score
+
+        metrics = {k: v for k, v in score(run_dir, deck).items() if not isinstance(v, dict)}
+        metrics["plunging"] = int(metrics["breaker"] == "plunging")
+        if metrics.get("Hb_over_hb") is not None:
+            metrics["Hb_over_hb_vs_grilli"] = metrics["Hb_over_hb"] / metrics["grilli_Hb_over_hb"]
     else:
         metrics = _wave_height(run_dir, deck, ref)
     out = dict(reference=ref.model_dump(), metrics=metrics)

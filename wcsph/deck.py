@@ -321,7 +321,15 @@ class WaveHeightReference(Model):
     gauge: Text
 
 
-Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference], Field(discriminator="kind")]
+class BreakingReference(Model):
+    """A solitary wave breaking on the deck's beach: breaking point, breaker type against Grilli et al. (1997),
+    crest height against Green's law (gauge crest, frames)."""
+
+    kind: Literal["breaking"]
+
+
+Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference, BreakingReference],
+                      Field(discriminator="kind")]
 
 
 class Deck(Model):

@@ -100,6 +100,7 @@ def main():
         out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s). Goal for "
                 "Green's law: within 10 % before breaking.", ""]
     out += _pareto_section()
+    out += _head_to_head()
     out += _stability_section()
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
@@ -114,7 +115,8 @@ def _pareto_section():
     out = []
     for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_issa", "case 2, the square column"),
                        ("pareto_flap", "case 3, the flap wavemaker"),
-                       ("pareto_solitary", "case 4, the solitary wave")):
+                       ("pareto_solitary", "case 4, the solitary wave"),
+                       ("pareto_beach", "cases 5-7, the breaking solitary wave")):
         res = _load(f"{name}.json")
         if not res:
             continue
@@ -158,6 +160,23 @@ def _pareto_section():
                                f"{wp} | {wt} | {sp} |")
                 out.append("")
     return out
+
+
+def _head_to_head():
+    h = _load("pysph_head_to_head.json")
+    if not h:
+        return []
+    m, n, e = h["median_s"], h["steps"], h["surge_front_rms"]
+    return ["### wcsph and PySPH alone on the machine (`make bench-pysph`)", "",
+            f"The dam break at dx = {h['dx']:g} m, each code on one thread, {h['repeats']} alternating runs, "
+            "median solve time:", "",
+            "| code | solve time | steps | surge front RMS | PySPH / this |", "|---|---|---|---|---|",
+            f"| wcsph, CFL 0.2 (the paper's) | {m['wcsph_cfl0.2']:.2f} s | {n['wcsph_cfl0.2']} | {_pct(e['wcsph_cfl0.2'])} | "
+            f"{h['pysph_over_wcsph']['wcsph_cfl0.2']:.2f} |",
+            f"| wcsph, CFL 0.4 | {m['wcsph_cfl0.4']:.2f} s | {n['wcsph_cfl0.4']} | {_pct(e['wcsph_cfl0.4'])} | "
+            f"{h['pysph_over_wcsph']['wcsph_cfl0.4']:.2f} |",
+            f"| PySPH 1.0b2 WCSPH | {m['pysph']:.2f} s | {n['pysph']} | {_pct(e['pysph'])} | 1 |", "",
+            f"Per particle-step wcsph is {h['per_particle_step_wcsph_over_pysph']:.2f} times as fast as PySPH.", ""]
 
 
 def _stability_section():
