@@ -35,9 +35,10 @@ bench-viscosity: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.bench --long 100000
 
-## validation (cases 1, 2, 4 at the paper's resolution, case 3 at d/dx = 20; case 1 also at a/dx = 20, 33, 100),
-## then the Pareto charts and the stability map (their points already run are skipped):
-## CSV, PNG, JSON under docs/validation/ and the report docs/validation.md (about 15 minutes, 45 the first time)
+## validation (cases 1 and 2 with --variant paper, case 3 at d/dx = 20, case 4 at the shipped h0/15; case 1 also
+## at a/dx = 20, 33, 100), then the Pareto charts, wcsph against PySPH alone, and the stability map (sweep
+## points already run are skipped): CSV, PNG, JSON under docs/validation/ and docs/validation.md
+## (about 25 minutes; 90 the first time)
 validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.validation.dambreak
 	$(PY) -m wcsph.validation.solitary
@@ -47,6 +48,7 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
+	$(PY) -m wcsph.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(PY) -m wcsph.validation.report
 

@@ -99,6 +99,7 @@ def main():
                     "the paper's ISPH curve are in figures only):", "", "![jet](validation/solitary_beach_jet.png)"]
         out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s). Goal for "
                 "Green's law: within 10 % before breaking.", ""]
+    out += _cheapest_section()
     out += _pareto_section()
     out += _head_to_head()
     out += _stability_section()
@@ -111,11 +112,35 @@ def _pct(v):
     return "" if v is None else f"{v:.1%}"
 
 
+CASES = (("pareto_dam_break", "1, dam break", "dam_break_martin_moyce.toml", "the paper's settings: `--variant paper`"),
+         ("pareto_issa", "2, square column", "dam_break_issa.toml", "the paper's settings: `--variant paper`"),
+         ("pareto_flap", "3, flap wavemaker", "flap_waves.toml", None),
+         ("pareto_solitary", "4, solitary wave", "solitary_piston.toml", "h0/20: `--variant fine`"),
+         ("pareto_beach", "5-7, breaking on a beach", "solitary_beach.toml", None))
+
+
+def _cheapest_section():
+    """Per case: the cheapest point meeting the goal, and what the shipped deck uses."""
+    out = ["## No more than a scene needs: the cheapest configuration per case", "",
+           "| case | goal | cheapest point meeting it | solve time | the shipped deck |", "|---|---|---|---|---|"]
+    for name, case, deck, variant in CASES:
+        res = _load(f"{name}.json")
+        if not res:
+            continue
+        goal = ", ".join(f"{q.get('label', q['column'])} <= {_pct(q['goal'])}"
+                         for q in res.get("requirement", [])).replace("|", "\\|")
+        c = res.get("cheapest_meeting_requirement")
+        shipped = (f"uses it; {variant}" if c and variant else
+                   "keeps its settings: no point swept meets the goal")
+        out.append(f"| {case} | {goal} | " + (f"`{c['point'].rsplit('-', 1)[0]}`" if c else "none") + " | "
+                   + (f"{c['step_wall_s']:.1f} s" if c else "") + f" | `decks/{deck}` {shipped} |")
+    return out + [""]
+
+
 def _pareto_section():
     out = []
     for name, case in (("pareto_dam_break", "case 1, the dam break"), ("pareto_issa", "case 2, the square column"),
-                       ("pareto_flap", "case 3, the flap wavemaker"),
-                       ("pareto_solitary", "case 4, the solitary wave"),
+                       ("pareto_flap", "case 3, the flap wavemaker"), ("pareto_solitary", "case 4, the solitary wave"),
                        ("pareto_beach", "cases 5-7, the breaking solitary wave")):
         res = _load(f"{name}.json")
         if not res:
@@ -129,7 +154,7 @@ def _pareto_section():
         bounds = ", ".join(f"{q.get('label', q['column'])} <= {_pct(q['goal'])}" for q in res.get("requirement", []))
         out += [f"**Cheapest point meeting every goal** ({bounds}): "
                 + (f"`{req['point'].rsplit('-', 1)[0]}`, {req['step_wall_s']:.2f} s, errors "
-                   + ", ".join(f"{k} {_pct(v)}" for k, v in req["errors"].items()) + "; the shipped deck uses it."
+                   + ", ".join(f"{k} {_pct(v)}" for k, v in req["errors"].items()) + "."
                    if req else "none."), ""]
         same = res.get("same_resolution", [])
         if same:
