@@ -147,7 +147,9 @@ def _pareto_section():
             continue
         out += [f"## Speed against accuracy: {case} (`make pareto`)", "",
                 f"![pareto](validation/{name}.png)", "",
-                "Each point is one run, on one thread, its solve time without compilation. The front joins the "
+                "Each point is one run, on one thread, its solve time without compilation, beside another point "
+                "on the second core of a shared 2-core machine (single timings there vary by 30 % or more; the "
+                "head-to-head section below times wcsph and PySPH alone). The front joins the "
                 "points that no other point beats on both time and error. Full table: "
                 f"[`{name}.csv`](validation/{name}.csv).", ""]
         req = res.get("cheapest_meeting_requirement")
@@ -192,7 +194,7 @@ def _head_to_head():
     if not h:
         return []
     m, n, e = h["median_s"], h["steps"], h["surge_front_rms"]
-    return ["### wcsph and PySPH alone on the machine (`make bench-pysph`)", "",
+    return ["## wcsph and PySPH alone on the machine (`make bench-pysph`)", "",
             f"The dam break at dx = {h['dx']:g} m, each code on one thread, {h['repeats']} alternating runs, "
             "median solve time:", "",
             "| code | solve time | steps | surge front RMS | PySPH / this |", "|---|---|---|---|---|",
