@@ -19,7 +19,7 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(WCSPH) run decks/dam_break_martin_moyce.toml --force
 
-## the test suite (about 10 minutes on 2 cores, numba compile included)
+## the test suite (about 4 minutes on 2 cores, numba compile included)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
