@@ -67,7 +67,7 @@ def main():
                 f"| the same from the crest passage at 10 h0 and 15 h0 | {sol['celerity_gauges_ratio']:.3f} | |",
                 f"| profile RMS vs sech^2, crest-aligned, / H0 | {sol['profile_rms']:.1%} | at most 5 % |", "",
                 f"dx = {sol['dx']:g} m (h0/{sol['h0'] / sol['dx']:.0f}), {sol['n_particles']:,} particles, "
-                f"{sol['wall_s']:.0f} s.", ""]
+                f"{sol['wall_s']:.0f} s." + _default_note("solitary_piston.toml", sol["dx"]), ""]
     beach = _load("solitary_beach.json")
     if beach:
         out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
@@ -106,6 +106,17 @@ def main():
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
     return 0
+
+
+def _default_note(deck, dx):
+    """A sentence when the figures above were made at another dx than the deck's default now."""
+    from wcsph.deck_load import load_deck
+
+    now = load_deck(ROOT / "decks" / deck).particles.dx
+    if abs(now - dx) < 1e-12:
+        return ""
+    return (f" (The shipped deck now defaults to dx = {now:g} m; its numbers at that resolution are in the "
+            f"Pareto section below, and `make validate` reruns this case there.)")
 
 
 def _pct(v):
