@@ -1,5 +1,6 @@
 """The breaking analysis of cases 5-7 on synthetic particle sets (a full run is `make validate-beach`)."""
 import numpy as np
+import pytest
 
 from wcsph.validation.beach import _overturned, _surface
 
@@ -62,3 +63,36 @@ def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
     assert np.allclose([j["u_tip"] for j in track], u_jet)
     speed = (track[-1]["x_tip"] - track[0]["x_tip"]) / (track[-1]["t"] - track[0]["t"])
     assert abs(speed / u_jet - 1) < 0.1                       # the tip moves as its particles do (lattice steps)
+
+
+def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):
+    import tomli_w
+
+    from tests.conftest import DECKS
+    from wcsph.compare import compare
+    from wcsph.deck_load import load_deck, read_toml
+    from wcsph.io.vtu import PVDWriter, frame_name, write_frame
+    from wcsph.validation.beach import score
+
+    data = read_toml(DECKS / "solitary_beach.toml")
+    (tmp_path / "resolved.toml").write_text(tomli_w.dumps(data))
+    deck = load_deck(tmp_path / "resolved.toml")
+    pvd = PVDWriter(tmp_path / "particles.pvd")
+    rows = ["# synthetic", "t,x_crest,eta_crest"]
+    for k, t in enumerate(np.arange(0.6, 1.01, 0.1)):
+        x, y = _layer(4.0, 6.5, LEVEL)
+        xc = 4.5 + 1.5 * (t - 0.6)                      # a crest moving up the slope, growing
+        cx, cy = _layer(xc - 0.03, xc, LEVEL + 0.05 + 0.05 * t, bottom=LEVEL)
+        xs, ys = np.concatenate([x, cx]), np.concatenate([y, cy])
+        n = xs.size
+        write_frame(tmp_path / frame_name(k), dict(x=xs, y=ys, u=np.zeros(n), v=np.zeros(n), rho=np.full(n, 1e3),
+                                                   kind=np.zeros(n, np.int8), id=np.arange(n)), np.zeros(n))
+        pvd.add(float(t), frame_name(k))
+        rows.append(f"{t},{xc},{0.05 + 0.05 * t}")
+    (tmp_path / "crest.csv").write_text("\n".join(rows) + "\n")
+    want = score(tmp_path, deck)
+    got = compare(tmp_path)["metrics"]
+    assert got["x_b"] == pytest.approx(want["x_b"]) and got["breaker"] == want["breaker"]
+    assert got["plunging"] == int(want["breaker"] == "plunging")
+    assert got["Hb_over_hb_vs_grilli"] == pytest.approx(want["Hb_over_hb"] / want["grilli_Hb_over_hb"])
+    assert (tmp_path / "metrics.json").exists()
