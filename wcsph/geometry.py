@@ -78,23 +78,32 @@ def segments_bbox(polylines):
     return pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()
 
 
-def signed_distance(x, y, polylines):
-    """Distance from each point to the nearest wall segment, positive on the fluid (left) side."""
+def _nearest_segment(x, y, polylines):
+    """For each point: distance to the nearest wall segment, whether it lies left of it (the fluid
+    side), and whether the nearest wall point is a free end of its polyline."""
     best = np.full(x.shape, np.inf)
-    sign = np.ones(x.shape)
+    left = np.ones(x.shape, bool)
+    free = np.zeros(x.shape, bool)
     for line in polylines:
         p = np.asarray(line, float)
-        for a, b in zip(p[:-1], p[1:]):
+        last = len(p) - 2
+        for k, (a, b) in enumerate(zip(p[:-1], p[1:])):
             d = b - a
-            L2 = d @ d
-            t = np.clip(((x - a[0]) * d[0] + (y - a[1]) * d[1]) / L2, 0.0, 1.0)
-            qx, qy = a[0] + t * d[0], a[1] + t * d[1]
-            dist = np.hypot(x - qx, y - qy)
+            t_raw = ((x - a[0]) * d[0] + (y - a[1]) * d[1]) / (d @ d)
+            t = np.clip(t_raw, 0.0, 1.0)
+            dist = np.hypot(x - a[0] - t * d[0], y - a[1] - t * d[1])
             cross = d[0] * (y - a[1]) - d[1] * (x - a[0])  # > 0: left of the segment
             closer = dist < best - 1e-15
             best = np.where(closer, dist, best)
-            sign = np.where(closer, np.where(cross >= 0, 1.0, -1.0), sign)
-    return sign * best
+            left = np.where(closer, cross >= 0, left)
+            free = np.where(closer, ((k == 0) & (t_raw < 0.0)) | ((k == last) & (t_raw > 1.0)), free)
+    return best, left, free
+
+
+def signed_distance(x, y, polylines):
+    """Distance from each point to the nearest wall segment, positive on the fluid (left) side."""
+    dist, left, _ = _nearest_segment(x, y, polylines)
+    return np.where(left, dist, -dist)
 
 
 def through_walls(x, y, polylines, depth):
@@ -105,22 +114,8 @@ def through_walls(x, y, polylines, depth):
     nearest segment is the first one found; inside the wedge outside a convex
     corner both agree.
     """
-    best = np.full(x.shape, np.inf)
-    through = np.zeros(x.shape, bool)
-    for line in polylines:
-        p = np.asarray(line, float)
-        last = len(p) - 2
-        for k, (a, b) in enumerate(zip(p[:-1], p[1:])):
-            d = b - a
-            t_raw = ((x - a[0]) * d[0] + (y - a[1]) * d[1]) / (d @ d)
-            t = np.clip(t_raw, 0.0, 1.0)
-            dist = np.hypot(x - a[0] - t * d[0], y - a[1] - t * d[1])
-            cross = d[0] * (y - a[1]) - d[1] * (x - a[0])
-            free_end = ((k == 0) & (t_raw < 0.0)) | ((k == last) & (t_raw > 1.0))
-            closer = dist < best - 1e-15
-            best = np.where(closer, dist, best)
-            through = np.where(closer, (cross < 0) & (dist > depth) & ~free_end, through)
-    return through
+    dist, left, free = _nearest_segment(x, y, polylines)
+    return ~left & (dist > depth) & ~free
 
 
 def still_water_points(x_span, level, dx, y_base, polylines):
