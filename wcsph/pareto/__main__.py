@@ -90,14 +90,14 @@ def cheapest_meeting(rows, requirement):
             "overrides": {k: r[k] for k in r if "." in k and r[k] not in (None, "")}}
 
 
-def same_resolution(rows, base="base"):
-    """PySPH's solve time over wcsph's at the same dx, for each wcsph variant (like for like)."""
+def same_resolution(rows, variants=("base",)):
+    """PySPH's solve time over wcsph's at the same dx, for the wcsph ``variants`` (like for like)."""
     out = []
     for p in (r for r in rows if r.get("code") == "pysph" and r.get("status") == "done"):
         for w in rows:
             if (w.get("code", "wcsph") == "wcsph" and w.get("status") == "done"
                     and _num(w.get("particles.dx")) == _num(p.get("particles.dx"))
-                    and w["point"].split("_")[0] in (base, "cfl04")):
+                    and w["point"].split("_")[0] in variants):
                 out.append({"dx": _num(p["particles.dx"]), "wcsph_point": w["point"],
                             "pysph_step_wall_s": _num(p["step_wall_s"]), "wcsph_step_wall_s": _num(w["step_wall_s"]),
                             "ratio": _num(p["step_wall_s"]) / _num(w["step_wall_s"]),
@@ -193,7 +193,7 @@ def main(argv=None):
     requirement = plan.report.get("requirement", specs)
     summary = {"sweep": plan.name, "points": len(rows), "panels": [summarise(rows, s) for s in specs],
                "requirement": requirement, "cheapest_meeting_requirement": cheapest_meeting(rows, requirement),
-               "same_resolution": same_resolution(rows)}
+               "same_resolution": same_resolution(rows, plan.report.get("like_for_like", ["base"]))}
     atomic.write_json(docs / f"{plan.name}.json", summary)
     print(f"cheapest point meeting {[(q['column'], q['goal']) for q in requirement]}: "
           f"{summary['cheapest_meeting_requirement']}")
