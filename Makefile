@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long bench-viscosity bench-pysph validate validate-beach pareto stability schema clean
+.PHONY: venv run test bench bench-long bench-viscosity bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -54,12 +54,20 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 
 ## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip,
 ## the three at once on one thread each, logs in runs/beach_*.log (~25 minutes on 2 cores;
-## the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer)
+## the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer; or validate-beach-paper)
 BEACH_DX ?= 0.01
 validate-beach: $(STAMP)
 	mkdir -p runs; for r in 0.2 0.3 0.4; do NUMBA_NUM_THREADS=1 $(PY) -m wcsph.validation.beach --heights $$r \
 	  --set particles.dx=$(BEACH_DX) --set output.every=0.02 > runs/beach_$$r.log 2>&1 & done; wait
 	$(PY) -m wcsph.validation.beach --heights
+	$(PY) -m wcsph.validation.report
+
+## case 5 at the paper's dx = 0.5 cm, H0/h0 = 0.4 only, on 2 threads, to t = 5.5 s (it breaks at ~4.9 s):
+## 48k particles, 75k steps, about 25 minutes on a quiet 2-core machine; docs/validation/beach_dx0.005/
+validate-beach-paper: $(STAMP)
+	mkdir -p runs/beach_dx0.005; NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach --heights 0.4 \
+	  --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=5.5 \
+	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log.txt 2>&1
 	$(PY) -m wcsph.validation.report
 
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (it compiles; ~10 minutes once)

@@ -32,8 +32,8 @@ def _numba_rates(f, ns, h, kernel, alpha, eps, g):
     tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
     out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
-          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, p * 0, p * 0, p * 0, 0.0,
-          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"])
+          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, 0.0, 0.0, p * 0, p * 0, p * 0, 0.0,
+          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0)
     return out, p, c
 
 

@@ -1,4 +1,9 @@
-"""Laminar viscosity and SPS turbulence: NumPy twins, rigid rotation, linear fields."""
+"""Laminar viscosity and SPS turbulence: NumPy twins, rigid rotation, linear fields.
+
+The RHS pass reads the carried stress tau/rho^2 and writes the one of this
+evaluation (``physics/sps.py``): ``_strain`` calls it once on zero carried stress
+and takes what it wrote; ``_full_rates`` calls it with the twin's stress carried.
+"""
 import numpy as np
 import pytest
 
@@ -30,11 +35,34 @@ def _lattice(n=16, jitter=0.0, seed=0):
     return x, y, ns
 
 
-def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):
+def _flow(seed):
+    """A jittered lattice with random velocities and densities, two bottom rows of wall: x, y, ns, u, v, rho, m, kind."""
+    x, y, ns = _lattice(jitter=0.2, seed=seed)
+    rng = np.random.default_rng(seed + 1)
+    u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
+    rho = 1000 * (1 + rng.uniform(0, 0.01, x.size))
+    m = rho * DX * DX
+    kind = (y < 2 * DX).astype(np.int8)
+    return x, y, ns, u, v, rho, m, kind
+
+
+def _call_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps, tau_in, kernel="cubic_spline"):
+    """(ax, ay, drho, xu, xv, vsig), (tau/rho^2 xx, xy, yy written, nu_t)."""
     n = x.size
-    out = [np.empty(n) for _ in range(4)]
-    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, 0.0, *out)
-    return out
+    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
+    tait(rho, RHO0, B, GAMMA, C0, p, c, pr2)
+    out = [np.empty(n) for _ in range(6)]
+    new = [np.full(n, np.nan) for _ in range(4)]
+    rates(x, y, u, v, rho, pr2, c, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], 0.0, 0.01 * H * H, 0.0, 0.0, 0.0,
+          nu0, use_sps, CSD2, CID2, *tau_in, 0.0, *out, *new)
+    return out, new
+
+
+def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):
+    """tau/rho (xx, xy, yy) and nu_t as the RHS pass writes them for the next evaluation."""
+    zero = [np.zeros(x.size) for _ in range(3)]
+    _, (txx, txy, tyy, nut) = _call_rates(x, y, u, v, rho, m, kind, ns, 0.0, True, zero, kernel)
+    return [txx * rho, txy * rho, tyy * rho, nut]
 
 
 def _twin_strain(x, y, u, v, rho, m, kind, kernel="cubic_spline"):
@@ -60,16 +88,23 @@ def _twin_strain(x, y, u, v, rho, m, kind, kernel="cubic_spline"):
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
 def test_strain_matches_twin(kernel):
-    x, y, ns = _lattice(jitter=0.2, seed=1)
-    rng = np.random.default_rng(2)
-    u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
-    rho = 1000 * (1 + rng.uniform(0, 0.01, x.size))
-    m = rho * DX * DX
-    kind = (y < 2 * DX).astype(np.int8)
+    x, y, ns, u, v, rho, m, kind = _flow(1)
     got = _strain(x, y, u, v, rho, m, kind, ns, kernel)
     want = _twin_strain(x, y, u, v, rho, m, kind, kernel)
     for g, w in zip(got, want):
         assert np.allclose(g, w, rtol=1e-10, atol=1e-14 * np.abs(w).max())
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_exact_strain_pass_gives_what_the_rhs_pass_writes(kernel):
+    """stress = "exact" (a second pass, this evaluation's stress) and "lagged" compute one tensor."""
+    x, y, ns, u, v, rho, m, kind = _flow(5)
+    out = [np.full(x.size, np.nan) for _ in range(3)]
+    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, 0.0, *out)
+    want = _strain(x, y, u, v, rho, m, kind, ns, kernel)[:3]
+    for g, w in zip(out, want):
+        assert np.abs(w).max() > 0
+        assert np.allclose(g * rho, w, rtol=1e-12, atol=1e-15 * np.abs(w).max())
 
 
 def test_rigid_rotation_has_no_strain_and_no_eddy_viscosity():
@@ -91,23 +126,15 @@ def test_rigid_rotation_has_no_strain_and_no_eddy_viscosity():
 
 
 def _full_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps):
+    """Rates with the stress of the twin carried in (tau/rho^2), and that stress as tau/rho."""
     n = x.size
-    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
-    tait(rho, RHO0, B, GAMMA, C0, p, c, pr2)
-    txx, txy, tyy, nut = _strain(x, y, u, v, rho, m, kind, ns) if use_sps else [np.zeros(n)] * 4
-    out = [np.empty(n) for _ in range(6)]
-    rates(x, y, u, v, rho, pr2, c, m, kind, ns.nbr, ns.nn, H, 0, 0.0, 0.01 * H * H, 0.0, 0.0, 0.0,
-          nu0, use_sps, txx, txy, tyy, 0.0, *out)
-    return out, (txx, txy, tyy)
+    tau = _twin_strain(x, y, u, v, rho, m, kind)[:3] if use_sps else [np.zeros(n)] * 3
+    out, _ = _call_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps, [t / rho for t in tau])
+    return out, tau
 
 
 def test_laminar_and_sps_terms_match_twin():
-    x, y, ns = _lattice(jitter=0.2, seed=3)
-    rng = np.random.default_rng(4)
-    u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
-    rho = 1000 * (1 + rng.uniform(0, 0.01, x.size))
-    m = rho * DX * DX
-    kind = (y < 2 * DX).astype(np.int8)
+    x, y, ns, u, v, rho, m, kind = _flow(3)
     u[kind == 1] = v[kind == 1] = 0.0
     nu0 = 1e-3
     (ax, ay, *_), tau = _full_rates(x, y, u, v, rho, m, kind, ns, nu0, True)

@@ -42,14 +42,18 @@ def _assert_valid_folder(out):
         assert np.all(np.diff(g["t"]) > 0)
 
 
-def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path):
+# laminar + SPS carries its lagged stress from step to step: the checkpoint must hold it
+@pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}']],
+                         ids=["artificial", "laminar_sps"])
+def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     straight, split = tmp_path / "straight", tmp_path / "split"
-    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.04", "--out", str(straight), "--quiet")
+    small = [*SMALL, *viscosity]
+    r = wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--out", str(straight), "--quiet")
     assert r.returncode == 0, r.stderr
-    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--out", str(split), "--quiet")
+    r = wcsph("run", DAM, *small, "--set", "time.t_end=0.02", "--out", str(split), "--quiet")
     assert r.returncode == 0, r.stderr
     steps_half = json.loads((split / "run.json").read_text())["steps"]
-    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.04", "--resume", str(split), "--quiet")
+    r = wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--resume", str(split), "--quiet")
     assert r.returncode == 0, r.stderr
     a, b = json.loads((straight / "run.json").read_text()), json.loads((split / "run.json").read_text())
     assert b["resumed_at_step"] == steps_half and a["steps"] == b["steps"] and a["t"] == b["t"]

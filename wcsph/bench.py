@@ -111,19 +111,44 @@ POLICIES = {
 VISCOSITY = {
     "artificial (alpha = 0.3)": [],
     "laminar only": ['physics.viscosity={kind="laminar_sps", sps=false}'],
-    "laminar + SPS": ['physics.viscosity={kind="laminar_sps"}'],
+    "laminar + SPS, lagged stress": ['physics.viscosity={kind="laminar_sps"}'],
+    "laminar + SPS, exact stress": ['physics.viscosity={kind="laminar_sps", stress="exact"}'],
 }
 
 
-def viscosity_cost(steps=40):
-    """Cost of a step with each viscosity model at 20k particles, in one process (ratios are what count)."""
-    base = None
-    out = {}
+def viscosity_cost(steps=20, repeats=5):
+    """Cost of a step with each viscosity model at 20k particles.
+
+    All models live in one process and run in alternating blocks of ``steps``
+    steps, so a change of load on the machine hits every model alike; the
+    ratio of median block times is what is reported.
+    """
+    import wcsph  # noqa: F401
+    from wcsph.deck_load import load_deck
+    from wcsph.scene import build
+    from wcsph.solver import Solver
+
+    solvers = {}
     for label, sets in VISCOSITY.items():
-        n, med, _ = _measure(SIZES["20k"], steps, 3, sets)
-        base = base or med
-        out[label] = dict(particle_steps_per_s=med, cost_vs_artificial=base / med)
-        print(f"{label:26s}: {med / 1e6:5.2f} M particle-steps/s, step cost x{base / med:.2f} of artificial", flush=True)
+        deck = load_deck(DECK, [f"particles.dx={SIZES['20k']}", "output.enabled=false", *sets])
+        solvers[label] = sv = Solver(build(deck))
+        while sv.t < T_START:
+            sv.step()
+    times = {label: [] for label in solvers}
+    for _ in range(repeats):
+        for label, sv in solvers.items():
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                sv.step()
+            times[label].append((time.perf_counter() - t0) / steps)
+    base = statistics.median(times["artificial (alpha = 0.3)"])
+    out = {}
+    for label, ts in times.items():
+        med = statistics.median(ts)
+        n = solvers[label].state.n
+        out[label] = dict(particle_steps_per_s=n / med, step_ms=med * 1e3, cost_vs_artificial=med / base)
+        print(f"{label:30s}: {n / med / 1e6:5.2f} M particle-steps/s, step {med * 1e3:6.2f} ms, "
+              f"cost x{med / base:.2f} of artificial", flush=True)
     return out
 
 

@@ -133,6 +133,10 @@ class LaminarSPS(Model):
     delta: Literal["dx", "half_diagonal"] = Field(
         "dx", description="filter width: dx (the paper) or sqrt(dx^2 + dz^2)/2 (SPHysics 2D as read)")
     sps: Bool = Field(True, description="false: laminar term only")
+    stress: Literal["lagged", "exact"] = Field(
+        "lagged", description="lagged: the SPS stress of the previous RHS evaluation, summed in the same "
+        "neighbour pass (half a step old; ~1.1x the cost of artificial viscosity); exact: this evaluation's, "
+        "from a second neighbour pass (~1.7x)")
     eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
 
 

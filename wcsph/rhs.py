@@ -6,7 +6,9 @@ et al. 2012), the loop sums, in this order:
     continuity   d rho_a/dt = sum_b m_b u_ab . grad_a W_ab                      [kg/m^3/s]
     momentum     d u_a/dt   = - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab
     viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``), or
-                 the laminar term and the SPS stress divergence (``physics/sps.py``)
+                 the laminar term and the SPS stress divergence (``physics/sps.py``);
+                 with SPS on, the same pass sums the velocity gradient of a and writes
+                 the stress the next evaluation uses (``tau_new``; see ``physics/sps.py``)
     gravity      + g                                                          [m/s^2]
     XSPH         d r_a/dt = u_a + eps sum_b (m_b/rho_ab) (u_b - u_a) W_ab      [m/s]
 
@@ -25,6 +27,7 @@ import math
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_wf
 from wcsph.neighbors import min_image
+from wcsph.physics.sps import tau
 from wcsph.physics.viscosity import monaghan_pi, mu_ab
 
 FLUID = 0
@@ -34,9 +37,14 @@ PADDLE = 2
 
 @njit(parallel=True)
 def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
-          h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, txx, txy, tyy, period,
-          ax, ay, drho, xu, xv, vsig):
-    """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass, tau/rho from ``sps.strain``."""
+          h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, cs_delta2, ci_delta2, txx, txy, tyy, period,
+          ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t):
+    """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass.
+
+    With ``use_sps``: ``txx, txy, tyy`` are the carried tau / rho^2 it reads, and
+    ``txx_new, txy_new, tyy_new, nu_t`` what it writes from this evaluation's
+    velocity gradient (distinct arrays: the loop stays race-free).
+    """
     n = x.shape[0]
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
@@ -52,9 +60,13 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
         pa_r2 = pr2[a]
         fluid = kind[a] == FLUID
         if use_sps:
-            txa = txx[a] / rhoa
-            tya = txy[a] / rhoa
-            tza = tyy[a] / rhoa
+            txa = txx[a]
+            tya = txy[a]
+            tza = tyy[a]
+        dudx = 0.0
+        dudy = 0.0
+        dvdx = 0.0
+        dvdy = 0.0
         d_rho = 0.0
         fx = 0.0
         fy = 0.0
@@ -81,25 +93,32 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
                 coef = pa_r2 + pr2[b]
                 # artificial viscosity: Pi_ab acts on approaching pairs (mu_ab < 0); written
                 # with min() rather than a branch, which mispredicts half the time in a flow
-                mu = mu_ab(h, vdotr, r2, eta2)
+                rb = rho[b]
+                inv_r2e = 1.0 / (r2 + eta2)
+                mu = mu_ab(h, vdotr, inv_r2e)           # shared with the laminar term
                 mu_max = max(mu_max, abs(mu))
-                inv_rho_ab = 2.0 / (rhoa + rho[b])
+                inv_rho_ab = 2.0 / (rhoa + rb)
                 coef += monaghan_pi(alpha, min(mu, 0.0), ca, c[b], inv_rho_ab)
                 fx -= mb * coef * f * dx
                 fy -= mb * coef * f * dy
                 # laminar viscosity (Lo & Shao 2002): r_ab . grad W = f r^2
                 if use_lam:
-                    lam = mb * 4.0 * nu0 * f * r2 / ((rhoa + rho[b]) * (r2 + eta2))
+                    lam = 2.0 * nu0 * mb * f * r2 * inv_rho_ab * inv_r2e
                     fx += lam * dux
                     fy += lam * duy
                 # SPS stress (Dalrymple & Rogers 2006): sum m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W
                 if use_sps:
-                    rb = rho[b]
-                    sxx = txa + txx[b] / rb
-                    sxy = tya + txy[b] / rb
-                    syy = tza + tyy[b] / rb
+                    sxx = txa + txx[b]
+                    sxy = tya + txy[b]
+                    syy = tza + tyy[b]
                     fx += mb * f * (sxx * dx + sxy * dy)
                     fy += mb * f * (sxy * dx + syy * dy)
+                    # velocity gradient of a: sum_b (m_b/rho_b) (u_b - u_a) (x) grad_a W_ab
+                    vb = mb / rb * f
+                    dudx -= vb * dux * dx
+                    dudy -= vb * dux * dy
+                    dvdx -= vb * duy * dx
+                    dvdy -= vb * duy * dy
                 # XSPH, over fluid neighbours
                 if use_xsph and kind[b] == FLUID:
                     wx = mb * w * inv_rho_ab
@@ -107,6 +126,19 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
                     sy -= wx * duy
         drho[a] = d_rho
         vsig[a] = mu_max
+        if use_sps:
+            if fluid:
+                t_xx, t_xy, t_yy, nt = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)
+                inv_rho = 1.0 / rhoa                   # tau() gives tau / rho; carried: tau / rho^2
+                txx_new[a] = t_xx * inv_rho
+                txy_new[a] = t_xy * inv_rho
+                tyy_new[a] = t_yy * inv_rho
+                nu_t[a] = nt
+            else:
+                txx_new[a] = 0.0
+                txy_new[a] = 0.0
+                tyy_new[a] = 0.0
+                nu_t[a] = 0.0
         if fluid:
             # gravity
             ax[a] = fx + gx

@@ -23,7 +23,7 @@ from wcsph.physics import filters
 from wcsph.physics.eos import tait
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
-from wcsph.state import FIELD_NAMES
+from wcsph.state import CARRIED, FIELD_NAMES
 from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
 
 LIMITER_NAMES = LIMITERS
@@ -41,6 +41,8 @@ class Solver:
         self.alpha = getattr(visc, "alpha", 0.0) if visc.kind == "artificial" else 0.0
         self.nu0 = visc.nu0 if visc.kind == "laminar_sps" else 0.0
         self.use_sps = visc.kind == "laminar_sps" and visc.sps
+        self.cs_delta2 = self.ci_delta2 = 0.0
+        self.exact_stress = self.use_sps and visc.stress == "exact"
         if self.use_sps:
             delta = d.dx if visc.delta == "dx" else 0.5 * np.sqrt(2.0) * d.dx
             self.cs_delta2 = (visc.cs * delta) ** 2
@@ -98,13 +100,15 @@ class Solver:
 
     def _rates(self):
         s, ns = self.state, self.search
-        if self.use_sps:
+        if self.exact_stress:
             strain(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                   self.cs_delta2, self.ci_delta2, self.period, s.txx, s.txy, s.tyy, s.nu_t)
+                   self.cs_delta2, self.ci_delta2, self.period, s.txx, s.txy, s.tyy)
         rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
               self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
-              self.nu0, self.use_sps, s.txx, s.txy, s.tyy, self.period,
-              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig)
+              self.nu0, self.use_sps, self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, self.period,
+              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t)
+        if self.use_sps and not self.exact_stress:
+            s.swap_carried()
 
     def _nu_max(self):
         if self.nu0 == 0.0 and not self.use_sps:
@@ -151,7 +155,7 @@ class Solver:
     def snapshot(self):
         """(arrays, scalars) that restore this solver exactly, neighbour list included."""
         s = self.state
-        arrays = {name: getattr(s, name) for name in FIELD_NAMES}
+        arrays = {name: getattr(s, name) for name in (*FIELD_NAMES, *CARRIED)}
         arrays.update(x_build=self.xb, y_build=self.yb)
         scalars = {k: getattr(self, k) for k in self.SCALARS}
         scalars.update(limiter_counts=dict(self.limiter_counts), columns=int(self.search.nbr.shape[1]))
@@ -163,6 +167,8 @@ class Solver:
             raise ValueError(f"checkpoint holds {arrays['x'].shape[0]} particles, the deck makes {s.n}")
         for name in FIELD_NAMES:
             getattr(s, name)[:] = arrays[name]
+        for name in CARRIED:   # absent from checkpoints of versions before the lagged SPS stress
+            getattr(s, name)[:] = arrays[name] if name in arrays else 0.0
         self.xb[:] = arrays["x_build"]
         self.yb[:] = arrays["y_build"]
         # the list is rebuilt from the positions it was built from, in the same order: identical

@@ -21,8 +21,12 @@ FIELDS = (
 )
 FIELD_NAMES = tuple(name for name, _ in FIELDS)
 
+#: float64 fields carried from one RHS evaluation to the next (the lagged SPS stress
+#: tau / rho^2, ``physics/sps.py``): permuted with FIELDS and held by checkpoints, not written as output
+CARRIED = ("txx", "txy", "tyy")
+
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx", "txy", "tyy", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
+SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
 
 
 class State:
@@ -41,6 +45,9 @@ class State:
                 raise ValueError(f"field {name} has shape {arr.shape}, expected ({n},)")
             setattr(self, name, arr)
         self._spare = {name: np.empty(n, dtype) for name, dtype in FIELDS}
+        for name in CARRIED:
+            setattr(self, name, np.zeros(n))
+            self._spare[name] = np.empty(n)
         for name in SCRATCH:
             setattr(self, name, np.zeros(n))
         self.fallback = np.zeros(n, np.int8)
@@ -54,13 +61,21 @@ class State:
         return int(np.count_nonzero(self.kind == 0))
 
     def permute(self, perm, gather):
-        """Apply ``perm`` (new[k] = old[perm[k]]) to every persistent field."""
-        for name, _ in FIELDS:
+        """Apply ``perm`` (new[k] = old[perm[k]]) to every persistent and carried field."""
+        for name in (*FIELD_NAMES, *CARRIED):
             old = getattr(self, name)
             new = self._spare[name]
             gather(old, perm, new)
             setattr(self, name, new)
             self._spare[name] = old
+
+    def swap_carried(self):
+        """The stress just written becomes the one the next evaluation reads."""
+        for name in CARRIED:
+            new = name + "_new"
+            old = getattr(self, name)
+            setattr(self, name, getattr(self, new))
+            setattr(self, new, old)
 
     def save_level(self):
         """Copy the level-n fields needed by the predictor-corrector."""
@@ -79,6 +94,7 @@ class State:
         return {name: arr[order] for name, arr in src.items()}
 
     def nbytes(self):
-        total = sum(getattr(self, n).nbytes for n in FIELD_NAMES) + sum(a.nbytes for a in self._spare.values())
+        total = sum(getattr(self, n).nbytes for n in (*FIELD_NAMES, *CARRIED))
+        total += sum(a.nbytes for a in self._spare.values())
         total += sum(getattr(self, n).nbytes for n in SCRATCH) + self.fallback.nbytes
         return total

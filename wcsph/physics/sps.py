@@ -9,9 +9,23 @@ with the SPH velocity gradient du_i/dx_j|_a = sum_b (m_b/rho_b) (u_b - u_a)_i (g
 and the SPS acceleration  sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab  (in the RHS loop).
 C_s = 0.12 (Smagorinsky), C_I = 0.0066 (Blin et al.), Delta = dx (the paper) by default.
 
-``strain`` is its own pass (the velocity gradient of every particle is needed
-before the pair loop can use tau_b); it runs only when SPS is switched on.
-Boundary particles carry no SPS stress.
+One neighbour pass, not two.  The acceleration of a needs tau_b of every
+neighbour, which needs every neighbour's velocity gradient first: done exactly,
+that is a second traversal of the neighbour list (it made SPS cost about 1.8x a
+step with artificial viscosity).  Instead the RHS loop accumulates the velocity
+gradient of a in the same pass that uses the stresses, and ``tau`` turns it
+into the stress that the *next* RHS evaluation uses: the stress lags by one
+evaluation (half a time step in the predictor-corrector).  DualSPHysics does
+the same (the velocity gradient is summed in the force interaction and the SPS
+tensor computed after it for the next one).  The carried stress is part of the
+particle state (``state.CARRIED``): the cell sort permutes it and checkpoints
+hold it, so a resumed run is still bit-identical.  It starts at zero, which is
+exact for fluid at rest.  What is stored is tau / rho^2 with the density at the
+evaluation that computed it.  Boundary particles carry no SPS stress.
+
+``physics.viscosity.stress = "exact"`` keeps the textbook scheme: ``strain``, a
+second neighbour pass before each RHS evaluation, overwrites the carried stress
+with this evaluation's (what the RHS pass then writes is not used).
 """
 import math
 
@@ -23,9 +37,22 @@ from wcsph.neighbors import min_image
 KINDS = ("laminar_sps",)
 
 
+@njit(inline="always")
+def tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2):
+    """(tau_xx, tau_xy, tau_yy) / rho [m^2/s^2] and nu_t [m^2/s] from the velocity gradient."""
+    sxx = dudx
+    syy = dvdy
+    sxy = 0.5 * (dudy + dvdx)
+    s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)     # |S|^2
+    nt = cs_delta2 * math.sqrt(s2)
+    tr = (sxx + syy) / 3.0
+    iso = 2.0 / 3.0 * ci_delta2 * s2
+    return 2.0 * nt * (sxx - tr) - iso, 2.0 * nt * sxy, 2.0 * nt * (syy - tr) - iso, nt
+
+
 @njit(parallel=True)
-def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, period, txx, txy, tyy, nu_t):
-    """tau/rho (xx, xy, yy) and nu_t of every fluid particle from its SPH velocity gradient."""
+def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, period, txx, txy, tyy):
+    """tau / rho^2 (xx, xy, yy) of every particle from its SPH velocity gradient now (0 on boundaries)."""
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
     for a in prange(x.shape[0]):
@@ -33,7 +60,6 @@ def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, p
             txx[a] = 0.0
             txy[a] = 0.0
             tyy[a] = 0.0
-            nu_t[a] = 0.0
             continue
         dudx = 0.0
         dudy = 0.0
@@ -46,23 +72,15 @@ def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, p
             r2 = dx * dx + dy * dy
             if r2 >= support2:
                 continue
-            f = kernel_f(kernel, math.sqrt(r2) * inv_h, h)   # grad_a W_ab = f r_ab
-            vb = m[b] / rho[b] * f
+            vb = m[b] / rho[b] * kernel_f(kernel, math.sqrt(r2) * inv_h, h)   # grad_a W_ab = f r_ab
             du = u[b] - u[a]
             dv = v[b] - v[a]
             dudx += vb * du * dx
             dudy += vb * du * dy
             dvdx += vb * dv * dx
             dvdy += vb * dv * dy
-        sxx = dudx
-        syy = dvdy
-        sxy = 0.5 * (dudy + dvdx)
-        s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)     # |S|^2
-        s_abs = math.sqrt(s2)
-        nt = cs_delta2 * s_abs
-        tr = (sxx + syy) / 3.0
-        iso = 2.0 / 3.0 * ci_delta2 * s2
-        txx[a] = 2.0 * nt * (sxx - tr) - iso
-        tyy[a] = 2.0 * nt * (syy - tr) - iso
-        txy[a] = 2.0 * nt * sxy
-        nu_t[a] = nt
+        t_xx, t_xy, t_yy, _ = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)
+        inv_rho = 1.0 / rho[a]
+        txx[a] = t_xx * inv_rho
+        txy[a] = t_xy * inv_rho
+        tyy[a] = t_yy * inv_rho

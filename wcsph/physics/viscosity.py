@@ -14,9 +14,9 @@ VISCOSITY = {"none": 0, "artificial": 1}
 
 
 @njit(inline="always")
-def mu_ab(h, vdotr, r2, eta2):
-    """mu_ab = h u_ab.r_ab / (r_ab^2 + eta^2)  [m/s]."""
-    return h * vdotr / (r2 + eta2)
+def mu_ab(h, vdotr, inv_r2e):
+    """mu_ab = h u_ab.r_ab / (r_ab^2 + eta^2)  [m/s], given inv_r2e = 1 / (r_ab^2 + eta^2)."""
+    return h * vdotr * inv_r2e
 
 
 @njit(inline="always")

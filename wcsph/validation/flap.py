@@ -4,7 +4,9 @@ Wave heights come from zero up-crossing analysis of the elevation gauge one
 wavelength from the paddle: wave n is the trace between up-crossings n and
 n + 1 after the wave front arrives, H_n = max - min, T_n = the crossing
 interval.  Scored: waves 2 and 3 (the paper's second and third periods)
-against the target H (goal: within 5 %) and T (within 1 %).
+against the target H (goal: within 5 %) and T (within 1 %).  The gauge two depths
+from the flap (``eta_2d``) is scored the same way (``near``), to tell the wave the
+flap makes from what propagation does to it.
 ``make validate`` writes docs/validation/flap_waves.{png,json}.
 """
 import json
@@ -47,18 +49,36 @@ def score(run_dir, deck, gauge="eta_1L"):
     res = dict(target_H=w.height, target_T=w.period, waves=[dict(t=a, H=h, T=T) for a, h, T in found])
     if len(pick) == 2:
         res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
+    near = Path(run_dir) / "eta_2d.csv"
+    if gauge == "eta_1L" and near.exists():
+        _, g2 = read_csv(near)
+        w2 = waves_at(g2["t"], g2["eta"], 0.2 * w.height)[1:5]
+        res["near"] = dict(gauge="eta_2d", H_ratio=[h / w.height for _, h, _ in w2],
+                           T_ratio=[T / w.period for _, _, T in w2])
     return res, g
 
 
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
-    args = case_args(__doc__, argv)
+    def extra(ap):
+        ap.add_argument("--score-only", action="store_true", help="score the run already in --runs, run nothing")
+
+    args = case_args(__doc__, argv, extra=extra)
     out = args.runs / "flap_waves"
-    deck, scene, info = fresh_run(DECK, args.sets, out)
+    if args.score_only:
+        import tomllib
+
+        from wcsph.deck_load import load_deck
+
+        deck, info = load_deck(out / "resolved.toml"), json.loads((out / "run.json").read_text())
+        wave = tomllib.loads((out / "resolved.toml").read_text())["derived"]["wavemaker"]
+    else:
+        deck, scene, info = fresh_run(DECK, args.sets, out)
+        wave = scene.derived.wavemaker
     res, g = score(out, deck)
     res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
-               stroke=scene.derived.wavemaker["stroke"], wavelength=scene.derived.wavemaker["wavelength"])
+               stroke=wave["stroke"], wavelength=wave["wavelength"])
     import matplotlib
 
     matplotlib.use("Agg")

@@ -12,6 +12,9 @@ DOCS = ROOT / "docs"
 VAL = DOCS / "validation"
 
 
+FINE_BEACH = "beach_dx0.005"
+
+
 def _load(name):
     path = VAL / name
     return json.loads(path.read_text()) if path.exists() else None
@@ -57,24 +60,34 @@ def main():
                 "| wave at the gauge one wavelength out | H / H_target | T / T_target |", "|---|---|---|",
                 f"| 2nd | {hr[0]:.3f} | {tr[0]:.4f} |", f"| 3rd | {hr[1]:.3f} | {tr[1]:.4f} |", "",
                 "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %.", ""]
+        if flap.get("near"):
+            near = ", ".join(f"{h:.3f}" for h in flap["near"]["H_ratio"])
+            out += [f"Two depths (8 m) from the flap, waves 2 to 5 have H / H_target = {near}: the flap makes the "
+                    "target wave, and it loses height on the way to the gauge one wavelength out. Linear theory "
+                    "for the same ramped flap motion (propagating mode, by Fourier superposition) gives 0.99 and "
+                    "1.01 for the waves that pass that gauge at the same times, so the start-up transient does not "
+                    "explain the loss.", ""]
     sol = _load("solitary_piston.json")
     if sol:
         out += ["## Case 4: solitary wave from a Goring piston, H0/h0 = 0.285 (the paper's figure 8)", "",
                 "![solitary](validation/solitary_piston.png)", "",
-                "| quantity | measured | goal |", "|---|---|---|",
-                f"| crest height 10 h0 from the paddle / H0 | {sol['crest_ratio_10h']:.3f} | 0.97 to 1.03 |",
-                f"| celerity / sqrt(g (h0 + H0)), crest-gauge fit | {sol['celerity_ratio']:.3f} | 0.98 to 1.02 |",
-                f"| the same from the crest passage at 10 h0 and 15 h0 | {sol['celerity_gauges_ratio']:.3f} | |",
-                f"| profile RMS vs sech^2, crest-aligned, / H0 | {sol['profile_rms']:.1%} | at most 5 % |", "",
+                *_solitary_table(sol), "",
                 f"dx = {sol['dx']:g} m (h0/{sol['h0'] / sol['dx']:.0f}), {sol['n_particles']:,} particles, "
                 f"{sol['wall_s']:.0f} s." + _default_note("solitary_piston.toml", sol["dx"]), ""]
+        if "ensemble" in sol:
+            cfls = ", ".join(f"{m['cfl']:g}" for m in sol["ensemble"])
+            out += [f"The ensemble columns are three runs that differ only in the CFL number ({cfls}). "
+                    "The crest and the profile are read from the top fluid particle near each x, so a "
+                    "change of the time step far below the discretisation error moves them by a few per "
+                    "cent. A single run meeting or missing a goal by less than the spread says little.", ""]
     beach = _load("solitary_beach.json")
+    fine = _load(f"{FINE_BEACH}/solitary_beach.json") or []   # the paper's dx (make validate-beach-paper)
     if beach:
         out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
                 "![beach](validation/solitary_beach.png)", "",
                 "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev.: "
                 "toe to x_b / where h >= h0/2 | jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|"]
-        for r in beach:
+        for r in beach + fine:
             jet = r.get("jet") or []
             peak = (f"{max(j['u_tip'] for j in jet) / (9.81 * r['h_b']) ** 0.5:.2f} ({len(jet)} frames)"
                     if jet and r.get("h_b") else "")
@@ -89,6 +102,14 @@ def main():
             out += ["", "Figure 11's finding, the higher wave breaks farther offshore, among the waves that form a "
                     "vertical face: " + ("**reproduced**" if order else "**not reproduced**") + " (x_b = "
                     + ", ".join(f"{x:.2f} m at H0/h0 = {h:.1f}" for h, x in faces) + ")."]
+        if fine:
+            out += ["", f"At the paper's dx = {fine[0]['dx']:g} m (the last rows; "
+                    f"{fine[0]['n_particles']:,} particles, {fine[0]['wall_s'] / 60:.0f} min on 2 threads), the crest "
+                    f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
+            fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.4_t*.png"))
+            if fshots:
+                out += ["", "Figure 9 at the paper's dx:", ""]
+                out += [f"![{p.stem}](validation/{FINE_BEACH}/{p.name})" for p in fshots]
         shots = sorted(VAL.glob("solitary_beach_0.4_t*.png"))
         if shots:
             out += ["", "Figure 9, H0/h0 = 0.4 before, at and after breaking (fluid coloured by speed):", ""]
@@ -106,6 +127,21 @@ def main():
     (DOCS / "validation.md").write_text("\n".join(out))
     print(f"wrote {DOCS / 'validation.md'}")
     return 0
+
+
+def _solitary_table(sol):
+    rows = [("crest height 10 h0 from the paddle / H0", "crest_ratio_10h", "{:.3f}", "0.97 to 1.03"),
+            ("celerity / sqrt(g (h0 + H0)), crest-gauge fit", "celerity_ratio", "{:.3f}", "0.98 to 1.02"),
+            ("the same from the crest passage at 10 h0 and 15 h0", "celerity_gauges_ratio", "{:.3f}", ""),
+            ("profile RMS vs sech^2, crest-aligned, / H0", "profile_rms", "{:.1%}", "at most 5 %")]
+    stats = sol.get("ensemble_stats", {})
+    head = ["| quantity | the deck as shipped | ensemble mean (min to max) | goal |", "|---|---|---|---|"]
+    lines = []
+    for label, key, fmt, goal in rows:
+        e = stats.get(key)
+        ens = f"{fmt.format(e['mean'])} ({fmt.format(e['min'])} to {fmt.format(e['max'])})" if e else ""
+        lines.append(f"| {label} | {fmt.format(sol[key])} | {ens} | {goal} |")
+    return head + lines
 
 
 def _default_note(deck, dx):

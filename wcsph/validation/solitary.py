@@ -126,17 +126,41 @@ def plot(result, path, label=""):
     plt.close(fig)
 
 
+#: the three metrics, and how far the CFL number of the perturbed runs moves from the deck's
+METRICS = ("crest_ratio_10h", "celerity_ratio", "profile_rms")
+PERTURB = (0.995, 1.005)
+
+
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
-    args = case_args(__doc__, argv)
+    def extra(ap):
+        ap.add_argument("--no-ensemble", action="store_true",
+                        help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
+
+    args = case_args(__doc__, argv, extra=extra)
     out = args.runs / "solitary_piston"
     deck, scene, info = fresh_run(DECK, args.sets, out)
     res = score(out, deck, scene.derived)
-    res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx)
+    res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx, cfl=deck.time.cfl)
     args.out.mkdir(parents=True, exist_ok=True)
     plot(res, args.out / "solitary_piston.png", f"dx = h0/{res['h0'] / deck.particles.dx:.0f}")
     small = {k: v for k, v in res.items() if k not in ("profile", "crest")}
+    if not args.no_ensemble:
+        # The crest and the profile are read from the top particle near each x, so a change of the
+        # step far below the discretisation error moves them by a few per cent: three runs that
+        # differ only in the CFL number by +-0.5 % show how far a single run's numbers can be trusted.
+        members = [{"cfl": deck.time.cfl, **{k: res[k] for k in METRICS}}]
+        for f in PERTURB:
+            cfl = round(deck.time.cfl * f, 6)
+            run_dir = args.runs / f"solitary_piston_cfl{cfl:g}"
+            d2, sc2, _ = fresh_run(DECK, [*args.sets, f"time.cfl={cfl!r}"], run_dir)
+            r2 = score(run_dir, d2, sc2.derived)
+            members.append({"cfl": cfl, **{k: r2[k] for k in METRICS}})
+        small["ensemble"] = members
+        small["ensemble_stats"] = {k: dict(mean=float(np.mean([m[k] for m in members])),
+                                           min=float(min(m[k] for m in members)),
+                                           max=float(max(m[k] for m in members))) for k in METRICS}
     (args.out / "solitary_piston.json").write_text(json.dumps(small, indent=2))
     print(json.dumps(small, indent=2))
     return 0
