@@ -126,22 +126,28 @@ def test_still_water_fills_above_a_sloping_bed():
     assert np.count_nonzero(s.kind == 2) > 0
 
 
-def test_coarse_solitary_wave(tmp_path):
-    """dx = h0/10 (the shipped deck: h0/20, `make validate`); bounds are what this resolution gives."""
+# bounds: what dx = h0/10 gives with laminar + SPS, measured with each target wave (crest / H0 at 10 h0,
+# celerity ratio, profile RMS / H0): Rayleigh (the deck's) 0.977, 1.020, 10.1 %; Boussinesq 0.934, 1.006, 7.3 %.
+# With artificial viscosity alpha = 0.1 instead the crest is 0.77: the damping this test guards against.
+COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": ((0.90, 1.03), (0.97, 1.03), 0.09)}
+
+
+@pytest.mark.parametrize("form", sorted(COARSE_BOUNDS))
+def test_coarse_solitary_wave(tmp_path, form):
+    """dx = h0/10 (the shipped deck: h0/15, `make validate`)."""
     from wcsph.progress import Reporter
     from wcsph.simulation import run
     from wcsph.validation.solitary import score
 
-    deck = load_deck(SOL, ["particles.dx=0.02", "output.every=0.1"])
+    deck = load_deck(SOL, ["particles.dx=0.02", "output.every=0.1", f'wavemaker.wavenumber="{form}"'])
     scene = build(deck, DECKS)
     info = run(scene, tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     r = score(tmp_path, deck, scene.derived)
-    # measured at dx = h0/10 with laminar + SPS: crest 0.934 H0 at 10 h0, celerity 1.005, profile RMS 7.1 % of H0
-    # (with artificial viscosity alpha = 0.1 instead: crest 0.77, the damping this test guards against)
-    assert 0.90 < r["crest_ratio_10h"] < 1.03
+    (c_lo, c_hi), (v_lo, v_hi), prof = COARSE_BOUNDS[form]
+    assert c_lo < r["crest_ratio_10h"] < c_hi
     from wcsph.compare import compare
 
     assert compare(tmp_path)["metrics"]["crest_ratio_10h"] == pytest.approx(r["crest_ratio_10h"])
-    assert 0.97 < r["celerity_ratio"] < 1.03
-    assert r["profile_rms"] < 0.09
+    assert v_lo < r["celerity_ratio"] < v_hi
+    assert r["profile_rms"] < prof

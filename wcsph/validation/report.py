@@ -106,6 +106,8 @@ def main():
             out += ["", f"At the paper's dx = {fine[0]['dx']:g} m (the last rows; "
                     f"{fine[0]['n_particles']:,} particles, {fine[0]['wall_s'] / 60:.0f} min on 2 threads), the crest "
                     f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
+            if (VAL / FINE_BEACH / "solitary_beach_jet.png").exists():
+                out += ["", "Figure 10 at the paper's dx:", "", f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
             fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.4_t*.png"))
             if fshots:
                 out += ["", "Figure 9 at the paper's dx:", ""]
@@ -118,8 +120,9 @@ def main():
             out += ["", "Figure 10, the horizontal velocity of the plunging jet's tip against its distance from the "
                     "breaking point (no measured data ship with the project to compare with: Li & Raichlen 2003 and "
                     "the paper's ISPH curve are in figures only):", "", "![jet](validation/solitary_beach_jet.png)"]
-        out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s). Goal for "
-                "Green's law: within 10 % before breaking.", ""]
+        out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s) and "
+                "`make validate-beach-paper` (H0/h0 = 0.4 at 0.5 cm). Goal for Green's law: within 10 % before "
+                "breaking.", ""]
     out += _cheapest_section()
     out += _pareto_section()
     out += _head_to_head()
