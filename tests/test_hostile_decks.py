@@ -90,6 +90,8 @@ CORPUS = [
     ("rho band above 1", _set("checks.rho_band", [1.1, 1.2]), "checks.rho_band", "lo < 1 < hi"),
     ("gauge unknown kind", _set("gauges.0.kind", "wave"), "gauges[0].kind", "'surge_front'"),
     ("gauge every above t_end", _set("gauges.0.every", 10.0), "gauges[0].every", "<= time.t_end"),
+    ("gauge surface unknown", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.1,
+                                                "surface": "smooth"}), "gauges[0].surface", "'kernel' or 'top'"),
     ("unknown top-level table", _set("turbulence", {"kind": "sps"}), "turbulence", "unknown key"),
     ("name missing", _set("name", _DEL), "name", "required key is missing"),
     ("name not a string", _set("name", 7), "name", "valid string"),

@@ -257,6 +257,11 @@ class SurgeFront(Model):
     every: Pos = Field(description="physical time between samples [s]")
 
 
+SurfaceMethod = Annotated[Literal["kernel", "top"], Field(
+    description='"kernel": where the fluid volume fraction (kernel sum of m/rho) is 1/2; '
+                '"top": the highest fluid particle + dx/2')]
+
+
 class Elevation(Model):
     """Free-surface elevation above still water at x (NaN when dry); theory beside it when a wavemaker gives one."""
 
@@ -265,6 +270,7 @@ class Elevation(Model):
     every: Pos
     x: Float = Field(description="gauge position [m]")
     level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's")
+    surface: SurfaceMethod = "kernel"
 
 
 class Probe(Model):
@@ -285,6 +291,7 @@ class Crest(Model):
     every: Pos
     x: Optional[Span] = None
     level: Optional[Float] = None
+    surface: SurfaceMethod = "kernel"
 
 
 class Runup(Model):

@@ -11,6 +11,7 @@ from wcsph.io import atomic
 
 from wcsph._jit import njit
 from wcsph.kernels import KERNELS, kernel_w
+from wcsph.surface import column_surface, crest_near
 
 
 @njit
@@ -96,7 +97,12 @@ def _theory(derived, spec_wavemaker):
 
 
 class Elevation:
-    """Free-surface elevation above still water: highest fluid particle within dx of x, + dx/2 - level."""
+    """Free-surface elevation above still water at x (NaN: dry).
+
+    ``surface = "kernel"`` (the default): where the fluid's kernel-summed volume
+    fraction is 1/2 (:mod:`wcsph.surface`); ``"top"``: the highest fluid particle
+    within dx of x, + dx/2.
+    """
 
     units = ("s", "m", "m")
 
@@ -104,14 +110,22 @@ class Elevation:
         self.name, self.every, self.x = spec.name, spec.every, spec.x
         self.dx = derived.dx
         self.level = spec.level if spec.level is not None else level
+        self.method, self.h = spec.surface, derived.h
+        self.kernel = KERNELS[deck.physics.kernel.kind] if deck is not None else 0
         self.theory = _theory(derived, deck.wavemaker if deck is not None else None)
         self.columns = ("t", "eta") + (("eta_theory",) if self.theory else ())
         self.units = self.units[: len(self.columns)]
-        self.describe = f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m (NaN: dry)"
+        how = ("fluid volume fraction 1/2 (kernel sum)" if self.method == "kernel"
+               else "top fluid particle within dx, + dx/2")
+        self.describe = f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, {how} (NaN: dry)"
 
     def sample(self, t, state):
-        _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
-        eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan
+        if self.method == "kernel":
+            top = column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel)
+            eta = top - self.level
+        else:
+            _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
+            eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan
         return (t, eta) + ((self.theory(self.x, t),) if self.theory else ())
 
 
@@ -134,21 +148,35 @@ class Probe:
 
 
 class Crest:
-    """Height above still water and position of the highest fluid particle (within x, if given)."""
+    """Height above still water and position of the highest crest (within x, if given).
+
+    ``surface = "kernel"`` (the default): the highest point of the kernel surface
+    (:mod:`wcsph.surface`) within 2h of the highest fluid particle; ``"top"``: that
+    particle, + dx/2.
+    """
 
     columns = ("t", "x_crest", "eta_crest")
     units = ("s", "m", "m")
 
     def __init__(self, spec, derived, deck=None, level=None):
         self.name, self.every = spec.name, spec.every
-        self.dx = derived.dx
+        self.dx, self.h = derived.dx, derived.h
+        self.method = spec.surface
+        self.kernel = KERNELS[deck.physics.kernel.kind] if deck is not None else 0
         self.window = spec.x if spec.x is not None else (-np.inf, np.inf)
         self.level = spec.level if spec.level is not None else level
-        self.describe = f"highest fluid particle above y = {self.level:g} m in x = {list(self.window)}"
+        what = "the kernel surface's highest point" if self.method == "kernel" else "the highest fluid particle + dx/2"
+        self.describe = f"crest: {what}, above y = {self.level:g} m in x = {list(self.window)}"
 
     def sample(self, t, state):
         xc, top = _top_in_window(state.x, state.y, state.kind, self.window[0], self.window[1])
-        return (t, xc, top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan)
+        if not np.isfinite(top):
+            return (t, xc, np.nan)
+        if self.method == "kernel":
+            xk, yk = crest_near(state.x, state.y, state.m / state.rho, state.kind, xc, self.h, self.kernel, self.dx)
+            if np.isfinite(yk):
+                return (t, xk, yk - self.level)
+        return (t, xc, top + 0.5 * self.dx - self.level)
 
 
 class Runup:

@@ -35,3 +35,9 @@ def fresh_run(deck_path, sets, run_dir):
             f.unlink()
     info = run(scene, run_dir, Reporter("plain"))
     return deck, scene, info
+
+
+def gauge_surface(comments):
+    """How a gauge CSV read the surface, from its first '#' line: "kernel" or "top" (the particle)."""
+    first = comments[0] if comments else ""
+    return "kernel" if ("kernel" in first or "volume fraction" in first) else "top"

@@ -42,11 +42,13 @@ def waves_at(t, eta, threshold):
 def score(run_dir, deck, gauge="eta_1L"):
     from wcsph.reference import read_csv
 
-    _, g = read_csv(Path(run_dir) / f"{gauge}.csv")
+    from wcsph.validation.common import gauge_surface
+
+    notes, g = read_csv(Path(run_dir) / f"{gauge}.csv")
     w = deck.wavemaker
     found = waves_at(g["t"], g["eta"], 0.2 * w.height)
     pick = found[1:3]
-    res = dict(target_H=w.height, target_T=w.period, waves=[dict(t=a, H=h, T=T) for a, h, T in found])
+    res = dict(target_H=w.height, target_T=w.period, gauge_surface=gauge_surface(notes), waves=[dict(t=a, H=h, T=T) for a, h, T in found])
     if len(pick) == 2:
         res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
     near = Path(run_dir) / "eta_2d.csv"

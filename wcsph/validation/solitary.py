@@ -6,7 +6,7 @@
                    the crest-passage timing between the gauges at 10 h0 and 15 h0 is reported beside it
                    (celerity_gauges_ratio); the two differ by a few per cent where the top particle flickers
   profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %),
-                   the surface read like the elevation gauge: the top fluid particle within +-dx of each x
+                   the surface read like the elevation gauge: where the fluid volume fraction is 1/2 (wcsph.surface)
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
 """
 import json
@@ -21,18 +21,30 @@ ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "decks" / "solitary_piston.toml"
 
 
-def surface_profile(vtu, dx, level, x_range):
-    """(x, eta) of the free surface from a frame, every dx: the top fluid particle within +-dx, + dx/2.
+def surface_profile(vtu, deck, level, x_range, method="kernel"):
+    """(x, eta) of the free surface from a frame, every dx.
 
-    The +-dx window is the elevation gauge's; a window of one dx misses the
-    surface particle where the particles are disordered (spikes of -0.5 H0).
+    ``method = "kernel"``: where the fluid volume fraction is 1/2 (:mod:`wcsph.surface`; the frame has
+    no masses, so each particle's volume is dx^2, exact at the surface where rho = rho0 to 0.1 %);
+    ``"top"``: the top fluid particle within +-dx, + dx/2 (the +-dx window: a window of one dx
+    misses the surface particle where the particles are disordered, spikes of -0.5 H0).
     """
     import meshio
 
+    from wcsph.kernels import KERNELS
+    from wcsph.surface import surface_along
+
+    dx = deck.particles.dx
     m = meshio.read(vtu)
-    fl = m.point_data["kind"] == 0
-    x, y = m.points[fl, 0], m.points[fl, 1]
+    kind = np.asarray(m.point_data["kind"], np.int64)
     xs = np.arange(x_range[0] + 0.5 * dx, x_range[1], dx)
+    if method == "kernel":
+        x, y = np.ascontiguousarray(m.points[:, 0]), np.ascontiguousarray(m.points[:, 1])
+        vol = np.full(x.shape, dx * dx)
+        eta = surface_along(x, y, vol, kind, xs, deck.particles.h_over_dx * dx, KERNELS[deck.physics.kernel.kind])
+        return xs, eta - level
+    fl = kind == 0
+    x, y = m.points[fl, 0], m.points[fl, 1]
     order = np.argsort(x)
     x, y = x[order], y[order]
     lo = np.searchsorted(x, xs - dx)
@@ -56,7 +68,7 @@ def _peak_time(t, eta):
     return float(np.sum(t[lo:hi + 1] * w) / np.sum(w))
 
 
-def score(run_dir, deck, derived):
+def score(run_dir, deck, derived, method="kernel"):
     from wcsph.reference import read_csv
 
     run_dir = Path(run_dir)
@@ -65,7 +77,9 @@ def score(run_dir, deck, derived):
     k = derived.wavemaker["k"]
     c_th = math.sqrt(g * (h + H))
     level = next(f.level for f in deck.fluid if f.kind == "still_water")
-    _, e10 = read_csv(run_dir / "eta_10h.csv")
+    from wcsph.validation.common import gauge_surface
+
+    notes, e10 = read_csv(run_dir / "eta_10h.csv")
     _, e15 = read_csv(run_dir / "eta_15h.csv")
     _, cr = read_csv(run_dir / "crest.csv")
     crest_ratio = float(np.nanmax(e10["eta"]) / H)
@@ -81,14 +95,14 @@ def score(run_dir, deck, derived):
     xc_at = lambda t: np.interp(t, cr["t"], cr["x_crest"])  # noqa: E731
     t_prof, f_prof = min(entries, key=lambda e: abs(xc_at(e[0]) - target) if e[0] > 0.5 else np.inf)
     half = 3.8 / k
-    xs, eta = surface_profile(run_dir / f_prof, deck.particles.dx, level, (x0, deck.fluid[0].x[1]))
+    xs, eta = surface_profile(run_dir / f_prof, deck, level, (x0, deck.fluid[0].x[1]), method)
     xc = xs[np.nanargmax(eta)]
     win = (xs > xc - half) & (xs < xc + half) & np.isfinite(eta)
     theory = H / np.cosh(k * (xs - xc)) ** 2
     rms = float(np.sqrt(np.mean((eta[win] - theory[win]) ** 2)) / H)
     return dict(crest_ratio_10h=crest_ratio, celerity=fit, celerity_theory=c_th, celerity_ratio=fit / c_th,
                 celerity_gauges_ratio=gauges_speed / c_th,
-                profile_rms=rms, profile_time=t_prof, profile_crest_x=float(xc), H0=H, h0=h, k=k,
+                profile_rms=rms, profile_time=t_prof, gauge_surface=gauge_surface(notes), profile_surface=method, profile_crest_x=float(xc), H0=H, h0=h, k=k,
                 profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
                 crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()))
 
