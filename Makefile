@@ -62,12 +62,15 @@ validate-beach: $(STAMP)
 	$(PY) -m wcsph.validation.beach --heights
 	$(PY) -m wcsph.validation.report
 
-## case 5 at the paper's dx = 0.5 cm, H0/h0 = 0.4 only, on 2 threads, to t = 5.5 s (it breaks at ~4.9 s):
-## 48k particles, 75k steps, about 25 minutes on a quiet 2-core machine; docs/validation/beach_dx0.005/
+## case 5 at the paper's dx = 0.5 cm, on 2 threads, one height after the other, each to t = 5.9 s:
+## H0/h0 = 0.4 (breaks at ~4.9 s; 48k particles, ~80k steps, ~55 minutes) and 0.3 (the paper's figure 10;
+## breaks at ~5.3 s); docs/validation/beach_dx0.005/. One height: make validate-beach-paper PAPER_HEIGHTS=0.3
+PAPER_HEIGHTS ?= 0.4 0.3
+PAPER_T_END ?= 5.9
 validate-beach-paper: $(STAMP)
-	mkdir -p runs/beach_dx0.005; NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach --heights 0.4 \
-	  --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=5.5 \
-	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log.txt 2>&1
+	mkdir -p runs/beach_dx0.005; for r in $(PAPER_HEIGHTS); do NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach \
+	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=$(PAPER_T_END) \
+	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
 	$(PY) -m wcsph.validation.report
 
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (it compiles; ~10 minutes once)

@@ -1,7 +1,9 @@
 """The paper's cases 5 to 7: a solitary wave shoaling and breaking on a 1:15 beach.
 
 From a run of ``decks/solitary_beach.toml`` (gauges ``crest``; frames):
-  crest height along the slope  against Green's law H ~ h^(-1/4), anchored at the toe
+  crest height along the slope  against Green's law H ~ h^(-1/4), anchored at the toe, and against the
+                                 crest of the Serre-Green-Naghdi equations (wcsph/validation/sgn.py),
+                                 from which Green's law itself strays by ~10 % on this slope
   breaking point x_b, depth h_b  the first frame whose front face is vertical: steeper than 3 (72 deg,
                                  the surface dropping 3 dx per dx ahead of the crest); x_crest_max:
                                  where the crest is highest (flat near breaking, so ill-conditioned)
@@ -70,7 +72,9 @@ def score(run_dir, deck):
     bed = lambda x: max(0.0, (x - x_toe) * s)  # noqa: E731
     depth = lambda x: level - bed(x)           # noqa: E731
     entries = _frames(run_dir)
-    _, cr = read_csv(run_dir / "crest.csv")
+    from wcsph.validation.common import gauge_surface
+
+    notes, cr = read_csv(run_dir / "crest.csv")
     x_face = t_face = None
     overturned = 0
     track = []
@@ -105,7 +109,8 @@ def score(run_dir, deck):
     res = dict(H0=H0, h0=h0, slope=s, x_toe=x_toe, S0=S0, grilli_type=grilli_type,
                grilli_Hb_over_hb=0.841 * math.exp(6.421 * S0), x_b=x_b, t_b=t_b, x_face=x_face, t_face=t_face,
                x_crest_max=x_peak, t_crest_max=t_peak, overturned_frames=overturned,
-               breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"))
+               breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"),
+               crest_surface=gauge_surface(notes))
     # crest height along the slope, Green's law anchored at the toe
     ok = np.isfinite(cr["eta_crest"]) & (cr["x_crest"] > w.x0 + 0.5) & (cr["eta_crest"] > 0.5 * H0)
     if t_b is not None:
@@ -122,12 +127,30 @@ def score(run_dir, deck):
         gradual = np.array([depth(v) for v in xc[sel]]) >= 0.5 * h0  # before rapid shoaling (Synolakis 1993)
         res.update(green_max_rel_dev=float(np.max(dev)), H_toe=H_toe,
                    green_max_rel_dev_gradual=float(np.max(dev[gradual])) if gradual.any() else float("nan"))
+        res.update(_against_sgn(xc[sel], hc[sel], gradual, H_toe, H0, h0, s, x_toe))
     if x_b is not None:
         h_b = depth(x_b)
         H_b = float(np.interp(x_b, xc, hc))
         res.update(h_b=h_b, H_b=H_b, Hb_over_hb=H_b / h_b if h_b > 0 else float("inf"))
     res["crest"] = dict(x=xc.tolist(), H=hc.tolist())
     return res
+
+
+def _against_sgn(xc, hc, gradual, H_toe, H0, h0, slope, x_toe):
+    """The crest track against the SGN equations' (wcsph/validation/sgn.py), both anchored at the toe,
+    and how far the SGN crest itself strays from Green's law where h >= h0/2."""
+    from wcsph.validation.sgn import crest_along_slope
+
+    xg, Hg = crest_along_slope(H0, h0, slope, x_toe)
+    ref = np.interp(xc, xg, Hg) / np.interp(x_toe, xg, Hg) * H_toe
+    dg = h0 - np.clip(xg - x_toe, 0.0, None) * slope
+    on = (xg > x_toe + 0.1) & (dg >= 0.5 * h0)
+    green_g = np.interp(x_toe, xg, Hg) * (dg[on] / h0) ** -0.25
+    keep = slice(None, None, max(1, xg.size // 200))
+    return dict(sgn_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / ref[gradual] - 1))) if gradual.any()
+                else float("nan"),
+                sgn_green_max_rel_dev_gradual=float(np.max(np.abs(Hg[on] / green_g - 1))),
+                sgn=dict(x=xg[keep].tolist(), H=(Hg[keep] / np.interp(x_toe, xg, Hg) * H_toe).tolist()))
 
 
 def plot(results, path):
@@ -142,14 +165,19 @@ def plot(results, path):
         line, = ax.plot(x, H / r["h0"], label=f"H0/h0 = {r['H0'] / r['h0']:.1f}" +
                         (f", breaks at x = {r['x_b']:.2f} m" if r["x_b"] else ""))
         if r["x_b"]:
-            ax.axvline(r["x_b"], color=line.get_color(), ls=":")
+            ax.axvline(r["x_b"], color=line.get_color(), ls="-.", lw=0.8)
         toe = r["x_toe"]
         xg = np.linspace(toe, r["x_b"] or x.max(), 50)
         d = r["h0"] - (xg - toe) * r["slope"]
         ax.plot(xg, r.get("H_toe", r["H0"]) * (d / r["h0"]) ** -0.25 / r["h0"], "--", color=line.get_color(), lw=0.8)
+        if r.get("sgn"):
+            ax.plot(r["sgn"]["x"], np.array(r["sgn"]["H"]) / r["h0"], ":", color=line.get_color(), lw=1.2)
     ax.axvline(results[0]["x_toe"], color="0.5", lw=0.8)
+    ax.plot([], [], "k--", lw=0.8, label="Green's law from the toe")
+    ax.plot([], [], "k:", lw=1.2, label="SGN equations (sgn.py)")
+    ax.plot([], [], "k-.", lw=0.8, label="x_b")
     ax.set(xlabel="x [m] (toe of the 1:15 slope at the grey line)", ylabel="crest height / h0",
-           title="Cases 5 and 7: crest height along the slope (dashed: Green's law; dotted: x_b)")
+           title="Cases 5 and 7: crest height along the slope")
     _finish(fig, ax, path)
 
 
@@ -282,7 +310,7 @@ def main(argv=None):
                    frame_every=deck.output.every)
         res["snapshots"] = snapshots(run_dir, res, args.out / f"solitary_beach_{ratio:g}.png")
         (args.out / f"solitary_beach_{ratio:g}.json").write_text(json.dumps(res, indent=2))
-        print(json.dumps({k: v for k, v in res.items() if k not in ("crest", "jet")}, indent=2), flush=True)
+        print(json.dumps({k: v for k, v in res.items() if k not in ("crest", "jet", "sgn")}, indent=2), flush=True)
         merge(args.out)
     merge(args.out)
     return 0

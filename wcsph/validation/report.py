@@ -76,17 +76,20 @@ def main():
                 f"{sol['wall_s']:.0f} s." + _default_note("solitary_piston.toml", sol["dx"]), ""]
         if "ensemble" in sol:
             cfls = ", ".join(f"{m['cfl']:g}" for m in sol["ensemble"])
+            how = ("where the fluid's kernel-summed volume fraction is 1/2 (`wcsph/surface.py`)"
+                   if sol.get("gauge_surface") == "kernel" else "from the top fluid particle near each x")
             out += [f"The ensemble columns are three runs that differ only in the CFL number ({cfls}). "
-                    "The crest and the profile are read from the top fluid particle near each x, so a "
-                    "change of the time step far below the discretisation error moves them by a few per "
-                    "cent. A single run meeting or missing a goal by less than the spread says little.", ""]
+                    f"The crest and the profile are read {how}. A change of the time step far below the "
+                    "discretisation error moves them by a few per cent: a single run meeting or missing a "
+                    "goal by less than the spread says little.", ""]
     beach = _load("solitary_beach.json")
     fine = _load(f"{FINE_BEACH}/solitary_beach.json") or []   # the paper's dx (make validate-beach-paper)
     if beach:
         out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
                 "![beach](validation/solitary_beach.png)", "",
                 "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev.: "
-                "toe to x_b / where h >= h0/2 | jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|"]
+                "toe to x_b / where h >= h0/2 | against the SGN crest, where h >= h0/2 (SGN against Green's law) "
+                "| jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|---|"]
         for r in beach + fine:
             jet = r.get("jet") or []
             peak = (f"{max(j['u_tip'] for j in jet) / (9.81 * r['h_b']) ** 0.5:.2f} ({len(jet)} frames)"
@@ -95,7 +98,9 @@ def main():
             out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m | {r['x_b']:.2f}{how} | {r['h_b']:.3f} | "
                        f"{r['Hb_over_hb']:.2f} ({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} "
                        f"({r['grilli_type']}) | {r.get('green_max_rel_dev', float('nan')):.1%} / "
-                       f"{r.get('green_max_rel_dev_gradual', float('nan')):.1%} | {peak} |")
+                       f"{r.get('green_max_rel_dev_gradual', float('nan')):.1%} | "
+                       f"{r.get('sgn_max_rel_dev_gradual', float('nan')):.1%} "
+                       f"({r.get('sgn_green_max_rel_dev_gradual', float('nan')):.1%}) | {peak} |")
         faces = [(r["H0"] / r["h0"], r["x_face"]) for r in beach if r.get("x_face") is not None]
         if len(faces) > 1:
             order = all(b[1] < a[1] for a, b in zip(faces, faces[1:]))
@@ -108,7 +113,7 @@ def main():
                     f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
             if (VAL / FINE_BEACH / "solitary_beach_jet.png").exists():
                 out += ["", "Figure 10 at the paper's dx:", "", f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
-            fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.4_t*.png"))
+            fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.*_t*.png"))
             if fshots:
                 out += ["", "Figure 9 at the paper's dx:", ""]
                 out += [f"![{p.stem}](validation/{FINE_BEACH}/{p.name})" for p in fshots]
@@ -120,9 +125,15 @@ def main():
             out += ["", "Figure 10, the horizontal velocity of the plunging jet's tip against its distance from the "
                     "breaking point (no measured data ship with the project to compare with: Li & Raichlen 2003 and "
                     "the paper's ISPH curve are in figures only):", "", "![jet](validation/solitary_beach_jet.png)"]
+        sg = [r["sgn_green_max_rel_dev_gradual"] for r in beach + fine if "sgn_green_max_rel_dev_gradual" in r]
         out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s) and "
-                "`make validate-beach-paper` (H0/h0 = 0.4 at 0.5 cm). Goal for Green's law: within 10 % before "
-                "breaking.", ""]
+                "`make validate-beach-paper` (H0/h0 = 0.4 and 0.3 at 0.5 cm). Goal for Green's law: within 10 % "
+                "before breaking. Green's law is the linear, slowly-varying limit. The Serre-Green-Naghdi equations "
+                "(`wcsph/validation/sgn.py`, a 1D finite-difference solver tested on their exact solitary wave) "
+                "give the crest that a fully nonlinear, weakly dispersive long-wave model expects on this slope "
+                "(the dotted curves)" + (f", and that crest itself strays {min(sg):.1%} to {max(sg):.1%} from Green's "
+                "law where h >= h0/2: on a 1:15 slope a solitary wave this high shoals more slowly than Green's law "
+                "at first" if sg else "") + ".", ""]
     out += _cheapest_section()
     out += _pareto_section()
     out += _head_to_head()
