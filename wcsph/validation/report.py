@@ -101,15 +101,17 @@ def main():
                        f"{r.get('green_max_rel_dev_gradual', float('nan')):.1%} | "
                        f"{r.get('sgn_max_rel_dev_gradual', float('nan')):.1%} "
                        f"({r.get('sgn_green_max_rel_dev_gradual', float('nan')):.1%}) | {peak} |")
-        faces = [(r["H0"] / r["h0"], r["x_face"]) for r in beach if r.get("x_face") is not None]
-        if len(faces) > 1:
-            order = all(b[1] < a[1] for a, b in zip(faces, faces[1:]))
-            out += ["", "Figure 11's finding, the higher wave breaks farther offshore, among the waves that form a "
-                    "vertical face: " + ("**reproduced**" if order else "**not reproduced**") + " (x_b = "
-                    + ", ".join(f"{x:.2f} m at H0/h0 = {h:.1f}" for h, x in faces) + ")."]
+        for rows, where in ((beach, f"dx = {beach[0]['dx']:g} m"), (fine, "the paper's dx")):
+            faces = [(r["H0"] / r["h0"], r["x_face"]) for r in rows if r.get("x_face") is not None]
+            if len(faces) > 1:
+                order = all(b[1] < a[1] for a, b in zip(faces, faces[1:]))
+                out += ["", f"Figure 11's finding at {where}, the higher wave breaks farther offshore, among the "
+                        "waves that form a vertical face: " + ("**reproduced**" if order else "**not reproduced**")
+                        + " (x_b = " + ", ".join(f"{x:.2f} m at H0/h0 = {h:.1f}" for h, x in faces) + ")."]
         if fine:
+            mins = ", ".join(f"{r['wall_s'] / 60:.0f} min for H0/h0 = {r['H0'] / r['h0']:.1f}" for r in fine)
             out += ["", f"At the paper's dx = {fine[0]['dx']:g} m (the last rows; "
-                    f"{fine[0]['n_particles']:,} particles, {fine[0]['wall_s'] / 60:.0f} min on 2 threads), the crest "
+                    f"{fine[0]['n_particles']:,} particles; {mins} on 2 threads), the crest "
                     f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
             if (VAL / FINE_BEACH / "solitary_beach_jet.png").exists():
                 out += ["", "Figure 10 at the paper's dx:", "", f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
