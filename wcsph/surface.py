@@ -106,7 +106,8 @@ def crest_near(x, y, vol, kind, x_top, h, kernel, dx):
     """
     n = int(np.ceil(8.0 * h / dx))
     xs = x_top + np.arange(-n, n + 1) * 0.25 * dx
-    eta = surface_along(x, y, vol, kind, xs, h, kernel)
+    near = np.flatnonzero((kind == 0) & (np.abs(x - x_top) < 4.0 * h + 0.25 * n * dx))  # one pass, not 2n + 1
+    eta = surface_along(x[near], y[near], vol[near], kind[near], xs, h, kernel)
     if not np.isfinite(eta).any():
         return np.nan, np.nan
     i = int(np.nanargmax(eta))
