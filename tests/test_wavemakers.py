@@ -127,7 +127,9 @@ def test_still_water_fills_above_a_sloping_bed():
 
 
 # bounds: what dx = h0/10 gives with laminar + SPS, measured with each target wave (crest / H0 at 10 h0,
-# celerity ratio, profile RMS / H0): Rayleigh (the deck's) 0.977, 1.020, 10.1 %; Boussinesq 0.934, 1.006, 7.3 %.
+# celerity ratio, profile RMS / H0): Rayleigh (the deck's) 0.977, 1.020, 10.1 %; Boussinesq 0.934, 1.006, 7.3 %
+# (top-particle gauges, MLS every 30 steps). With kernel gauges: every 30, Rayleigh 1.008, 1.017, 9.8 % and
+# Boussinesq 0.938, 1.010, 7.6 %; every 60 (the deck now), 1.036, 1.036, 9.5 % and 0.949, 1.000, 8.0 %.
 # With artificial viscosity alpha = 0.1 instead the crest is 0.77: the damping this test guards against.
 COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": ((0.90, 1.03), (0.97, 1.03), 0.09)}
 

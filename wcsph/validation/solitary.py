@@ -161,9 +161,9 @@ def main(argv=None):
     plot(res, args.out / "solitary_piston.png", f"dx = h0/{res['h0'] / deck.particles.dx:.0f}")
     small = {k: v for k, v in res.items() if k not in ("profile", "crest")}
     if not args.no_ensemble:
-        # The crest and the profile are read from the top particle near each x, so a change of the
-        # step far below the discretisation error moves them by a few per cent: three runs that
-        # differ only in the CFL number by +-0.5 % show how far a single run's numbers can be trusted.
+        # A change of the step far below the discretisation error moves the crest and the profile
+        # by a few per cent (with either surface method): three runs that differ only in the CFL
+        # number by +-0.5 % show how far a single run's numbers can be trusted.
         members = [{"cfl": deck.time.cfl, **{k: res[k] for k in METRICS}}]
         for f in PERTURB:
             cfl = round(deck.time.cfl * f, 6)
