@@ -96,10 +96,17 @@ def test_elevation_and_crest_gauges_read_the_kernel_surface(tmp_path):
     rho = np.full(x.size, 1000.0)
     state = SimpleNamespace(x=x, y=y, kind=kind, m=vol * rho, rho=rho)
     derived = SimpleNamespace(dx=DX, h=H, wavemaker=None)
+    from wcsph.validation.common import gauge_surface
+
     for method in ("kernel", "top"):
         spec = SimpleNamespace(name="g", every=0.1, x=0.2, level=0.2, surface=method)
-        t, eta = Elevation(spec, derived).sample(0.0, state)
+        gauge = Elevation(spec, derived)
+        t, eta = gauge.sample(0.0, state)
         assert abs(eta) < 0.01 * DX
         cspec = SimpleNamespace(name="c", every=0.1, x=(0.1, 0.3), level=0.2, surface=method)
-        _, xc, ec = Crest(cspec, derived).sample(0.0, state)
+        crest = Crest(cspec, derived)
+        _, xc, ec = crest.sample(0.0, state)
         assert 0.1 - 2 * H <= xc <= 0.3 + 2 * H and abs(ec) < 0.01 * DX
+        # the CSV header names the method, and the validation reads it back
+        assert gauge_surface([gauge.describe]) == method == gauge_surface([crest.describe])
+    assert gauge_surface(["highest fluid particle above y = 0.2 m"]) == "top"  # a file from before the key

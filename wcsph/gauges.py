@@ -117,7 +117,8 @@ class Elevation:
         self.units = self.units[: len(self.columns)]
         how = ("fluid volume fraction 1/2 (kernel sum)" if self.method == "kernel"
                else "top fluid particle within dx, + dx/2")
-        self.describe = f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, {how} (NaN: dry)"
+        self.describe = (f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, {how} (NaN: dry); "
+                         f"surface = {self.method}")
 
     def sample(self, t, state):
         if self.method == "kernel":
@@ -166,7 +167,7 @@ class Crest:
         self.window = spec.x if spec.x is not None else (-np.inf, np.inf)
         self.level = spec.level if spec.level is not None else level
         what = "the kernel surface's highest point" if self.method == "kernel" else "the highest fluid particle + dx/2"
-        self.describe = f"crest: {what}, above y = {self.level:g} m in x = {list(self.window)}"
+        self.describe = f"crest: {what}, above y = {self.level:g} m in x = {list(self.window)}; surface = {self.method}"
 
     def sample(self, t, state):
         xc, top = _top_in_window(state.x, state.y, state.kind, self.window[0], self.window[1])

@@ -38,6 +38,10 @@ def fresh_run(deck_path, sets, run_dir):
 
 
 def gauge_surface(comments):
-    """How a gauge CSV read the surface, from its first '#' line: "kernel" or "top" (the particle)."""
+    """How a gauge CSV read the surface: the ``surface = ...`` its first '#' line ends with
+    (wcsph.gauges); for older files, "kernel" if the line says so in words (f8dab74 to 6b6c9bd), else "top"
+    (before the key existed every gauge read the top particle)."""
     first = comments[0] if comments else ""
+    if "surface = " in first:
+        return first.rsplit("surface = ", 1)[1].strip()
     return "kernel" if ("kernel" in first or "volume fraction" in first) else "top"
