@@ -5,7 +5,7 @@ WCSPH  := $(VENV)/bin/wcsph
 STAMP  := $(VENV)/.installed
 PYTHON ?= python3
 
-.PHONY: venv run test bench bench-long bench-viscosity bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
+.PHONY: venv run test bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,10 @@ bench: $(STAMP)
 ## cost of laminar + SPS against artificial viscosity (20k particles, one process)
 bench-viscosity: $(STAMP)
 	$(PY) -m wcsph.bench --viscosity
+
+## cost of delta-SPH density diffusion (molteni, fourtakas, antuono) against none (20k particles, one process)
+bench-diffusion: $(STAMP)
+	$(PY) -m wcsph.bench --diffusion
 
 ## memory and file growth over 1e5 steps (a few minutes)
 bench-long: $(STAMP)

@@ -25,7 +25,7 @@ def _set(path, value):
         node = d
         keys = path.split(".")
         for k in keys[:-1]:
-            node = node[int(k)] if isinstance(node, list) else node[k]
+            node = node[int(k)] if isinstance(node, list) else node.setdefault(k, {})
         last = keys[-1]
         if value is _DEL:
             if isinstance(node, list):
@@ -80,6 +80,10 @@ CORPUS = [
     ("gravity scalar", _set("physics.gravity", -9.81), "physics.gravity", "valid list"),
     ("filter unknown", _set("physics.density_filter.kind", "mls1"), "physics.density_filter.kind", "'mls'"),
     ("filter every zero", _set("physics.density_filter.every", 0), "physics.density_filter.every", "greater than"),
+    ("diffusion unknown", _set("physics.density_diffusion.kind", "delta_plus"), "physics.density_diffusion.kind",
+     "'antuono'"),
+    ("diffusion delta zero", _set("physics.density_diffusion.delta", 0.0), "physics.density_diffusion.delta",
+     "greater than 0"),
     ("xsph above 1", _set("physics.xsph.epsilon", 2.0), "physics.xsph.epsilon", "less than or equal to 1"),
     ("t_end zero", _set("time.t_end", 0.0), "time.t_end", "greater than 0"),
     ("cfl huge", _set("time.cfl", 1e6), "time.cfl", "less than or equal to 10"),
@@ -137,7 +141,7 @@ _PATHS = [
     "particles.dx", "particles.h_over_dx", "particles.rho0", "fluid.0.x", "fluid.0.y", "fluid.0.kind",
     "boundaries.layers", "boundaries.layout", "boundaries.walls.0.x", "boundaries.walls.0.kind",
     "physics.gravity", "physics.eos.coef", "physics.eos.gamma", "physics.viscosity.alpha",
-    "physics.density_filter.every", "physics.xsph.epsilon", "time.t_end", "time.cfl", "output.every",
+    "physics.density_filter.every", "physics.density_diffusion.delta", "physics.xsph.epsilon", "time.t_end", "time.cfl", "output.every",
     "checks.rho_band", "gauges.0.every",
 ]
 _BAD = st.one_of(

@@ -7,6 +7,7 @@ from tests.conftest import perturbed_lattice
 from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch
 from wcsph.physics import filters
+from wcsph.physics.diffusion import density_gradient
 from wcsph.physics.eos import density_from_pressure, tait, tait_B
 from wcsph.rhs import rates
 from wcsph.timestep import step_limit
@@ -26,14 +27,14 @@ def _setup(h, walls=True, seed=0):
     return f, ns
 
 
-def _numba_rates(f, ns, h, kernel, alpha, eps, g):
+def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=None):
     n = len(f["x"])
     p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
     tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
     out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
           h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, 0.0, 0.0, p * 0, p * 0, p * 0, 0.0,
-          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0)
+          ddt, ddt_hydro, *(grad if grad is not None else (p * 0, p * 0)), out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0)
     return out, p, c
 
 
@@ -48,6 +49,77 @@ def test_rates_match_twin(kernel, alpha, eps):
     for key in want:
         scale = np.abs(want[key]).max() + 1e-30
         assert np.abs(got[key] - want[key]).max() <= 1e-10 * scale, key
+
+
+def _gradient(f, ns, h, kernel):
+    n = len(f["x"])
+    grx, gry = np.full(n, np.nan), np.full(n, np.nan)
+    density_gradient(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, grx, gry)
+    return grx, gry
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_density_gradient_matches_twin_and_is_exact_on_a_linear_field(kernel):
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=9)
+    grx, gry = _gradient(f, ns, h, kernel)
+    want = twins.density_gradient(f["x"], f["y"], f["rho"], f["m"], f["kind"], h, kernel)
+    scale = np.abs(want).max()
+    assert np.abs(grx - want[:, 0]).max() <= 1e-10 * scale and np.abs(gry - want[:, 1]).max() <= 1e-10 * scale
+    # a linear density field: the gradient at every fluid particle, free surface and walls' side included
+    lin = dict(f, rho=RHO0 + 3.0e3 * f["x"] - 7.0e3 * f["y"])
+    grx, gry = _gradient(lin, ns, h, kernel)
+    fluid = f["kind"] == 0
+    assert np.allclose(grx[fluid], 3.0e3, rtol=1e-10) and np.allclose(gry[fluid], -7.0e3, rtol=1e-10)
+    assert np.all(grx[~fluid] == 0.0) and np.all(gry[~fluid] == 0.0)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("how", ["fourtakas", "molteni", "antuono"])
+def test_density_diffusion_matches_twin(kernel, how):
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=5)
+    delta = 0.1
+    grad = _gradient(f, ns, h, kernel) if how == "antuono" else None
+    got, _, _ = _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81), 2 * delta * h * C0,
+                             RHO0 / C0**2 if how == "fourtakas" else 0.0, grad)
+    want = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, 0.3,
+                       0.01 * h * h, 0.5, (0.0, -9.81), RHO0, B, GAMMA, C0, ddt=(delta, how))
+    plain = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, 0.3,
+                        0.01 * h * h, 0.5, (0.0, -9.81), RHO0, B, GAMMA, C0)
+    scale = np.abs(want["drho"]).max()
+    assert np.abs(want["drho"] - plain["drho"]).max() > 1e-3 * scale     # the term is there to test
+    assert np.abs(got["drho"] - want["drho"]).max() <= 1e-10 * scale
+    for key in ("ax", "ay", "xu", "xv"):                                   # and touches nothing else
+        assert np.array_equal(got[key], _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81))[0][key])
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_density_diffusion_conserves_volume_and_spares_hydrostatic_water(kernel):
+    h = 1.3 * DX
+    f, ns = _setup(h, walls=False, seed=7)
+    n = len(f["x"])
+    still = dict(f, u=np.zeros(n), v=np.zeros(n))
+    ddt = 2 * 0.1 * h * C0
+    # pair antisymmetry: sum_a V_a D_a = 0 over an all-fluid cloud with a disordered density
+    on, _, _ = _numba_rates(still, ns, h, kernel, 0.0, 0.0, (0.0, 0.0), ddt)
+    vol = f["m"] / f["rho"]
+    assert abs(np.sum(vol * on["drho"])) < 1e-12 * np.sum(vol * np.abs(on["drho"]))
+    # a hydrostatic density rho0 (1 + |g| (H - y) / c0^2), at rest: Fourtakas and Antuono add nothing,
+    # Molteni does; a dynamic linear part on top: Antuono still adds nothing
+    hydro = dict(still, rho=RHO0 * (1.0 + 9.81 * (0.2 - f["y"]) / C0**2))
+    off, _, _ = _numba_rates(hydro, ns, h, kernel, 0.0, 0.0, (0.0, -9.81))
+    four, _, _ = _numba_rates(hydro, ns, h, kernel, 0.0, 0.0, (0.0, -9.81), ddt, RHO0 / C0**2)
+    molt, _, _ = _numba_rates(hydro, ns, h, kernel, 0.0, 0.0, (0.0, -9.81), ddt)
+    assert np.abs(off["drho"]).max() == 0.0
+    assert np.abs(four["drho"]).max() < 1e-12 * RHO0 * C0 / h
+    dyn = dict(still, rho=hydro["rho"] + 2.0 * f["x"] + 5.0 * f["y"])
+    anto, _, _ = _numba_rates(dyn, ns, h, kernel, 0.0, 0.0, (0.0, -9.81), ddt, 0.0, _gradient(dyn, ns, h, kernel))
+    four_dyn, _, _ = _numba_rates(dyn, ns, h, kernel, 0.0, 0.0, (0.0, -9.81), ddt, RHO0 / C0**2)
+    assert np.abs(anto["drho"]).max() < 1e-10 * RHO0 * C0 / h
+    assert np.abs(four_dyn["drho"]).max() > 1e3 * np.abs(anto["drho"]).max()
+    # Molteni's term pulls the density gradient down at the cloud's edges (one-sided sums)
+    assert np.abs(molt["drho"]).max() > 1e3 * np.abs(four["drho"]).max()
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))

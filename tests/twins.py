@@ -36,8 +36,11 @@ def pairs(x, y, radius):
     return dx, dy, r, mask
 
 
-def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gamma, c0):
-    """Continuity, momentum (pressure + Monaghan AV + gravity), XSPH, max |mu| of the paper."""
+def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gamma, c0, ddt=None):
+    """Continuity, momentum (pressure + Monaghan AV + gravity), XSPH, max |mu| of the paper.
+
+    ``ddt = (delta, kind)``: delta-SPH density diffusion over fluid pairs, the Laplacian of rho
+    ("molteni"), less its hydrostatic part ("fourtakas") or its renormalised linear part ("antuono")."""
     p = B * ((rho / rho0) ** gamma - 1)
     c = c0 * (rho / rho0) ** ((gamma - 1) / 2)
     dx, dy, r, mask = pairs(x, y, 2 * h)
@@ -49,6 +52,18 @@ def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gam
     duy = v[:, None] - v[None, :]
     vdotr = dux * dx + duy * dy
     drho = np.sum(m[None, :] * (dux * gx + duy * gy), axis=1)
+    if ddt is not None:
+        delta, how = ddt
+        psi = rho[:, None] - rho[None, :]
+        if how == "fourtakas":
+            psi = psi - rho0 / c0**2 * (g[0] * dx + g[1] * dy)
+        if how == "antuono":
+            G = density_gradient(x, y, rho, m, kind, h, kernel)
+            psi = psi - 0.5 * ((G[:, 0][:, None] + G[:, 0][None, :]) * dx + (G[:, 1][:, None] + G[:, 1][None, :]) * dy)
+        # 2 delta h c0 sum_b V_b psi_ab (r_ab . grad_a W_ab) / r_ab^2
+        lap = 2 * delta * h * c0 * (m / rho)[None, :] * psi * (dx * gx + dy * gy) / rs**2
+        fluid_pair = (kind == 0)[:, None] & (kind == 0)[None, :] & mask
+        drho = drho + np.sum(np.where(fluid_pair, lap, 0.0), axis=1)
     mu = h * vdotr / (r**2 + eta2)
     rho_ab = 0.5 * (rho[:, None] + rho[None, :])
     c_ab = 0.5 * (c[:, None] + c[None, :])
@@ -66,6 +81,25 @@ def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gam
     xu = np.where(wall, u, u + xs)
     xv = np.where(wall, v, v + ys)
     return dict(drho=drho, ax=ax, ay=ay, xu=xu, xv=xv, vsig=np.where(wall, 0.0, vsig))
+
+
+def density_gradient(x, y, rho, m, kind, h, kernel):
+    """Renormalised gradient of rho over fluid neighbours, (n, 2); zero for walls or a singular matrix."""
+    dx, dy, r, mask = pairs(x, y, 2 * h)
+    fluid = kind == 0
+    mask = mask & fluid[None, :]
+    rs = np.where(mask, r, 1.0)
+    dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
+    grad = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)         # grad_a W_ab, (n, n, 2)
+    V = m / rho
+    rel = -np.stack([dx, dy], axis=-1)                               # r_b - r_a
+    out = np.zeros((len(x), 2))
+    for a in np.flatnonzero(fluid):
+        M = np.einsum("b,bi,bj->ij", V, rel[a], grad[a])
+        s = np.einsum("b,b,bi->i", V, rho - rho[a], grad[a])
+        if np.linalg.det(M) > 1e-2 * np.trace(M) ** 2:
+            out[a] = np.linalg.solve(M, s)
+    return out
 
 
 def shepard(x, y, rho, m, kind, h, kernel):

@@ -116,8 +116,25 @@ VISCOSITY = {
 }
 
 
+DIFFUSION = {
+    "no density diffusion": [],
+    "molteni": ['physics.density_diffusion.kind="molteni"'],
+    "fourtakas": ['physics.density_diffusion.kind="fourtakas"'],
+    "antuono (gradient pass)": ['physics.density_diffusion.kind="antuono"'],
+}
+
+
 def viscosity_cost(steps=20, repeats=5):
-    """Cost of a step with each viscosity model at 20k particles.
+    return model_cost(VISCOSITY, steps, repeats)
+
+
+def diffusion_cost(steps=20, repeats=5):
+    """Density diffusion on top of the deck (artificial viscosity, MLS every 30 steps)."""
+    return model_cost(DIFFUSION, steps, repeats)
+
+
+def model_cost(models, steps=20, repeats=5):
+    """Cost of a step with each model (deck overrides) at 20k particles, against the first.
 
     All models live in one process and run in alternating blocks of ``steps``
     steps, so a change of load on the machine hits every model alike; the
@@ -129,7 +146,7 @@ def viscosity_cost(steps=20, repeats=5):
     from wcsph.solver import Solver
 
     solvers = {}
-    for label, sets in VISCOSITY.items():
+    for label, sets in models.items():
         deck = load_deck(DECK, [f"particles.dx={SIZES['20k']}", "output.enabled=false", *sets])
         solvers[label] = sv = Solver(build(deck))
         while sv.t < T_START:
@@ -141,14 +158,15 @@ def viscosity_cost(steps=20, repeats=5):
             for _ in range(steps):
                 sv.step()
             times[label].append((time.perf_counter() - t0) / steps)
-    base = statistics.median(times["artificial (alpha = 0.3)"])
+    first = next(iter(models))
+    base = statistics.median(times[first])
     out = {}
     for label, ts in times.items():
         med = statistics.median(ts)
         n = solvers[label].state.n
-        out[label] = dict(particle_steps_per_s=n / med, step_ms=med * 1e3, cost_vs_artificial=med / base)
+        out[label] = dict(particle_steps_per_s=n / med, step_ms=med * 1e3, cost_vs_first=med / base)
         print(f"{label:30s}: {n / med / 1e6:5.2f} M particle-steps/s, step {med * 1e3:6.2f} ms, "
-              f"cost x{med / base:.2f} of artificial", flush=True)
+              f"cost x{med / base:.2f} of {first}", flush=True)
     return out
 
 
@@ -205,12 +223,17 @@ def main(argv=None):
     ap.add_argument("--no-load", action="store_true", help="skip the threading-policy / foreign-load part")
     ap.add_argument("--long", type=int, metavar="STEPS", help="only the long-run memory/file-growth check")
     ap.add_argument("--viscosity", action="store_true", help="only the cost of laminar / SPS against artificial")
+    ap.add_argument("--diffusion", action="store_true", help="only the cost of density diffusion (delta-SPH)")
     args = ap.parse_args(argv)
     if args.child:
         return _child(args)
     if args.viscosity:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "viscosity.json").write_text(json.dumps(viscosity_cost(), indent=2))
+        return None
+    if args.diffusion:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "diffusion.json").write_text(json.dumps(diffusion_cost(), indent=2))
         return None
     if args.long:
         args.out.mkdir(parents=True, exist_ok=True)

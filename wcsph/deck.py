@@ -152,6 +152,15 @@ class DensityFilter(Model):
     every: Annotated[int, Strict(), Field(ge=1)] = Field(30, description="apply every N steps")
 
 
+class DensityDiffusion(Model):
+    """delta-SPH density diffusion over fluid pairs (``wcsph/physics/diffusion.py``): molteni (Molteni &
+    Colagrossi 2009), fourtakas (its hydrostatic part taken out; Fourtakas et al. 2019), antuono (any
+    linear density field left alone, from a renormalised gradient pass; Antuono et al. 2010)."""
+
+    kind: Literal["none", "molteni", "fourtakas", "antuono"] = "none"
+    delta: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.1, description="delta (usual: 0.1)")
+
+
 class Physics(Model):
     gravity: Pair = Field([0.0, -9.81], description="[gx, gy] [m/s^2]")
     kernel: Kernel = Kernel()
@@ -159,6 +168,7 @@ class Physics(Model):
     viscosity: Viscosity = Artificial(kind="artificial")
     xsph: XSPH = XSPH()
     density_filter: DensityFilter = DensityFilter()
+    density_diffusion: DensityDiffusion = DensityDiffusion()
 
 
 # --- time, output, checks --------------------------------------------------------------------

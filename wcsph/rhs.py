@@ -4,6 +4,10 @@ For particle a and its neighbours b within 2h (Monaghan 1992; Gomez-Gesteira
 et al. 2012), the loop sums, in this order:
 
     continuity   d rho_a/dt = sum_b m_b u_ab . grad_a W_ab                      [kg/m^3/s]
+                 + 2 delta h c0 sum_b (m_b/rho_b) psi_ab F_ab over fluid b (delta-SPH,
+                 ``physics/diffusion.py``): psi_ab = rho_a - rho_b - (rho0/c0^2) g . r_ab
+                 - (grad_a + grad_b) . r_ab / 2; ``ddt`` = 2 delta h c0 (0: off),
+                 ``ddt_hydro`` = rho0/c0^2 or 0, ``grx, gry`` the renormalised gradient or 0
     momentum     d u_a/dt   = - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab
     viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``), or
                  the laminar term and the SPS stress divergence (``physics/sps.py``);
@@ -38,7 +42,7 @@ PADDLE = 2
 @njit(parallel=True)
 def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
           h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, cs_delta2, ci_delta2, txx, txy, tyy, period,
-          ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t):
+          ddt, ddt_hydro, grx, gry, ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t):
     """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass.
 
     With ``use_sps``: ``txx, txy, tyy`` are the carried tau / rho^2 it reads, and
@@ -50,6 +54,9 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
     inv_h = 1.0 / h
     use_xsph = eps > 0.0
     use_lam = nu0 > 0.0
+    use_ddt = ddt > 0.0
+    hgx = ddt_hydro * gx
+    hgy = ddt_hydro * gy
     for a in prange(n):
         xa = x[a]
         ya = y[a]
@@ -88,6 +95,11 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
             mb = m[b]
             # continuity
             d_rho += mb * vdotr * f
+            # density diffusion, fluid pairs only (dynamic boundary densities are not hydrostatic)
+            if use_ddt and fluid and kind[b] == FLUID:
+                psi = (rhoa - rho[b] - (hgx * dx + hgy * dy)
+                       - 0.5 * ((grx[a] + grx[b]) * dx + (gry[a] + gry[b]) * dy))
+                d_rho += ddt * mb / rho[b] * psi * f
             if fluid:
                 # pressure gradient
                 coef = pa_r2 + pr2[b]

@@ -5,7 +5,8 @@ The step, in the order it runs:
      build (a Verlet list): bin, counting-sort and permute the particles, build
      the neighbour list;
   2. every N steps, the density filter (MLS or Shepard) on fluid particles;
-  3. RHS at level n; dt from those rates (Monaghan or Courant criterion);
+  3. RHS at level n (with Antuono's density diffusion, after a pass for the
+     renormalised density gradient); dt from those rates (Monaghan or Courant);
   4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
      n+1 (+ EOS), boundary densities clamped to >= rho0.
 The list stays valid while every particle has moved less than skin/2 since it
@@ -20,6 +21,7 @@ from wcsph.integrators import advance, finish, wrap_x
 from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
+from wcsph.physics.diffusion import density_gradient
 from wcsph.physics.eos import tait
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
@@ -52,6 +54,10 @@ class Solver:
         self.gx, self.gy = d.gx, d.gy
         self.rho0, self.B, self.gamma, self.c0 = d.rho0, d.B, d.gamma, d.c0
         self.filter = ph.density_filter.kind
+        dd = ph.density_diffusion
+        self.ddt = 2.0 * dd.delta * d.h * d.c0 if dd.kind != "none" else 0.0
+        self.ddt_hydro = d.rho0 / d.c0 ** 2 if dd.kind == "fourtakas" else 0.0
+        self.ddt_gradient = dd.kind == "antuono"
         self.filter_every = ph.density_filter.every
         self.clamp = deck.boundaries.clamp_density
         self.cfl = deck.time.cfl
@@ -103,10 +109,13 @@ class Solver:
         if self.exact_stress:
             strain(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
                    self.cs_delta2, self.ci_delta2, self.period, s.txx, s.txy, s.tyy)
+        if self.ddt_gradient:
+            density_gradient(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period,
+                             s.grx, s.gry)
         rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
               self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
               self.nu0, self.use_sps, self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, self.period,
-              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t)
+              self.ddt, self.ddt_hydro, s.grx, s.gry, s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t)
         if self.use_sps and not self.exact_stress:
             s.swap_carried()
 

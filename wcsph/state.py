@@ -26,7 +26,7 @@ FIELD_NAMES = tuple(name for name, _ in FIELDS)
 CARRIED = ("txx", "txy", "tyy")
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp")
+SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx", "gry")
 
 
 class State:
