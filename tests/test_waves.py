@@ -45,3 +45,18 @@ def test_goring_law_satisfies_its_ode(form):
     assert X[0] == pytest.approx(g.A * (math.tanh(-3.8) + math.tanh(3.8)), abs=1e-12)
     assert X[-1] == pytest.approx(g.stroke, rel=2e-3)
     assert U.max() == pytest.approx(g.c * 0.06 / 0.26, rel=1e-6)  # at the crest passage
+
+
+def test_flap_scoring_separates_the_first_harmonic_from_crest_to_trough():
+    from wcsph.validation.flap import first_harmonic, waves_at
+
+    T, a1, a2 = 4.7, 0.45, 0.09
+    t = np.arange(0.0, 30.0, 0.02)
+    th = 2 * np.pi * t / T
+    ramp = np.clip(t / T, 0.0, 1.0)
+    eta = ramp * (a1 * np.sin(th) + a2 * np.sin(2 * th + 0.7)) - 0.03   # a bound-like 2nd harmonic, a set-down
+    waves = waves_at(t, eta, 0.2 * 2 * a1)
+    start = waves[1][0]
+    assert first_harmonic(t, eta, start, T) == pytest.approx(2 * a1, rel=1e-6)
+    assert waves[1][1] > 2 * a1 + 0.01            # crest-to-trough holds the 2nd harmonic too
+    assert waves[1][2] == pytest.approx(T, rel=2e-3)

@@ -4,7 +4,10 @@ Wave heights come from zero up-crossing analysis of the elevation gauge one
 wavelength from the paddle: wave n is the trace between up-crossings n and
 n + 1 after the wave front arrives, H_n = max - min, T_n = the crossing
 interval.  Scored: waves 2 and 3 (the paper's second and third periods)
-against the target H (goal: within 5 %) and T (within 1 %).  The gauge two depths
+against the target H (goal: within 5 %) and T (within 1 %).  Beside them,
+``first_harmonic_ratio``: 2 a1 / H from a fit of harmonics 1-3 over those two
+periods, the amplitude linear theory predicts (crest-to-trough H of a steep wave
+also holds its bound harmonics).  The gauge two depths
 from the flap (``eta_2d``) is scored the same way (``near``), to tell the wave the
 flap makes from what propagation does to it.
 ``make validate`` writes docs/validation/flap_waves.{png,json}.
@@ -39,6 +42,18 @@ def waves_at(t, eta, threshold):
     return out[first:] if first is not None else []
 
 
+def first_harmonic(t, eta, t0, period, n_periods=2):
+    """2 a1 of a least-squares fit of the mean and harmonics 1-3 of 1/period over [t0, t0 + n T]."""
+    sel = (t >= t0) & (t < t0 + n_periods * period) & np.isfinite(eta)
+    if sel.sum() < 20:
+        return float("nan")
+    w = 2 * np.pi / period
+    tt = t[sel]
+    cols = [np.ones_like(tt)] + [f(k * w * tt) for k in (1, 2, 3) for f in (np.cos, np.sin)]
+    c, *_ = np.linalg.lstsq(np.stack(cols, 1), eta[sel], rcond=None)
+    return float(2 * np.hypot(c[1], c[2]))
+
+
 def score(run_dir, deck, gauge="eta_1L"):
     from wcsph.reference import read_csv
 
@@ -51,6 +66,8 @@ def score(run_dir, deck, gauge="eta_1L"):
     res = dict(target_H=w.height, target_T=w.period, gauge_surface=gauge_surface(notes), waves=[dict(t=a, H=h, T=T) for a, h, T in found])
     if len(pick) == 2:
         res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
+        # linear theory's H is twice the first harmonic: crest-to-trough also holds the 2nd and 3rd
+        res["first_harmonic_ratio"] = first_harmonic(g["t"], g["eta"], pick[0][0], w.period) / w.height
     near = Path(run_dir) / "eta_2d.csv"
     if gauge == "eta_1L" and near.exists():
         _, g2 = read_csv(near)

@@ -60,13 +60,18 @@ def main():
                 "| wave at the gauge one wavelength out | H / H_target | T / T_target |", "|---|---|---|",
                 f"| 2nd | {hr[0]:.3f} | {tr[0]:.4f} |", f"| 3rd | {hr[1]:.3f} | {tr[1]:.4f} |", "",
                 "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %.", ""]
+        if "first_harmonic_ratio" in flap:
+            out += [f"The first harmonic over those two periods (a least-squares fit of the mean and harmonics 1-3) is "
+                    f"2 a1 = {flap['first_harmonic_ratio']:.3f} H_target: that is the height linear theory predicts; "
+                    "crest-to-trough H also holds the bound harmonics of this steep wave (H/d = 0.26).", ""]
         if flap.get("near"):
             near = ", ".join(f"{h:.3f}" for h in flap["near"]["H_ratio"])
-            out += [f"Two depths (8 m) from the flap, waves 2 to 5 have H / H_target = {near}: the flap makes the "
-                    "target wave, and it loses height on the way to the gauge one wavelength out. Linear theory "
+            out += [f"Two depths (8 m) from the flap, waves 2 to 5 have H / H_target = {near}. Linear theory "
                     "for the same ramped flap motion (propagating mode, by Fourier superposition) gives 0.99 and "
-                    "1.01 for the waves that pass that gauge at the same times, so the start-up transient does not "
-                    "explain the loss.", ""]
+                    "1.01 for the waves that pass the far gauge at the same times, so the start-up transient does "
+                    "not explain the shortfall. Where the height goes (the first harmonic is about 0.94 of the "
+                    "target two depths out and falls by about 0.4 % per metre after that; XSPH, which this deck "
+                    "switches off, cost another 4-5 %): README, section Validation.", ""]
     sol = _load("solitary_piston.json")
     if sol:
         out += ["## Case 4: solitary wave from a Goring piston, H0/h0 = 0.285 (the paper's figure 8)", "",
