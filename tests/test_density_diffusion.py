@@ -18,13 +18,13 @@ from wcsph.simulation import run
 DEPTH, PROBE_Y, T_END = 0.2, 0.08, 3.0
 
 
-def _still_tank(tmp_path, diffusion):
+def _still_tank(tmp_path, diffusion, gradient="lagged"):
     data = {"name": "still", "particles": {"dx": 0.02, "h_over_dx": 1.3},
             "fluid": [{"kind": "still_water", "x": [0.0, 0.6], "level": DEPTH}],
             "boundaries": {"layers": 2, "layout": "staggered",
                            "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]}]},
             "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6},
-                        "density_filter": {"kind": "none"}, "density_diffusion": {"kind": diffusion}},
+                        "density_filter": {"kind": "none"}, "density_diffusion": {"kind": diffusion, "gradient": gradient}},
             "time": {"t_end": T_END, "cfl": 0.2}, "output": {"every": 1.0, "enabled": False},
             "gauges": [{"kind": "probe", "name": "mid", "x": 0.3, "y": PROBE_Y, "every": 0.01}]}
     deck = validate(data)
@@ -35,6 +35,8 @@ def _still_tank(tmp_path, diffusion):
     return np.mean(g["p"][late]) / (1000.0 * 9.81 * (DEPTH - PROBE_Y))
 
 
-@pytest.mark.parametrize("diffusion,lo,hi", [("fourtakas", 0.98, 1.02), ("antuono", 0.98, 1.02), ("molteni", 0.0, 0.97)])
-def test_still_water_pressure_with_density_diffusion(tmp_path, diffusion, lo, hi):
-    assert lo < _still_tank(tmp_path, diffusion) < hi
+@pytest.mark.parametrize("diffusion,gradient,lo,hi", [
+    ("fourtakas", "lagged", 0.98, 1.02), ("antuono", "lagged", 0.98, 1.02), ("antuono", "exact", 0.98, 1.02),
+    ("molteni", "lagged", 0.0, 0.97)])
+def test_still_water_pressure_with_density_diffusion(tmp_path, diffusion, gradient, lo, hi):
+    assert lo < _still_tank(tmp_path, diffusion, gradient) < hi

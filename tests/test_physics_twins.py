@@ -27,14 +27,19 @@ def _setup(h, walls=True, seed=0):
     return f, ns
 
 
-def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=None):
+def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=None, lagged=None):
+    """``lagged``: a dict that receives the gradient the pass sums for the next evaluation."""
     n = len(f["x"])
     p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
     tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
     out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
+    gx_new, gy_new = np.full(n, np.nan), np.full(n, np.nan)
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
           h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, 0.0, 0.0, p * 0, p * 0, p * 0, 0.0,
-          ddt, ddt_hydro, *(grad if grad is not None else (p * 0, p * 0)), out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0)
+          ddt, ddt_hydro, *(grad if grad is not None else (p * 0, p * 0)), lagged is not None,
+          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0, gx_new, gy_new)
+    if lagged is not None:
+        lagged.update(grx=gx_new, gry=gy_new)
     return out, p, c
 
 
@@ -72,6 +77,21 @@ def test_density_gradient_matches_twin_and_is_exact_on_a_linear_field(kernel):
     fluid = f["kind"] == 0
     assert np.allclose(grx[fluid], 3.0e3, rtol=1e-10) and np.allclose(gry[fluid], -7.0e3, rtol=1e-10)
     assert np.all(grx[~fluid] == 0.0) and np.all(gry[~fluid] == 0.0)
+
+
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_lagged_gradient_is_the_gradient_pass(kernel):
+    # the RHS pass sums the same renormalised gradient the separate pass computes, for the next evaluation
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=11)
+    lagged = {}
+    _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81), 2 * 0.1 * h * C0, 0.0, _gradient(f, ns, h, kernel), lagged)
+    grx, gry = _gradient(f, ns, h, kernel)
+    fluid = f["kind"] == 0
+    scale = max(np.abs(grx).max(), np.abs(gry).max())
+    assert np.abs(lagged["grx"][fluid] - grx[fluid]).max() <= 1e-12 * scale
+    assert np.abs(lagged["gry"][fluid] - gry[fluid]).max() <= 1e-12 * scale
+    assert np.all(lagged["grx"][~fluid] == 0.0)
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))

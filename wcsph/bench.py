@@ -120,7 +120,8 @@ DIFFUSION = {
     "no density diffusion": [],
     "molteni": ['physics.density_diffusion.kind="molteni"'],
     "fourtakas": ['physics.density_diffusion.kind="fourtakas"'],
-    "antuono (gradient pass)": ['physics.density_diffusion.kind="antuono"'],
+    "antuono, lagged gradient": ['physics.density_diffusion.kind="antuono"'],
+    "antuono, exact gradient": ['physics.density_diffusion={kind="antuono", gradient="exact"}'],
 }
 
 

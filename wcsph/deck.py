@@ -159,6 +159,9 @@ class DensityDiffusion(Model):
 
     kind: Literal["none", "molteni", "fourtakas", "antuono"] = "none"
     delta: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.1, description="delta (usual: 0.1)")
+    gradient: Literal["lagged", "exact"] = Field(
+        "lagged", description="antuono: the density gradient of the previous RHS evaluation, summed in the same "
+        "neighbour pass (half a step old), or this evaluation's, from a pass of its own")
 
 
 class Physics(Model):

@@ -7,7 +7,9 @@ et al. 2012), the loop sums, in this order:
                  + 2 delta h c0 sum_b (m_b/rho_b) psi_ab F_ab over fluid b (delta-SPH,
                  ``physics/diffusion.py``): psi_ab = rho_a - rho_b - (rho0/c0^2) g . r_ab
                  - (grad_a + grad_b) . r_ab / 2; ``ddt`` = 2 delta h c0 (0: off),
-                 ``ddt_hydro`` = rho0/c0^2 or 0, ``grx, gry`` the renormalised gradient or 0
+                 ``ddt_hydro`` = rho0/c0^2 or 0, ``grx, gry`` the renormalised gradient or 0;
+                 with ``lag_grad`` the same pass sums this evaluation's gradient into
+                 ``grx_new, gry_new`` for the next one (as the lagged SPS stress)
     momentum     d u_a/dt   = - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) grad_a W_ab
     viscosity    Pi_ab: Monaghan artificial viscosity (``physics/viscosity.py``), or
                  the laminar term and the SPS stress divergence (``physics/sps.py``);
@@ -31,6 +33,7 @@ import math
 from wcsph._jit import njit, prange
 from wcsph.kernels import kernel_wf
 from wcsph.neighbors import min_image
+from wcsph.physics.diffusion import solve_gradient
 from wcsph.physics.sps import tau
 from wcsph.physics.viscosity import monaghan_pi, mu_ab
 
@@ -42,7 +45,7 @@ PADDLE = 2
 @njit(parallel=True)
 def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
           h, kernel, alpha, eta2, eps, gx, gy, nu0, use_sps, cs_delta2, ci_delta2, txx, txy, tyy, period,
-          ddt, ddt_hydro, grx, gry, ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t):
+          ddt, ddt_hydro, grx, gry, lag_grad, ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t, grx_new, gry_new):
     """Rates of every particle; ``pr2 = p / rho^2`` comes from the EOS pass.
 
     With ``use_sps``: ``txx, txy, tyy`` are the carried tau / rho^2 it reads, and
@@ -70,6 +73,11 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
             txa = txx[a]
             tya = txy[a]
             tza = tyy[a]
+        mxx = 0.0
+        mxy = 0.0
+        myy = 0.0
+        gsx = 0.0
+        gsy = 0.0
         dudx = 0.0
         dudy = 0.0
         dvdx = 0.0
@@ -100,6 +108,14 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
                 psi = (rhoa - rho[b] - (hgx * dx + hgy * dy)
                        - 0.5 * ((grx[a] + grx[b]) * dx + (gry[a] + gry[b]) * dy))
                 d_rho += ddt * mb / rho[b] * psi * f
+                if lag_grad:        # renormalised gradient moments, as physics/diffusion.py
+                    vf = mb / rho[b] * f
+                    mxx -= vf * dx * dx
+                    mxy -= vf * dx * dy
+                    myy -= vf * dy * dy
+                    drb = rho[b] - rhoa
+                    gsx += vf * drb * dx
+                    gsy += vf * drb * dy
             if fluid:
                 # pressure gradient
                 coef = pa_r2 + pr2[b]
@@ -138,6 +154,8 @@ def rates(x, y, u, v, rho, pr2, c, m, kind, nbr, nn,
                     sy -= wx * duy
         drho[a] = d_rho
         vsig[a] = mu_max
+        if lag_grad:
+            grx_new[a], gry_new[a] = solve_gradient(mxx, mxy, myy, gsx, gsy)
         if use_sps:
             if fluid:
                 t_xx, t_xy, t_yy, nt = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)

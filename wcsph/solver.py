@@ -25,7 +25,7 @@ from wcsph.physics.diffusion import density_gradient
 from wcsph.physics.eos import tait
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
-from wcsph.state import CARRIED, FIELD_NAMES
+from wcsph.state import CARRIED, FIELD_NAMES, GRADIENT, STRESS
 from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
 
 LIMITER_NAMES = LIMITERS
@@ -57,7 +57,8 @@ class Solver:
         dd = ph.density_diffusion
         self.ddt = 2.0 * dd.delta * d.h * d.c0 if dd.kind != "none" else 0.0
         self.ddt_hydro = d.rho0 / d.c0 ** 2 if dd.kind == "fourtakas" else 0.0
-        self.ddt_gradient = dd.kind == "antuono"
+        self.ddt_gradient = dd.kind == "antuono" and dd.gradient == "exact"
+        self.lag_gradient = dd.kind == "antuono" and dd.gradient == "lagged"
         self.filter_every = ph.density_filter.every
         self.clamp = deck.boundaries.clamp_density
         self.cfl = deck.time.cfl
@@ -115,9 +116,12 @@ class Solver:
         rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
               self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
               self.nu0, self.use_sps, self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, self.period,
-              self.ddt, self.ddt_hydro, s.grx, s.gry, s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t)
+              self.ddt, self.ddt_hydro, s.grx, s.gry, self.lag_gradient,
+              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t, s.grx_new, s.gry_new)
         if self.use_sps and not self.exact_stress:
-            s.swap_carried()
+            s.swap_carried(STRESS)
+        if self.lag_gradient:
+            s.swap_carried(GRADIENT)
 
     def _nu_max(self):
         if self.nu0 == 0.0 and not self.use_sps:
@@ -176,7 +180,7 @@ class Solver:
             raise ValueError(f"checkpoint holds {arrays['x'].shape[0]} particles, the deck makes {s.n}")
         for name in FIELD_NAMES:
             getattr(s, name)[:] = arrays[name]
-        for name in CARRIED:   # absent from checkpoints of versions before the lagged SPS stress
+        for name in CARRIED:   # absent from checkpoints of versions before the lagged SPS stress / gradient
             getattr(s, name)[:] = arrays[name] if name in arrays else 0.0
         self.xb[:] = arrays["x_build"]
         self.yb[:] = arrays["y_build"]

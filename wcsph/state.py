@@ -22,11 +22,14 @@ FIELDS = (
 FIELD_NAMES = tuple(name for name, _ in FIELDS)
 
 #: float64 fields carried from one RHS evaluation to the next (the lagged SPS stress
-#: tau / rho^2, ``physics/sps.py``): permuted with FIELDS and held by checkpoints, not written as output
-CARRIED = ("txx", "txy", "tyy")
+#: tau / rho^2, ``physics/sps.py``; the lagged density gradient, ``physics/diffusion.py``):
+#: permuted with FIELDS and held by checkpoints, not written as output
+STRESS = ("txx", "txy", "tyy")
+GRADIENT = ("grx", "gry")
+CARRIED = STRESS + GRADIENT
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx", "gry")
+SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new")
 
 
 class State:
@@ -69,9 +72,9 @@ class State:
             setattr(self, name, new)
             self._spare[name] = old
 
-    def swap_carried(self):
-        """The stress just written becomes the one the next evaluation reads."""
-        for name in CARRIED:
+    def swap_carried(self, names=STRESS):
+        """The fields just written (``<name>_new``) become the ones the next evaluation reads."""
+        for name in names:
             new = name + "_new"
             old = getattr(self, name)
             setattr(self, name, getattr(self, new))

@@ -16,8 +16,10 @@ with the renormalised gradient (Randles & Libersky 1996) over the fluid neighbou
     <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab,   L_a = [sum_b V_b (r_b - r_a) (x) grad_a W_ab]^-1
 
 which ``density_gradient`` computes in its own neighbour pass before each RHS evaluation
-(exact for a linear field; zero where L_a is singular, i.e. fewer than two non-collinear
-neighbours, which leaves Molteni's term there).  Only fluid pairs diffuse: the density of
+(``gradient = "exact"``), or the RHS pass sums it for the next evaluation, half a time step
+later (``"lagged"``, the default: no second pass, as the lagged SPS stress).  It is exact for
+a linear field, and zero where L_a is singular (fewer than two non-collinear neighbours),
+which leaves Molteni's term there.  Only fluid pairs diffuse: the density of
 dynamic boundary particles is not a continuation of the fluid's.
 """
 import math
@@ -65,8 +67,14 @@ def density_gradient(x, y, rho, m, kind, nbr, nn, h, kernel, period, grx, gry):
             drb = rho[b] - rhoa
             sx += vf * drb * dx
             sy += vf * drb * dy
-        det = mxx * myy - mxy * mxy
-        scale = mxx + myy
-        if scale > 0.0 and det > DET_MIN * scale * scale:
-            grx[a] = (myy * sx - mxy * sy) / det
-            gry[a] = (mxx * sy - mxy * sx) / det
+        grx[a], gry[a] = solve_gradient(mxx, mxy, myy, sx, sy)
+
+
+@njit
+def solve_gradient(mxx, mxy, myy, sx, sy):
+    """L s for the symmetric moment matrix [[mxx, mxy], [mxy, myy]] = L^-1; (0, 0) where it is singular."""
+    det = mxx * myy - mxy * mxy
+    scale = mxx + myy
+    if scale > 0.0 and det > DET_MIN * scale * scale:
+        return (myy * sx - mxy * sy) / det, (mxx * sy - mxy * sx) / det
+    return 0.0, 0.0
