@@ -5,8 +5,9 @@ The step, in the order it runs:
      build (a Verlet list): bin, counting-sort and permute the particles, build
      the neighbour list;
   2. every N steps, the density filter (MLS or Shepard) on fluid particles;
-  3. RHS at level n (with Antuono's density diffusion, after a pass for the
-     renormalised density gradient); dt from those rates (Monaghan or Courant);
+  3. RHS at level n (with Antuono's density diffusion and gradient = "exact",
+     after a pass for the renormalised density gradient; "lagged" sums it in
+     the RHS pass for the next evaluation); dt from those rates (Monaghan or Courant);
   4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
      n+1 (+ EOS), boundary densities clamped to >= rho0.
 The list stays valid while every particle has moved less than skin/2 since it
