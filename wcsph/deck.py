@@ -155,7 +155,7 @@ class DensityFilter(Model):
 class DensityDiffusion(Model):
     """delta-SPH density diffusion over fluid pairs (``wcsph/physics/diffusion.py``): molteni (Molteni &
     Colagrossi 2009), fourtakas (its hydrostatic part taken out; Fourtakas et al. 2019), antuono (any
-    linear density field left alone, from a renormalised gradient pass; Antuono et al. 2010)."""
+    linear density field left alone, by a renormalised density gradient; Antuono et al. 2010)."""
 
     kind: Literal["none", "molteni", "fourtakas", "antuono"] = "none"
     delta: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.1, description="delta (usual: 0.1)")
