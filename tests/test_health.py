@@ -111,8 +111,10 @@ def test_a_lower_noise_limit_classes_the_default_deck_noisy(tmp_path):
 
 def test_too_low_a_sound_speed_leaks_and_a_zero_leak_limit_stops_it_at_once(tmp_path):
     # c0 = 3 v_max: the fluid is soft enough for particles to be pushed through the wall at impact;
-    # a leaked particle then leaves the domain (exit 3), and the run is classed by its cause
-    sets = ["--set", "particles.dx=0.00285", "--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.1"]
+    # a leaked particle then leaves the domain (exit 3), and the run is classed by its cause (the density
+    # band is widened so that a particle thinned at the impact, 0.79 rho0, does not stop the run first)
+    sets = ["--set", "particles.dx=0.00285", "--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.1",
+            "--set", "checks.rho_band=[0.5, 2.0]"]
     r = wcsph("run", DAM, *sets, "--out", str(tmp_path / "a"), "--quiet")
     health = json.loads((tmp_path / "a" / "run.json").read_text())["health"]
     assert r.returncode == 3 and "Traceback" not in r.stderr

@@ -46,23 +46,52 @@ def _offset(points, dist):
 
 
 def wall_points(points, dx, layers, layout):
-    """Boundary particles along a polyline: (x, y, area) arrays."""
+    """Boundary particles along a polyline: (x, y, area) arrays.
+
+    Layer k lies (k + 1/2) s outside the polyline (s = dx for "lattice", dx/2 for "staggered"). On
+    each segment its particles sit at (i + phase) ds from one end, the same positions in every layer
+    (phase 1/2, or 0 on the odd layers of "staggered"): ds = length / round(length / dx) on a segment
+    of whole dx lengths, otherwise ds = dx from the segment's lower (then left) end, where fluid
+    lattices start.  So a wall continues the fluid's lattice exactly (the "lattice" layout) and a
+    fluid row along it feels no sideways force.  A layer runs on past a segment's ends to its miter joints, at the same
+    spacing; a joint with no particle within 0.6 ds gets one.
+    """
+    p = np.asarray(points, float)
     s = dx if layout == "lattice" else 0.5 * dx
+    tol = 1e-9 * dx
     xs, ys, areas = [], [], []
     for k in range(layers):
-        line = _offset(points, (k + 0.5) * s)
+        dist = (k + 0.5) * s
+        line = _offset(p, dist)
         phase = 0.5 if (layout == "lattice" or k % 2 == 0) else 0.0
-        for a, b in zip(line[:-1], line[1:]):
+        lx, ly, la = [], [], []
+        last = len(p) - 2
+        for i, (a, b) in enumerate(zip(p[:-1], p[1:])):
             length = float(np.linalg.norm(b - a))
+            e = (b - a) / length
+            n = np.array([e[1], -e[0]])                      # right normal (outside the fluid)
             nseg = max(1, int(round(length / dx)))
-            t = (np.arange(nseg) + phase) / nseg
-            xs.append(a[0] + t * (b[0] - a[0]))
-            ys.append(a[1] + t * (b[1] - a[1]))
-            areas.append(np.full(nseg, s * length / nseg))
-        if phase == 0.0:  # closing point of an unshifted layer
-            xs.append(line[-1:, 0])
-            ys.append(line[-1:, 1])
-            areas.append(np.array([s * dx]))
+            whole = abs(length / dx - nseg) < 1e-6
+            ds = length / nseg if whole else dx
+            lo = float((line[i] - a - dist * n) @ e)         # where the layer starts and ends, along e
+            hi = length + float((line[i + 1] - b - dist * n) @ e)
+            j = np.arange(int(np.floor(min(lo, length - hi) / ds)) - 2, int(np.ceil(max(hi, length - lo) / ds)) + 2)
+            t = (j + phase) * ds
+            if not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
+                t = length - t[::-1]                         # anchored at the lower (then left) end
+            keep = (t >= lo - tol) & ((t <= hi + tol) if i == last else (t < hi - tol))
+            t = t[keep]
+            lx.append(a[0] + dist * n[0] + t * e[0])
+            ly.append(a[1] + dist * n[1] + t * e[1])
+            la.append(np.full(t.size, s * ds))
+        lx, ly, la = np.concatenate(lx), np.concatenate(ly), np.concatenate(la)
+        joints = [line[i] for i in range(1, len(p) - 1)]
+        extra = [q for q in joints if np.min(np.hypot(lx - q[0], ly - q[1])) > 0.6 * float(np.median(la)) / s]
+        if extra:
+            q = np.array(extra)
+            lx, ly = np.r_[lx, q[:, 0]], np.r_[ly, q[:, 1]]
+            la = np.r_[la, np.full(len(extra), float(np.median(la)))]
+        xs.append(lx), ys.append(ly), areas.append(la)
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(areas)
 
 
