@@ -84,6 +84,9 @@ CORPUS = [
      "'antuono'"),
     ("diffusion delta zero", _set("physics.density_diffusion.delta", 0.0), "physics.density_diffusion.delta",
      "greater than 0"),
+    ("shifting unknown", _set("physics.shifting.kind", "lind"), "physics.shifting.kind", "'fickian'"),
+    ("shifting A negative", _set("physics.shifting.A", -2.0), "physics.shifting.A", "greater than 0"),
+    ("shifting threshold 2", _set("physics.shifting.threshold", 2.0), "physics.shifting.threshold", "less than 2"),
     ("xsph above 1", _set("physics.xsph.epsilon", 2.0), "physics.xsph.epsilon", "less than or equal to 1"),
     ("t_end zero", _set("time.t_end", 0.0), "time.t_end", "greater than 0"),
     ("cfl huge", _set("time.cfl", 1e6), "time.cfl", "less than or equal to 10"),
@@ -141,7 +144,7 @@ _PATHS = [
     "particles.dx", "particles.h_over_dx", "particles.rho0", "fluid.0.x", "fluid.0.y", "fluid.0.kind",
     "boundaries.layers", "boundaries.layout", "boundaries.walls.0.x", "boundaries.walls.0.kind",
     "physics.gravity", "physics.eos.coef", "physics.eos.gamma", "physics.viscosity.alpha",
-    "physics.density_filter.every", "physics.density_diffusion.delta", "physics.xsph.epsilon", "time.t_end", "time.cfl", "output.every",
+    "physics.density_filter.every", "physics.density_diffusion.delta", "physics.shifting.A", "physics.xsph.epsilon", "time.t_end", "time.cfl", "output.every",
     "checks.rho_band", "gauges.0.every",
 ]
 _BAD = st.one_of(

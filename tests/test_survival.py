@@ -45,8 +45,9 @@ def _assert_valid_folder(out):
 # laminar + SPS carries its lagged stress from step to step, Antuono's diffusion its lagged density
 # gradient: the checkpoint must hold them
 @pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}'],
-                                       ["--set", 'physics.density_diffusion.kind="antuono"']],
-                         ids=["artificial", "laminar_sps", "antuono"])
+                                       ["--set", 'physics.density_diffusion.kind="antuono"'],
+                                       ["--set", 'physics.shifting.kind="fickian"']],
+                         ids=["artificial", "laminar_sps", "antuono", "shifting"])
 def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     straight, split = tmp_path / "straight", tmp_path / "split"
     small = [*SMALL, *viscosity]

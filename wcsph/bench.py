@@ -122,6 +122,7 @@ DIFFUSION = {
     "fourtakas": ['physics.density_diffusion.kind="fourtakas"'],
     "antuono, lagged gradient": ['physics.density_diffusion.kind="antuono"'],
     "antuono, exact gradient": ['physics.density_diffusion={kind="antuono", gradient="exact"}'],
+    "fickian shifting": ['physics.shifting.kind="fickian"'],
 }
 
 
@@ -130,7 +131,7 @@ def viscosity_cost(steps=20, repeats=5):
 
 
 def diffusion_cost(steps=20, repeats=5):
-    """Density diffusion on top of the deck (artificial viscosity, MLS every 30 steps)."""
+    """Density diffusion, and particle shifting, on top of the deck (artificial viscosity, MLS every 30 steps)."""
     return model_cost(DIFFUSION, steps, repeats)
 
 

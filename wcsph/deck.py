@@ -164,6 +164,18 @@ class DensityDiffusion(Model):
         "neighbour pass (half a step old), or this evaluation's, from a pass of its own")
 
 
+class Shifting(Model):
+    """Fickian particle shifting after each step (``wcsph/physics/shifting.py``; Lind et al. 2012,
+    Skillen et al. 2013): fluid particles move by -A h |u| dt grad C, along walls and the free surface only."""
+
+    kind: Literal["none", "fickian"] = "none"
+    A: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(2.0, description="the coefficient A (usual: 1 to 6)")
+    threshold: Annotated[float, Strict(), Field(gt=0.0, lt=2.0)] = Field(
+        1.5, description="div r below this (2 inside the fluid in 2D): at the free surface, shifted along it only; "
+        "below half of it: not shifted")
+    cap: Annotated[float, Strict(), Field(gt=0.0, le=0.5)] = Field(0.1, description="largest shift per step, in h")
+
+
 class Physics(Model):
     gravity: Pair = Field([0.0, -9.81], description="[gx, gy] [m/s^2]")
     kernel: Kernel = Kernel()
@@ -172,6 +184,7 @@ class Physics(Model):
     xsph: XSPH = XSPH()
     density_filter: DensityFilter = DensityFilter()
     density_diffusion: DensityDiffusion = DensityDiffusion()
+    shifting: Shifting = Shifting()
 
 
 # --- time, output, checks --------------------------------------------------------------------

@@ -24,6 +24,7 @@ from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
 from wcsph.physics.diffusion import density_gradient
 from wcsph.physics.eos import tait
+from wcsph.physics.shifting import shift_vectors
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
 from wcsph.state import CARRIED, FIELD_NAMES, GRADIENT, STRESS
@@ -61,6 +62,9 @@ class Solver:
         self.ddt_gradient = dd.kind == "antuono" and dd.gradient == "exact"
         self.lag_gradient = dd.kind == "antuono" and dd.gradient == "lagged"
         self.filter_every = ph.density_filter.every
+        sh = ph.shifting
+        self.shifting = sh.kind == "fickian"
+        self.shift_args = (sh.A, sh.threshold, sh.cap)
         self.clamp = deck.boundaries.clamp_density
         self.cfl = deck.time.cfl
         self.criterion = CRITERIA[deck.time.dt_criterion]
@@ -139,6 +143,16 @@ class Solver:
         s = self.state
         finish(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.kind, self.clamp, self.rho0, self.B, self.gamma, self.c0,
                s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+
+    def _shift(self, dt):
+        """Particle shifting at level n+1 (``physics/shifting.py``); the list stays valid: ``moved`` counts it."""
+        s, ns = self.state, self.search
+        coef, threshold, cap = self.shift_args
+        biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
+                                self.period, coef, dt, threshold, cap, s.shx, s.shy)
+        s.x += s.shx
+        s.y += s.shy
+        self.moved += biggest
 
     def apply_filter(self):
         s, ns = self.state, self.search
@@ -227,10 +241,12 @@ class Solver:
         self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
         self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
         self._place(self.t + dt)
-        if self.period > 0.0:
-            wrap_x(s.x, self.xmin, self.period)
         umax_half = max_rate(s.xu, s.xv)
         self.moved += dt * umax_half
+        if self.shifting:
+            self._shift(dt)
+        if self.period > 0.0:
+            wrap_x(s.x, self.xmin, self.period)
         self.expect = 1.5 * dt * max(umax, umax_half)
         self.dt = dt
         self.t += dt

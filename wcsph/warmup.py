@@ -17,10 +17,10 @@ from wcsph.solver import Solver
 def _dispatchers():
     import wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep  # noqa
     import wcsph.physics.eos, wcsph.physics.filters, wcsph.physics.sps, wcsph.boundaries.wavemakers  # noqa
-    import wcsph.physics.diffusion  # noqa
+    import wcsph.physics.diffusion, wcsph.physics.shifting  # noqa
     mods = [wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep,
             wcsph.physics.eos, wcsph.physics.filters, wcsph.physics.sps, wcsph.physics.diffusion,
-            wcsph.boundaries.wavemakers]
+            wcsph.physics.shifting, wcsph.boundaries.wavemakers]
     out = []
     for m in mods:
         for v in vars(m).values():
