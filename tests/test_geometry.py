@@ -10,12 +10,17 @@ from wcsph.solver import Solver
 DX = 0.02
 
 
+def _on(v, phase):
+    """v / DX - phase is a whole number (to rounding)."""
+    r = np.asarray(v) / DX - phase
+    return np.allclose(r, np.round(r), atol=1e-9)
+
+
 @pytest.mark.parametrize("height", [0.4, 0.41])      # a whole number of dx, and not
 def test_lattice_tank_walls_continue_the_fluid_lattice(height):
     x, y, area = geometry.wall_points(geometry.tank_polyline([0.0, 0.6], [0.0, height]), DX, 2, "lattice")
-    assert np.allclose((x / DX - 0.5) % 1.0 * (1 - (x / DX - 0.5) % 1.0), 0, atol=1e-9)   # on the columns
-    below = y < height - DX
-    assert np.allclose((y[below] / DX - 0.5) % 1.0 * (1 - (y[below] / DX - 0.5) % 1.0), 0, atol=1e-9)  # rows
+    assert _on(x, 0.5)                                                   # on the fluid's columns
+    assert _on(y[y < height - DX], 0.5)                                  # and rows
     pts = np.round(np.c_[x, y] / DX * 2).astype(int)
     assert len(np.unique(pts, axis=0)) == len(x)                                            # no duplicates
     n_side = int(np.floor(height / DX - 0.5 + 1e-9)) + 1
@@ -29,7 +34,7 @@ def test_staggered_walls_have_no_duplicates_and_dx_spacing():
     assert len(np.unique(pts, axis=0)) == len(x)
     bed = np.sort(x[(np.abs(y + 0.25 * DX) < 1e-9) & (x > 0) & (x < 1.9)])
     assert np.allclose(np.diff(bed), DX)
-    assert np.allclose(bed % DX, 0.5 * DX)                       # under the fluid's columns
+    assert _on(bed, 0.5)                                         # under the fluid's columns
 
 
 def _still_tank(layout, height):
@@ -54,3 +59,20 @@ def test_still_water_on_lattice_walls_starts_in_balance(height):
     inner = (s.kind == 0) & (s.y < 0.3 - 3 * DX)
     assert np.abs(s.ax[inner]).max() < 1e-9 * 9.81
     assert np.abs(s.ay[inner]).max() < 0.01 * 9.81
+
+
+@pytest.mark.parametrize("layout, phase", [("lattice", 0.5), ("staggered", 0.5)])
+def test_walls_off_the_lattice_are_put_on_it(layout, phase):
+    """A bed that starts 15.5 dx left of the fluid (the solitary deck's, at h0/15) and a wall whose height
+    is no whole number of dx: with the fluid's origin, the bed's first layer sits under the fluid's
+    columns and the wall's beside its rows; without, the bed is half a dx off."""
+    line = [[-0.31, 0.47], [-0.31, 0.0], [0.6, 0.0]]
+    x, y, _ = geometry.wall_points(line, DX, 2, layout, origin=(0.0, 0.0))
+    first = -0.5 * DX if layout == "lattice" else -0.25 * DX
+    bed = (np.abs(y - first) < 1e-9) & (x > 0) & (x < 0.55)
+    side = (np.abs(x + 0.31 + (0.5 if layout == "lattice" else 0.25) * DX) < 1e-9) & (y > 0) & (y < 0.45)
+    assert bed.sum() >= 27 and side.sum() >= 22
+    assert _on(x[bed], phase) and _on(y[side], phase)
+    x0, y0, _ = geometry.wall_points(line, DX, 2, layout)
+    bed0 = (np.abs(y0 - first) < 1e-9) & (x0 > 0) & (x0 < 0.55)
+    assert _on(x0[bed0], phase + 0.5)                                          # half a dx off

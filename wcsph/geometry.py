@@ -45,16 +45,18 @@ def _offset(points, dist):
     return out
 
 
-def wall_points(points, dx, layers, layout):
+def wall_points(points, dx, layers, layout, origin=None):
     """Boundary particles along a polyline: (x, y, area) arrays.
 
-    Layer k lies (k + 1/2) s outside the polyline (s = dx for "lattice", dx/2 for "staggered"). On
-    each segment its particles sit at (i + phase) ds from one end, the same positions in every layer
-    (phase 1/2, or 0 on the odd layers of "staggered"): ds = length / round(length / dx) on a segment
-    of whole dx lengths, otherwise ds = dx from the segment's lower (then left) end, where fluid
-    lattices start.  So a wall continues the fluid's lattice exactly (the "lattice" layout) and a
-    fluid row along it feels no sideways force.  A layer runs on past a segment's ends to its miter joints, at the same
-    spacing; a joint with no particle within 0.6 ds gets one.
+    Layer k lies (k + 1/2) s outside the polyline (s = dx for "lattice", dx/2 for "staggered"), with
+    the same positions along a segment in every layer (phase 1/2, or 0 on the odd layers of
+    "staggered").  On a horizontal or vertical segment, with ``origin`` (the corner of the fluid's
+    lattice), the particles sit at origin + (i + phase) dx along it: a wall continues the fluid's
+    lattice exactly (the "lattice" layout) and a fluid row along it feels no sideways force.  On any
+    other segment they sit at (i + phase) ds from one end: ds = length / round(length / dx) on a
+    segment of whole dx lengths, otherwise ds = dx from its lower (then left) end.  A layer runs on
+    past a segment's ends to its miter joints, at the same spacing; a joint with no particle within
+    0.6 ds gets one.
     """
     p = np.asarray(points, float)
     s = dx if layout == "lattice" else 0.5 * dx
@@ -77,7 +79,13 @@ def wall_points(points, dx, layers, layout):
             hi = length + float((line[i + 1] - b - dist * n) @ e)
             j = np.arange(int(np.floor(min(lo, length - hi) / ds)) - 2, int(np.ceil(max(hi, length - lo) / ds)) + 2)
             t = (j + phase) * ds
-            if not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
+            axis = int(np.argmax(np.abs(e)))
+            if origin is not None and abs(e[axis]) > 1.0 - 1e-12:  # on the fluid's lattice
+                ds = dx
+                j = np.arange(int(np.floor((min(a[axis], b[axis]) - origin[axis]) / dx)) - 4,
+                              int(np.ceil((max(a[axis], b[axis]) - origin[axis]) / dx)) + 4)
+                t = np.sort((origin[axis] + (j + phase) * dx - a[axis]) / e[axis])
+            elif not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
                 t = length - t[::-1]                         # anchored at the lower (then left) end
             keep = (t >= lo - tol) & ((t <= hi + tol) if i == last else (t < hi - tol))
             t = t[keep]

@@ -303,9 +303,10 @@ def build(deck: Deck, deck_dir=".") -> Scene:
         p = rho0 * g * (top - y) if b.hydrostatic else np.zeros_like(y)
         xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
         vols.append(np.full(x.shape, dx * dx)), kinds.append(np.zeros(x.shape, np.int8))
+    origin = [_fluid_rect(deck.fluid[0], deck)[i][0] for i in (0, 1)] if deck.fluid else None  # the fluid's lattice
     for lines, code in ((walls, 1), (_paddle_lines(deck), 2)):
         for line in lines:
-            x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout)
+            x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout, origin)
             p = np.zeros_like(y)
             for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
                 bx, by = _fluid_rect(b, deck)
