@@ -34,23 +34,26 @@ def test_a_jet_over_an_air_gap_is_a_plunging_breaker():
     assert not _overturned(x2, y2, DX, 0.5, lambda x: 0.0, LEVEL)
 
 
-def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
+def _jet_frames(tmp_path, u_jet, x_crest, times, falls_after, gap_from=0.0):
+    """Frames of a crest at x_crest with a jet ahead of it at 0.8 H0 above still water, advancing at u_jet;
+    it falls to 0.1 H0 after ``falls_after``; before ``gap_from`` the water under the jet is filled
+    (a vertical face, not yet overturned)."""
     from tests.conftest import DECKS
     from wcsph.deck_load import load_deck
     from wcsph.io.vtu import PVDWriter, frame_name, write_frame
-    from wcsph.validation.beach import jet_tip
 
     deck = load_deck(DECKS / "solitary_beach.toml")
     H0 = deck.wavemaker.height
     pvd = PVDWriter(tmp_path / "particles.pvd")
-    u_jet, x_crest = 1.7, 5.5
-    times = np.arange(0.0, 0.2001, 0.02)
     for k, t in enumerate(times):
         x, y = _layer(1.0, 6.0, LEVEL)
-        # crest at x_crest (highest point), the jet ahead of it: it advances at u_jet and falls after t = 0.12
         cx, cy = _layer(x_crest - 0.05, x_crest, LEVEL + 1.2 * H0, bottom=LEVEL)
-        y_jet = LEVEL + (0.8 * H0 if t <= 0.12 + 1e-9 else 0.1 * H0)
-        jx, jy = _layer(x_crest, x_crest + 0.1 + u_jet * t, y_jet, bottom=y_jet - 2 * DX)
+        y_jet = LEVEL + (0.8 * H0 if t <= falls_after + 1e-9 else 0.1 * H0)
+        x1 = x_crest + 0.1 + u_jet * t
+        jx, jy = _layer(x_crest, x1, y_jet, bottom=y_jet - 2 * DX)
+        if t < gap_from - 1e-9:
+            fx, fy = _layer(x_crest, x1, y_jet - 2 * DX, bottom=LEVEL)
+            jx, jy = np.concatenate([jx, fx]), np.concatenate([jy, fy])
         xs, ys = np.concatenate([x, cx, jx]), np.concatenate([y, cy, jy])
         u = np.concatenate([np.zeros(x.size + cx.size), np.full(jx.size, u_jet)])
         n = xs.size
@@ -58,11 +61,30 @@ def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
                       id=np.arange(n))
         write_frame(tmp_path / frame_name(k), fields, np.zeros(n))
         pvd.add(float(t), frame_name(k))
+    return deck
+
+
+def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
+    from wcsph.validation.beach import jet_tip
+
+    u_jet = 1.7
+    deck = _jet_frames(tmp_path, u_jet, 5.5, np.arange(0.0, 0.2001, 0.02), falls_after=0.12)
     track = jet_tip(tmp_path, deck, {"t_b": 0.0})
     assert len(track) == 7                                   # t = 0 .. 0.12; at 0.14 the jet is below H0/4
     assert np.allclose([j["u_tip"] for j in track], u_jet)
     speed = (track[-1]["x_tip"] - track[0]["x_tip"]) / (track[-1]["t"] - track[0]["t"])
     assert abs(speed / u_jet - 1) < 0.1                       # the tip moves as its particles do (lattice steps)
+
+
+def test_jet_tip_waits_for_an_air_gap_that_opens_late(tmp_path):
+    """The vertical face (t_b) comes first and the jet overturns 8 frames later: the track runs from t_b
+    to the last frame with a gap (it stopped after 5 gapless frames before it)."""
+    from wcsph.validation.beach import jet_tip
+
+    deck = _jet_frames(tmp_path, 1.7, 5.5, np.arange(0.0, 0.3001, 0.02), falls_after=0.24, gap_from=0.16)
+    track = jet_tip(tmp_path, deck, {"t_b": 0.0})
+    assert len(track) == 13                                  # t = 0 .. 0.24
+    assert track[-1]["t"] == pytest.approx(0.24)
 
 
 def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):

@@ -196,8 +196,9 @@ def jet_tip(run_dir, deck, res):
     In each frame from t_b on, the crest is the highest fluid particle; the jet is the fluid ahead of
     it (within 0.5 m) higher than H0/4 above still water, and its tip the mean of its 5 foremost
     particles, whose mean u is the tip velocity.  The track runs from t_b to the last frame in which
-    the breaker analysis still finds an air gap under the jet (:func:`_overturned`): the jet is
-    only a few particles thick at dx = 1 cm, so the gap is the surer sign that it still flies.
+    the breaker analysis still finds an air gap under the jet (:func:`_overturned`), however many
+    frames after t_b the gap first opens: the jet is only a few particles thick at dx = 1 cm, so the
+    gap is the surer sign that it still flies.
     """
     import meshio
 
@@ -224,7 +225,9 @@ def jet_tip(run_dir, deck, res):
                         u_tip=float(np.mean(u[tip]))))
         if _overturned(x, y, dx, float(x[i]), bed, level):
             last_gap = len(out) - 1
-        elif len(out) - 1 - last_gap > 5:  # 5 frames without a gap: the jet has landed
+        elif last_gap >= 0 and len(out) - 1 - last_gap > 5:  # 5 frames without a gap: the jet has landed
+            break
+        elif last_gap < 0 and len(out) > 50:  # a face that never overturns
             break
     return out[:last_gap + 1]
 
