@@ -60,3 +60,18 @@ def test_flap_scoring_separates_the_first_harmonic_from_crest_to_trough():
     assert first_harmonic(t, eta, start, T) == pytest.approx(2 * a1, rel=1e-6)
     assert waves[1][1] > 2 * a1 + 0.01            # crest-to-trough holds the 2nd harmonic too
     assert waves[1][2] == pytest.approx(T, rel=2e-3)
+
+
+def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
+    """The profile is aligned on the eta-weighted mean x above 0.7 of the peak: a sech^2 crest at x = 2.93 m with a
+    noisy, flat top and a 2 % bump 13 cm ahead on its front face (as in one CFL 0.201 run) is found within 1 cm;
+    the highest point alone is the bump."""
+    from wcsph.validation.solitary import _peak_time
+
+    H, k, xc = 0.057, 2.04, 2.93
+    xs = np.arange(1.5, 4.5, 0.0133)
+    eta = H / np.cosh(k * (xs - xc)) ** 2 + np.random.default_rng(2).normal(0, 0.004 * H, xs.size)
+    bump = np.argmin(np.abs(xs - (xc + 0.13)))
+    eta[bump] = 1.02 * H
+    assert abs(xs[np.argmax(eta)] - (xc + 0.13)) < 0.01
+    assert abs(_peak_time(xs, eta) - xc) < 0.01

@@ -77,11 +77,43 @@ def score(run_dir, deck, gauge="eta_1L"):
     return res, g
 
 
+#: CFL factors of the ensemble's two extra runs (as the solitary case's)
+PERTURB = (0.995, 1.005)
+
+
+def _summary(res):
+    """The ensemble's numbers of one run: worst errors and the first harmonic."""
+    hr, tr = res.get("H_ratio", [float("nan")] * 2), res.get("T_ratio", [float("nan")] * 2)
+    return dict(H_ratio=hr, T_ratio=tr, H_error_max=max(abs(1 - v) for v in hr),
+                T_error_max=max(abs(1 - v) for v in tr), first_harmonic_ratio=res.get("first_harmonic_ratio"))
+
+
+def _ensemble(res, deck, args):
+    """Two more runs at CFL x 0.995 and x 1.005: how far one run's heights and periods can be trusted."""
+    from wcsph.deck_load import load_deck
+    from wcsph.validation.common import fresh_run
+
+    members = [dict(cfl=deck.time.cfl, **_summary(res))]
+    for f in PERTURB:
+        cfl = round(deck.time.cfl * f, 6)
+        run_dir = args.runs / f"flap_waves_cfl{cfl:g}"
+        if args.score_only:
+            d2 = load_deck(run_dir / "resolved.toml")
+        else:
+            d2, _, _ = fresh_run(DECK, [*args.sets, f"time.cfl={cfl!r}"], run_dir)
+        members.append(dict(cfl=cfl, **_summary(score(run_dir, d2)[0])))
+    stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
+                     max=float(max(m[k] for m in members))) for k in ("H_error_max", "T_error_max", "first_harmonic_ratio")}
+    return members, stats
+
+
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
     def extra(ap):
-        ap.add_argument("--score-only", action="store_true", help="score the run already in --runs, run nothing")
+        ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
+        ap.add_argument("--no-ensemble", action="store_true",
+                        help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
 
     args = case_args(__doc__, argv, extra=extra)
     out = args.runs / "flap_waves"
@@ -97,7 +129,9 @@ def main(argv=None):
         wave = scene.derived.wavemaker
     res, g = score(out, deck)
     res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
-               stroke=wave["stroke"], wavelength=wave["wavelength"])
+               stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl)
+    if not args.no_ensemble:
+        res["ensemble"], res["ensemble_stats"] = _ensemble(res, deck, args)
     import matplotlib
 
     matplotlib.use("Agg")

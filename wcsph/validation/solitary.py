@@ -6,7 +6,9 @@
                    the crest-passage timing between the gauges at 10 h0 and 15 h0 is reported beside it
                    (celerity_gauges_ratio); the two differ by a few per cent where the top particle flickers
   profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %),
-                   the surface read like the elevation gauge: where the fluid volume fraction is 1/2 (wcsph.surface)
+                   the surface read like the elevation gauge: where the fluid volume fraction is 1/2 (wcsph.surface);
+                   the crest is the eta-weighted mean x of the points above 0.7 of the peak (beside it,
+                   profile_rms_at_highest_point aligns on the highest point alone)
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
 """
 import json
@@ -96,13 +98,21 @@ def score(run_dir, deck, derived, method="kernel"):
     t_prof, f_prof = min(entries, key=lambda e: abs(xc_at(e[0]) - target) if e[0] > 0.5 else np.inf)
     half = 3.8 / k
     xs, eta = surface_profile(run_dir / f_prof, deck, level, (x0, deck.fluid[0].x[1]), method)
-    xc = xs[np.nanargmax(eta)]
-    win = (xs > xc - half) & (xs < xc + half) & np.isfinite(eta)
-    theory = H / np.cosh(k * (xs - xc)) ** 2
-    rms = float(np.sqrt(np.mean((eta[win] - theory[win]) ** 2)) / H)
+    ok = np.isfinite(eta)
+    # the crest: the eta-weighted mean x of the run of points above 0.7 of the peak (as the gauges' crest
+    # passage); the highest point alone can sit on a bump of the front face (13 cm ahead of the crest in one run)
+    xc = _peak_time(xs[ok], eta[ok])
+    x_top = float(xs[np.nanargmax(eta)])
+
+    def rms_at(centre):
+        win = (xs > centre - half) & (xs < centre + half) & ok
+        return float(np.sqrt(np.mean((eta[win] - H / np.cosh(k * (xs[win] - centre)) ** 2) ** 2)) / H)
+
+    rms = rms_at(xc)
     return dict(crest_ratio_10h=crest_ratio, celerity=fit, celerity_theory=c_th, celerity_ratio=fit / c_th,
                 celerity_gauges_ratio=gauges_speed / c_th,
-                profile_rms=rms, profile_time=t_prof, gauge_surface=gauge_surface(notes), profile_surface=method, profile_crest_x=float(xc), H0=H, h0=h, k=k,
+                profile_rms=rms, profile_rms_at_highest_point=rms_at(x_top), profile_time=t_prof,
+                gauge_surface=gauge_surface(notes), profile_surface=method, profile_crest_x=float(xc), H0=H, h0=h, k=k,
                 profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
                 crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()))
 
@@ -145,14 +155,29 @@ METRICS = ("crest_ratio_10h", "celerity_ratio", "profile_rms")
 PERTURB = (0.995, 1.005)
 
 
+def _existing_run(deck_path, sets, run_dir):
+    """(deck, scene-like, run info) of a run already in ``run_dir``, as ``fresh_run`` returns them."""
+    from types import SimpleNamespace
+
+    from wcsph.deck_load import load_deck
+    from wcsph.scene import derive
+
+    deck = load_deck(Path(run_dir) / "resolved.toml")
+    return deck, SimpleNamespace(derived=derive(deck, Path(deck_path).parent)), json.loads(
+        (Path(run_dir) / "run.json").read_text())
+
+
 def main(argv=None):
     from wcsph.validation.common import case_args, fresh_run
 
     def extra(ap):
         ap.add_argument("--no-ensemble", action="store_true",
                         help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
+        ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
 
     args = case_args(__doc__, argv, extra=extra)
+    if args.score_only:
+        fresh_run = _existing_run  # noqa: F811
     out = args.runs / "solitary_piston"
     deck, scene, info = fresh_run(DECK, args.sets, out)
     res = score(out, deck, scene.derived)
