@@ -9,7 +9,9 @@ The step, in the order it runs:
      after a pass for the renormalised density gradient; "lagged" sums it in
      the RHS pass for the next evaluation); dt from those rates (Monaghan or Courant);
   4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
-     n+1 (+ EOS), boundary densities clamped to >= rho0.
+     n+1 (+ EOS), boundary densities clamped to >= rho0;
+  5. with ``physics.shifting``, the fluid particles shifted down the gradient of
+     particle concentration (``physics/shifting.py``), then wrapped if periodic.
 The list stays valid while every particle has moved less than skin/2 since it
 was built: ``moved`` bounds that motion by the sum of dt * max|U| per step.
 Kernels never see the deck: ``Solver`` unpacks it into scalars once.
