@@ -52,6 +52,18 @@ def perturbed_lattice(n=12, dx=0.01, jitter=0.2, seed=0, walls=True):
     return dict(x=x, y=y, u=u, v=v, rho=rho, m=m, kind=kind, id=np.arange(n * n))
 
 
+def sorted_search(fields, h, hi=0.25, columns=64):
+    """Sort the particle fields in ``fields`` (dict of arrays; x and y required) into the cell order of a
+    neighbour search of radius 2.2 h over [-0.05, hi]^2, and build its lists: (sorted fields, search)."""
+    from wcsph.neighbors import Grid, NeighborSearch
+
+    ns = NeighborSearch(Grid.covering(-0.05, hi, -0.05, hi, 2.2 * h), len(fields["x"]), 2.2 * h, columns=columns)
+    perm = ns.sort(fields["x"], fields["y"]).copy()
+    fields = {k: np.ascontiguousarray(v[perm]) for k, v in fields.items()}
+    ns.build(fields["x"], fields["y"])
+    return fields, ns
+
+
 def env_threads(n):
     env = dict(os.environ, NUMBA_NUM_THREADS=str(n))
     return env

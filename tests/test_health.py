@@ -6,12 +6,11 @@ import numpy as np
 import pytest
 
 from tests import twins
-from tests.conftest import DECKS, perturbed_lattice
+from tests.conftest import DECKS, perturbed_lattice, sorted_search
 from tests.test_cli import wcsph
 from wcsph import geometry
 from wcsph.health import noise_terms
 from wcsph.kernels import KERNELS
-from wcsph.neighbors import Grid, NeighborSearch
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 COARSE = ["--set", "particles.dx=0.00475"]  # a/12
@@ -21,11 +20,7 @@ COARSE = ["--set", "particles.dx=0.00475"]  # a/12
 def test_noise_terms_match_twin(kernel):
     dx = 0.01
     h = 1.3 * dx
-    f = perturbed_lattice(n=14, dx=dx, seed=5)
-    ns = NeighborSearch(Grid.covering(-0.05, 0.2, -0.05, 0.2, 2.2 * h), len(f["x"]), 2.2 * h, columns=64)
-    ns.sort(f["x"], f["y"])
-    f = {k: np.ascontiguousarray(v[ns.perm]) for k, v in f.items()}
-    ns.build(f["x"], f["y"])
+    f, ns = sorted_search(perturbed_lattice(n=14, dx=dx, seed=5), h, hi=0.2)
     p = np.random.default_rng(1).normal(1000.0, 300.0, len(f["x"]))
     got = np.empty_like(p)
     noise_terms(f["x"], f["y"], p, f["m"], f["rho"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, got)
@@ -44,10 +39,8 @@ def test_noise_is_zero_for_a_linear_field_in_the_interior():
     rho = np.full(n, 1000.0)
     m = rho * dx * dx
     h = 1.3 * dx
-    ns = NeighborSearch(Grid.covering(-0.05, 0.25, -0.05, 0.25, 2.2 * h), n, 2.2 * h, columns=64)
-    perm = ns.sort(x, y)
-    x, y = x[perm], y[perm]
-    ns.build(x, y)
+    f, ns = sorted_search(dict(x=x, y=y), h)
+    x, y = f["x"], f["y"]
     p = 1000.0 + 5e4 * x - 2e4 * y
     out = np.empty(n)
     noise_terms(x, y, p, m, rho, kind, ns.nbr, ns.nn, h, KERNELS["cubic_spline"], 0.0, out)

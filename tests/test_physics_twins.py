@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from tests import twins
-from tests.conftest import perturbed_lattice
+from tests.conftest import perturbed_lattice, sorted_search
 from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch
 from wcsph.physics import filters
@@ -18,13 +18,7 @@ B = tait_B(C0, RHO0, GAMMA)
 
 
 def _setup(h, walls=True, seed=0):
-    f = perturbed_lattice(n=14, dx=DX, seed=seed, walls=walls)
-    ns = NeighborSearch(Grid.covering(-0.05, 0.2, -0.05, 0.2, 2.2 * h), len(f["x"]), 2.2 * h, columns=64)
-    ns.sort(f["x"], f["y"])  # only to fill cell/start; particles are kept in this order below
-    perm = ns.perm.copy()
-    f = {k: np.ascontiguousarray(v[perm]) for k, v in f.items()}
-    ns.build(f["x"], f["y"])
-    return f, ns
+    return sorted_search(perturbed_lattice(n=14, dx=DX, seed=seed, walls=walls), h, hi=0.2)
 
 
 def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=None, lagged=None):

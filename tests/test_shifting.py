@@ -3,9 +3,8 @@ import numpy as np
 import pytest
 
 from tests import twins
-from tests.conftest import perturbed_lattice
+from tests.conftest import perturbed_lattice, sorted_search
 from wcsph.kernels import KERNELS
-from wcsph.neighbors import Grid, NeighborSearch
 from wcsph.physics.shifting import shift_vectors
 
 DX = 0.01
@@ -13,11 +12,7 @@ H = 1.3 * DX
 
 
 def _search(f):
-    ns = NeighborSearch(Grid.covering(-0.05, 0.25, -0.05, 0.25, 2.2 * H), len(f["x"]), 2.2 * H, columns=64)
-    ns.sort(f["x"], f["y"])
-    f = {k: np.ascontiguousarray(v[ns.perm.copy()]) for k, v in f.items()}
-    ns.build(f["x"], f["y"])
-    return f, ns
+    return sorted_search(f, H)
 
 
 def _shift(f, ns, kernel="cubic_spline", coef=2.0, dt=1e-3, threshold=1.5, cap=0.1):

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from tests import twins
+from tests.conftest import sorted_search
 from wcsph.kernels import KERNELS
-from wcsph.neighbors import Grid, NeighborSearch
 from wcsph.physics.eos import tait, tait_B
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
@@ -28,11 +28,8 @@ def _lattice(n=16, jitter=0.0, seed=0):
     x, y = (a.ravel() for a in np.meshgrid(g, g))
     x = x + rng.uniform(-jitter, jitter, x.size) * DX
     y = y + rng.uniform(-jitter, jitter, y.size) * DX
-    ns = NeighborSearch(Grid.covering(-0.05, 0.25, -0.05, 0.25, 2.2 * H), x.size, 2.2 * H, columns=64)
-    perm = ns.sort(x, y)
-    x, y = x[perm].copy(), y[perm].copy()
-    ns.build(x, y)
-    return x, y, ns
+    f, ns = sorted_search(dict(x=x, y=y), H)
+    return f["x"], f["y"], ns
 
 
 def _flow(seed):

@@ -45,6 +45,24 @@ def _offset(points, dist):
     return out
 
 
+def _along(a, b, e, length, lo, hi, dx, phase, origin, tol):
+    """Positions t (distance from a along e) that cover the layer's stretch [lo, hi] of segment a-b,
+    and their spacing ds, by the three rules of ``wall_points``."""
+    axis = int(np.argmax(np.abs(e)))
+    if origin is not None and abs(e[axis]) > 1.0 - 1e-12:      # horizontal or vertical: the fluid's lattice
+        j = np.arange(int(np.floor((min(a[axis], b[axis]) - origin[axis]) / dx)) - 4,
+                      int(np.ceil((max(a[axis], b[axis]) - origin[axis]) / dx)) + 4)
+        return np.sort((origin[axis] + (j + phase) * dx - a[axis]) / e[axis]), dx
+    nseg = max(1, int(round(length / dx)))
+    whole = abs(length / dx - nseg) < 1e-6
+    ds = length / nseg if whole else dx
+    j = np.arange(int(np.floor(min(lo, length - hi) / ds)) - 2, int(np.ceil(max(hi, length - lo) / ds)) + 2)
+    t = (j + phase) * ds
+    if not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
+        t = length - t[::-1]                                     # anchored at the lower (then left) end
+    return t, ds
+
+
 def wall_points(points, dx, layers, layout, origin=None):
     """Boundary particles along a polyline: (x, y, area) arrays.
 
@@ -56,7 +74,7 @@ def wall_points(points, dx, layers, layout, origin=None):
     other segment they sit at (i + phase) ds from one end: ds = length / round(length / dx) on a
     segment of whole dx lengths, otherwise ds = dx from its lower (then left) end.  A layer runs on
     past a segment's ends to its miter joints, at the same spacing; a joint with no particle within
-    0.6 ds gets one.
+    0.6 ds (the layer's median spacing) gets one.
     """
     p = np.asarray(points, float)
     s = dx if layout == "lattice" else 0.5 * dx
@@ -66,40 +84,26 @@ def wall_points(points, dx, layers, layout, origin=None):
         dist = (k + 0.5) * s
         line = _offset(p, dist)
         phase = 0.5 if (layout == "lattice" or k % 2 == 0) else 0.0
-        lx, ly, la = [], [], []
+        lx, ly, lds = [], [], []
         last = len(p) - 2
         for i, (a, b) in enumerate(zip(p[:-1], p[1:])):
             length = float(np.linalg.norm(b - a))
             e = (b - a) / length
             n = np.array([e[1], -e[0]])                      # right normal (outside the fluid)
-            nseg = max(1, int(round(length / dx)))
-            whole = abs(length / dx - nseg) < 1e-6
-            ds = length / nseg if whole else dx
             lo = float((line[i] - a - dist * n) @ e)         # where the layer starts and ends, along e
             hi = length + float((line[i + 1] - b - dist * n) @ e)
-            j = np.arange(int(np.floor(min(lo, length - hi) / ds)) - 2, int(np.ceil(max(hi, length - lo) / ds)) + 2)
-            t = (j + phase) * ds
-            axis = int(np.argmax(np.abs(e)))
-            if origin is not None and abs(e[axis]) > 1.0 - 1e-12:  # on the fluid's lattice
-                ds = dx
-                j = np.arange(int(np.floor((min(a[axis], b[axis]) - origin[axis]) / dx)) - 4,
-                              int(np.ceil((max(a[axis], b[axis]) - origin[axis]) / dx)) + 4)
-                t = np.sort((origin[axis] + (j + phase) * dx - a[axis]) / e[axis])
-            elif not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
-                t = length - t[::-1]                         # anchored at the lower (then left) end
-            keep = (t >= lo - tol) & ((t <= hi + tol) if i == last else (t < hi - tol))
-            t = t[keep]
+            t, ds = _along(a, b, e, length, lo, hi, dx, phase, origin, tol)
+            t = t[(t >= lo - tol) & ((t <= hi + tol) if i == last else (t < hi - tol))]
             lx.append(a[0] + dist * n[0] + t * e[0])
             ly.append(a[1] + dist * n[1] + t * e[1])
-            la.append(np.full(t.size, s * ds))
-        lx, ly, la = np.concatenate(lx), np.concatenate(ly), np.concatenate(la)
-        joints = [line[i] for i in range(1, len(p) - 1)]
-        extra = [q for q in joints if np.min(np.hypot(lx - q[0], ly - q[1])) > 0.6 * float(np.median(la)) / s]
+            lds.append(np.full(t.size, ds))
+        lx, ly, lds = np.concatenate(lx), np.concatenate(ly), np.concatenate(lds)
+        spacing = float(np.median(lds))
+        extra = [q for q in line[1:-1] if np.min(np.hypot(lx - q[0], ly - q[1])) > 0.6 * spacing]
         if extra:
             q = np.array(extra)
-            lx, ly = np.r_[lx, q[:, 0]], np.r_[ly, q[:, 1]]
-            la = np.r_[la, np.full(len(extra), float(np.median(la)))]
-        xs.append(lx), ys.append(ly), areas.append(la)
+            lx, ly, lds = np.r_[lx, q[:, 0]], np.r_[ly, q[:, 1]], np.r_[lds, np.full(len(extra), spacing)]
+        xs.append(lx), ys.append(ly), areas.append(s * lds)
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(areas)
 
 
