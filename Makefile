@@ -39,14 +39,15 @@ bench-diffusion: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.bench --long 100000
 
-## validation (cases 1 and 2 with --variant paper, case 3 at d/dx = 20, case 4 at the shipped h0/15; case 1 also
-## at a/dx = 20, 33, 100), then the Pareto charts, wcsph against PySPH alone, and the stability map (sweep
-## points already run are skipped): CSV, PNG, JSON under docs/validation/ and docs/validation.md
-## (about 25 minutes; 90 the first time)
+## validation (cases 1 and 2 with --variant paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes
+## on 2 cores) and as shipped at d/20, case 4 at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the
+## Pareto charts, wcsph against PySPH alone, and the stability map (sweep points already run are skipped): CSV,
+## PNG, JSON under docs/validation/ and docs/validation.md (about 100 minutes; 165 the first time)
 validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.validation.dambreak
 	$(PY) -m wcsph.validation.solitary
 	$(PY) -m wcsph.validation.flap
+	$(PY) -m wcsph.validation.flap --variant none
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml

@@ -10,7 +10,11 @@ periods, the amplitude linear theory predicts (crest-to-trough H of a steep wave
 also holds its bound harmonics).  The gauge two depths
 from the flap (``eta_2d``) is scored the same way (``near``), to tell the wave the
 flap makes from what propagation does to it.
-``make validate`` writes docs/validation/flap_waves.{png,json}.
+
+Each case is three runs, at the deck's CFL and at x 0.995 and x 1.005 (``--no-ensemble``: one).
+``--variant fine`` (the default; d/40, runs/validation/flap_waves_fine*) writes
+docs/validation/flap_waves.{png,json}; ``--variant none`` (the deck as shipped, d/20,
+runs/validation/flap_waves*) writes docs/validation/flap_waves_default.{png,json}.
 """
 import json
 import sys
@@ -88,7 +92,7 @@ def _summary(res):
                 T_error_max=max(abs(1 - v) for v in tr), first_harmonic_ratio=res.get("first_harmonic_ratio"))
 
 
-def _ensemble(res, deck, args):
+def _ensemble(res, deck, args, prefix, sets):
     """Two more runs at CFL x 0.995 and x 1.005: how far one run's heights and periods can be trusted."""
     from wcsph.deck_load import load_deck
     from wcsph.validation.common import fresh_run
@@ -96,11 +100,11 @@ def _ensemble(res, deck, args):
     members = [dict(cfl=deck.time.cfl, **_summary(res))]
     for f in PERTURB:
         cfl = round(deck.time.cfl * f, 6)
-        run_dir = args.runs / f"flap_waves_cfl{cfl:g}"
+        run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
         if args.score_only:
             d2 = load_deck(run_dir / "resolved.toml")
         else:
-            d2, _, _ = fresh_run(DECK, [*args.sets, f"time.cfl={cfl!r}"], run_dir)
+            d2, _, _ = fresh_run(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
         members.append(dict(cfl=cfl, **_summary(score(run_dir, d2)[0])))
     stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
                      max=float(max(m[k] for m in members))) for k in ("H_error_max", "T_error_max", "first_harmonic_ratio")}
@@ -114,9 +118,16 @@ def main(argv=None):
         ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
         ap.add_argument("--no-ensemble", action="store_true",
                         help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
+        ap.add_argument("--variant", default="fine",
+                        help="the deck's variant: 'fine' (d/40, the default) or 'none' (the deck as shipped, d/20)")
 
     args = case_args(__doc__, argv, extra=extra)
-    out = args.runs / "flap_waves"
+    from wcsph.deck_load import read_toml, variant_overrides
+
+    sets = [*(variant_overrides(read_toml(DECK), args.variant) if args.variant != "none" else []), *args.sets]
+    prefix = "flap_waves" if args.variant == "none" else f"flap_waves_{args.variant}"
+    stem = "flap_waves" if args.variant == "fine" else f"flap_waves_{'default' if args.variant == 'none' else args.variant}"
+    out = args.runs / prefix
     if args.score_only:
         import tomllib
 
@@ -125,13 +136,13 @@ def main(argv=None):
         deck, info = load_deck(out / "resolved.toml"), json.loads((out / "run.json").read_text())
         wave = tomllib.loads((out / "resolved.toml").read_text())["derived"]["wavemaker"]
     else:
-        deck, scene, info = fresh_run(DECK, args.sets, out)
+        deck, scene, info = fresh_run(DECK, sets, out)
         wave = scene.derived.wavemaker
     res, g = score(out, deck)
-    res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
-               stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl)
+    res.update(wall_s=info["wall_s"], threads=info.get("threads"), n_particles=info["n_particles"], dx=deck.particles.dx,
+               stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl, variant=args.variant)
     if not args.no_ensemble:
-        res["ensemble"], res["ensemble_stats"] = _ensemble(res, deck, args)
+        res["ensemble"], res["ensemble_stats"] = _ensemble(res, deck, args, prefix, sets)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -145,14 +156,15 @@ def main(argv=None):
         ax.axvspan(wv["t"], wv["t"] + wv["T"], color="C1", alpha=0.12)
     hr = res.get("H_ratio", [float("nan")] * 2)
     ax.set(xlabel="t [s]", ylabel="eta [m]",
-           title=f"Case 3: flap, d = 4 m, T = 4.7 s, H = 1.02 m; waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}")
+           title=f"Case 3: flap, d = 4 m (d/dx = {4.0 / deck.particles.dx:.0f}), T = 4.7 s, H = 1.02 m; "
+                 f"waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     args.out.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.out / "flap_waves.png")
+    fig.savefig(args.out / f"{stem}.png")
     plt.close(fig)
-    (args.out / "flap_waves.json").write_text(json.dumps(res, indent=2))
+    (args.out / f"{stem}.json").write_text(json.dumps(res, indent=2))
     print(json.dumps({k: v for k, v in res.items() if k != "waves"}, indent=2))
     return 0
 
