@@ -112,6 +112,8 @@ def test_too_low_a_sound_speed_leaks_and_a_zero_leak_limit_stops_it_at_once(tmp_
     health = json.loads((tmp_path / "a" / "run.json").read_text())["health"]
     assert r.returncode == 3 and "Traceback" not in r.stderr
     assert health["class"] == "leaking" and health["leaked_max"] >= 1
+    assert "position outside the domain" in r.stderr and "went through a wall first" in r.stderr
+    assert "boundaries.layers = 2" in r.stderr
     r = wcsph("run", DAM, *sets, "--set", "checks.leak_stop=0.0", "--out", str(tmp_path / "b"), "--quiet")
     assert r.returncode == 3
     assert "particles through a wall" in r.stderr and "checks.leak_stop" in r.stderr

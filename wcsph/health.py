@@ -112,6 +112,10 @@ class Health:
                 f"the particle named deviates most")
         return None
 
+    def through(self, x, y):
+        """Whether the point (x, y) lies through a wall, by the test ``sample`` counts leaks with."""
+        return bool(geometry.through_walls(np.array([x], float), np.array([y], float), self.walls, self.depth)[0])
+
     def summary(self, stopped_by=None):
         """The run's class and measures; ``stopped_by`` is the quantity of the check that stopped it."""
         noise = np.asarray(self.noise, float)

@@ -188,8 +188,13 @@ class Run:
                 s = solver.state
                 code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
+                    detail = _band_detail(code, lo, hi, d.domain)
+                    if code == 5 and s.kind[i] == 0 and self.health.through(s.x[i], s.y[i]):
+                        detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
+                                   "particles were through walls at the last health sample): a wall of more layers "
+                                   f"holds better than boundaries.layers = {deck.boundaries.layers}")
                     raise InstabilityError(solver.step_no, solver.t, int(s.id[i]), QUANTITY[code], float(value),
-                                           _band_detail(code, lo, hi, d.domain), t_last_good=t_n)
+                                           detail, t_last_good=t_n)
                 for g in gauges:
                     if g.due(solver.t):
                         g.write(solver.t, s)
