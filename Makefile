@@ -72,9 +72,11 @@ validate-beach: $(STAMP)
 ## breaks at ~5.3 s); docs/validation/beach_dx0.005/. One height: make validate-beach-paper PAPER_HEIGHTS=0.3
 PAPER_HEIGHTS ?= 0.4 0.3
 PAPER_T_END ?= 5.9
+## more deck overrides, e.g. PAPER_SETS="--set boundaries.layers=3" (how H0/h0 = 0.3 was last run)
+PAPER_SETS ?=
 validate-beach-paper: $(STAMP)
 	mkdir -p runs/beach_dx0.005; for r in $(PAPER_HEIGHTS); do NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach \
-	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=$(PAPER_T_END) \
+	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=$(PAPER_T_END) $(PAPER_SETS) \
 	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
 	$(PY) -m wcsph.validation.report
 

@@ -310,7 +310,8 @@ def main(argv=None):
         res = score(run_dir, deck)
         res["jet"] = jet_tip(run_dir, deck, res) if res["breaker"] == "plunging" else []
         res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
-                   frame_every=deck.output.every)
+                   frame_every=deck.output.every, layers=deck.boundaries.layers, threads=info.get("threads"),
+                   leaked_max=info.get("health", {}).get("leaked_max"))
         res["snapshots"] = snapshots(run_dir, res, args.out / f"solitary_beach_{ratio:g}.png")
         (args.out / f"solitary_beach_{ratio:g}.json").write_text(json.dumps(res, indent=2))
         print(json.dumps({k: v for k, v in res.items() if k not in ("crest", "jet", "sgn")}, indent=2), flush=True)
