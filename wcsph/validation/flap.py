@@ -81,6 +81,9 @@ def score(run_dir, deck, gauge="eta_1L"):
     return res, g
 
 
+#: --variant -> (its run folders' prefix under --runs, its JSON and PNG name under --out)
+NAMES = {"fine": ("flap_waves_fine", "flap_waves"), "none": ("flap_waves", "flap_waves_default")}
+
 #: CFL factors of the ensemble's two extra runs (as the solitary case's)
 PERTURB = (0.995, 1.005)
 
@@ -125,8 +128,7 @@ def main(argv=None):
     from wcsph.deck_load import read_toml, variant_overrides
 
     sets = [*(variant_overrides(read_toml(DECK), args.variant) if args.variant != "none" else []), *args.sets]
-    prefix = "flap_waves" if args.variant == "none" else f"flap_waves_{args.variant}"
-    stem = "flap_waves" if args.variant == "fine" else f"flap_waves_{'default' if args.variant == 'none' else args.variant}"
+    prefix, stem = NAMES.get(args.variant, (f"flap_waves_{args.variant}",) * 2)
     out = args.runs / prefix
     if args.score_only:
         import tomllib
