@@ -37,6 +37,20 @@ def fresh_run(deck_path, sets, run_dir):
     return deck, scene, info
 
 
+def existing_run(deck_path, sets, run_dir):
+    """(deck, scene-like, run info) of a run already in ``run_dir``, as ``fresh_run`` returns them (for
+    ``--score-only``): the deck from its resolved.toml, the scene's derived quantities, its run.json."""
+    import json
+    from types import SimpleNamespace
+
+    from wcsph.deck_load import load_deck
+    from wcsph.scene import derive
+
+    deck = load_deck(Path(run_dir) / "resolved.toml")
+    return deck, SimpleNamespace(derived=derive(deck, Path(deck_path).parent)), json.loads(
+        (Path(run_dir) / "run.json").read_text())
+
+
 def gauge_surface(comments):
     """How a gauge CSV read the surface: the ``surface = ...`` its first '#' line ends with
     (wcsph.gauges); for older files, "kernel" if the line says so in words (f8dab74 to 6b6c9bd), else "top"

@@ -97,17 +97,13 @@ def _summary(res):
 
 def _ensemble(res, deck, args, prefix, sets):
     """Two more runs at CFL x 0.995 and x 1.005: how far one run's heights and periods can be trusted."""
-    from wcsph.deck_load import load_deck
-    from wcsph.validation.common import fresh_run
+    from wcsph.validation.common import existing_run, fresh_run
 
     members = [dict(cfl=deck.time.cfl, **_summary(res))]
     for f in PERTURB:
         cfl = round(deck.time.cfl * f, 6)
         run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
-        if args.score_only:
-            d2 = load_deck(run_dir / "resolved.toml")
-        else:
-            d2, _, _ = fresh_run(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
+        d2, _, _ = (existing_run if args.score_only else fresh_run)(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
         members.append(dict(cfl=cfl, **_summary(score(run_dir, d2)[0])))
     stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
                      max=float(max(m[k] for m in members))) for k in ("H_error_max", "T_error_max", "first_harmonic_ratio")}
@@ -115,7 +111,7 @@ def _ensemble(res, deck, args, prefix, sets):
 
 
 def main(argv=None):
-    from wcsph.validation.common import case_args, fresh_run
+    from wcsph.validation.common import case_args, existing_run, fresh_run
 
     def extra(ap):
         ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
@@ -130,16 +126,8 @@ def main(argv=None):
     sets = [*(variant_overrides(read_toml(DECK), args.variant) if args.variant != "none" else []), *args.sets]
     prefix, stem = NAMES.get(args.variant, (f"flap_waves_{args.variant}",) * 2)
     out = args.runs / prefix
-    if args.score_only:
-        import tomllib
-
-        from wcsph.deck_load import load_deck
-
-        deck, info = load_deck(out / "resolved.toml"), json.loads((out / "run.json").read_text())
-        wave = tomllib.loads((out / "resolved.toml").read_text())["derived"]["wavemaker"]
-    else:
-        deck, scene, info = fresh_run(DECK, sets, out)
-        wave = scene.derived.wavemaker
+    deck, scene, info = (existing_run if args.score_only else fresh_run)(DECK, sets, out)
+    wave = scene.derived.wavemaker
     res, g = score(out, deck)
     res.update(wall_s=info["wall_s"], threads=info.get("threads"), n_particles=info["n_particles"], dx=deck.particles.dx,
                stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl, variant=args.variant)

@@ -155,20 +155,8 @@ METRICS = ("crest_ratio_10h", "celerity_ratio", "profile_rms")
 PERTURB = (0.995, 1.005)
 
 
-def _existing_run(deck_path, sets, run_dir):
-    """(deck, scene-like, run info) of a run already in ``run_dir``, as ``fresh_run`` returns them."""
-    from types import SimpleNamespace
-
-    from wcsph.deck_load import load_deck
-    from wcsph.scene import derive
-
-    deck = load_deck(Path(run_dir) / "resolved.toml")
-    return deck, SimpleNamespace(derived=derive(deck, Path(deck_path).parent)), json.loads(
-        (Path(run_dir) / "run.json").read_text())
-
-
 def main(argv=None):
-    from wcsph.validation.common import case_args, fresh_run
+    from wcsph.validation.common import case_args, existing_run, fresh_run
 
     def extra(ap):
         ap.add_argument("--no-ensemble", action="store_true",
@@ -177,7 +165,7 @@ def main(argv=None):
 
     args = case_args(__doc__, argv, extra=extra)
     if args.score_only:
-        fresh_run = _existing_run  # noqa: F811
+        fresh_run = existing_run  # noqa: F811
     out = args.runs / "solitary_piston"
     deck, scene, info = fresh_run(DECK, args.sets, out)
     res = score(out, deck, scene.derived)
