@@ -290,7 +290,7 @@ def merge(out):
 
 
 def main(argv=None):
-    from wcsph.validation.common import case_args, fresh_run
+    from wcsph.validation.common import case_args, existing_run, fresh_run
 
     def extra(ap):
         ap.add_argument("--heights", type=float, nargs="*", default=[0.2, 0.3, 0.4], help="H0/h0 [0.2 0.3 0.4]")
@@ -301,12 +301,7 @@ def main(argv=None):
         sets = [f"wavemaker.height={ratio * 0.2!r}"] + (["time.t_end=7.0"] if ratio < 0.25 else []) + list(args.sets)
         # (the lowest wave is the slowest: it breaks after the deck's t_end = 6 s)
         run_dir = args.runs / f"solitary_beach_{ratio:g}"
-        if args.score_only:
-            from wcsph.deck_load import load_deck
-
-            deck, info = load_deck(run_dir / "resolved.toml"), json.loads((run_dir / "run.json").read_text())
-        else:
-            deck, scene, info = fresh_run(DECK, sets, run_dir)
+        deck, _, info = (existing_run if args.score_only else fresh_run)(DECK, sets, run_dir)
         res = score(run_dir, deck)
         res["jet"] = jet_tip(run_dir, deck, res) if res["breaker"] == "plunging" else []
         res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,

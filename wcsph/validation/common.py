@@ -51,6 +51,23 @@ def existing_run(deck_path, sets, run_dir):
         (Path(run_dir) / "run.json").read_text())
 
 
+#: CFL factors of an ensemble's two extra runs: a change of the step far below the discretisation error
+#: still moves a wave's metrics by a few per cent, so three runs show how far one run can be trusted
+PERTURB = (0.995, 1.005)
+
+
+def cfl_ensemble(cfl, first, member, keys):
+    """Members ``[first, member(cfl x 0.995), member(cfl x 1.005)]``, each with its ``cfl``, and the mean,
+    min and max over them of each metric in ``keys``.  ``first``: the metrics of the run at ``cfl``;
+    ``member(c)``: those of a run at CFL ``c`` (rounded to 6 decimals, as its run folder is named)."""
+    import numpy as np
+
+    members = [dict(cfl=cfl, **first)] + [dict(cfl=c, **member(c)) for c in (round(cfl * f, 6) for f in PERTURB)]
+    stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
+                     max=float(max(m[k] for m in members))) for k in keys}
+    return members, stats
+
+
 def gauge_surface(comments):
     """How a gauge CSV read the surface: the ``surface = ...`` its first '#' line ends with
     (wcsph.gauges); for older files, "kernel" if the line says so in words (f8dab74 to 6b6c9bd), else "top"

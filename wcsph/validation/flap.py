@@ -84,10 +84,6 @@ def score(run_dir, deck, gauge="eta_1L"):
 #: --variant -> (its run folders' prefix under --runs, its JSON and PNG name under --out)
 NAMES = {"fine": ("flap_waves_fine", "flap_waves"), "none": ("flap_waves", "flap_waves_default")}
 
-#: CFL factors of the ensemble's two extra runs (as the solitary case's)
-PERTURB = (0.995, 1.005)
-
-
 def _summary(res):
     """The ensemble's numbers of one run: worst errors and the first harmonic."""
     hr, tr = res.get("H_ratio", [float("nan")] * 2), res.get("T_ratio", [float("nan")] * 2)
@@ -95,23 +91,8 @@ def _summary(res):
                 T_error_max=max(abs(1 - v) for v in tr), first_harmonic_ratio=res.get("first_harmonic_ratio"))
 
 
-def _ensemble(res, deck, args, prefix, sets):
-    """Two more runs at CFL x 0.995 and x 1.005: how far one run's heights and periods can be trusted."""
-    from wcsph.validation.common import existing_run, fresh_run
-
-    members = [dict(cfl=deck.time.cfl, **_summary(res))]
-    for f in PERTURB:
-        cfl = round(deck.time.cfl * f, 6)
-        run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
-        d2, _, _ = (existing_run if args.score_only else fresh_run)(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
-        members.append(dict(cfl=cfl, **_summary(score(run_dir, d2)[0])))
-    stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
-                     max=float(max(m[k] for m in members))) for k in ("H_error_max", "T_error_max", "first_harmonic_ratio")}
-    return members, stats
-
-
 def main(argv=None):
-    from wcsph.validation.common import case_args, existing_run, fresh_run
+    from wcsph.validation.common import case_args, cfl_ensemble, existing_run, fresh_run
 
     def extra(ap):
         ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
@@ -132,7 +113,13 @@ def main(argv=None):
     res.update(wall_s=info["wall_s"], threads=info.get("threads"), n_particles=info["n_particles"], dx=deck.particles.dx,
                stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl, variant=args.variant)
     if not args.no_ensemble:
-        res["ensemble"], res["ensemble_stats"] = _ensemble(res, deck, args, prefix, sets)
+        def member(cfl):
+            run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
+            d2, _, _ = (existing_run if args.score_only else fresh_run)(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
+            return _summary(score(run_dir, d2)[0])
+
+        res["ensemble"], res["ensemble_stats"] = cfl_ensemble(
+            deck.time.cfl, _summary(res), member, ("H_error_max", "T_error_max", "first_harmonic_ratio"))
     import matplotlib
 
     matplotlib.use("Agg")

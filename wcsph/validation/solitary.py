@@ -150,13 +150,12 @@ def plot(result, path, label=""):
     plt.close(fig)
 
 
-#: the three metrics, and how far the CFL number of the perturbed runs moves from the deck's
+#: the three metrics the ensemble (validation.common.cfl_ensemble) spreads
 METRICS = ("crest_ratio_10h", "celerity_ratio", "profile_rms")
-PERTURB = (0.995, 1.005)
 
 
 def main(argv=None):
-    from wcsph.validation.common import case_args, existing_run, fresh_run
+    from wcsph.validation.common import case_args, cfl_ensemble, existing_run, fresh_run
 
     def extra(ap):
         ap.add_argument("--no-ensemble", action="store_true",
@@ -174,20 +173,14 @@ def main(argv=None):
     plot(res, args.out / "solitary_piston.png", f"dx = h0/{res['h0'] / deck.particles.dx:.0f}")
     small = {k: v for k, v in res.items() if k not in ("profile", "crest")}
     if not args.no_ensemble:
-        # A change of the step far below the discretisation error moves the crest and the profile
-        # by a few per cent (with either surface method): three runs that differ only in the CFL
-        # number by +-0.5 % show how far a single run's numbers can be trusted.
-        members = [{"cfl": deck.time.cfl, **{k: res[k] for k in METRICS}}]
-        for f in PERTURB:
-            cfl = round(deck.time.cfl * f, 6)
+        def member(cfl):
             run_dir = args.runs / f"solitary_piston_cfl{cfl:g}"
             d2, sc2, _ = fresh_run(DECK, [*args.sets, f"time.cfl={cfl!r}"], run_dir)
             r2 = score(run_dir, d2, sc2.derived)
-            members.append({"cfl": cfl, **{k: r2[k] for k in METRICS}})
-        small["ensemble"] = members
-        small["ensemble_stats"] = {k: dict(mean=float(np.mean([m[k] for m in members])),
-                                           min=float(min(m[k] for m in members)),
-                                           max=float(max(m[k] for m in members))) for k in METRICS}
+            return {k: r2[k] for k in METRICS}
+
+        small["ensemble"], small["ensemble_stats"] = cfl_ensemble(deck.time.cfl, {k: res[k] for k in METRICS},
+                                                                  member, METRICS)
     (args.out / "solitary_piston.json").write_text(json.dumps(small, indent=2))
     print(json.dumps(small, indent=2))
     return 0
