@@ -216,7 +216,12 @@ class Checks(Model):
                        "its kernel mean|, over rho0 v_max^2; sampled every output.every) exceeds this is classed noisy")
     noise_stop: Pos = Field(0.5, description="stop (exit 3) when the pressure noise of a sample exceeds this")
     leak_stop: Fraction = Field(0.01, description="stop (exit 3) when more than this fraction of the fluid "
-                                "particles is through a wall; any at all class the run leaking (with a warning)")
+                                "particles is through a wall (removed ones that went through one included); any at "
+                                "all class the run leaking (with a warning)")
+    out_of_domain: Literal["stop", "remove"] = Field(
+        "stop", description="a fluid particle outside the domain: stop the run (exit 3), or remove it and go on "
+        "(listed in removed.csv, counted in run.json; DualSPHysics' excluded particles). Wall and paddle particles "
+        "outside it always stop the run")
 
 
 # --- wavemakers ------------------------------------------------------------------------------

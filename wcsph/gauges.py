@@ -7,7 +7,7 @@ the line being written and the file only ever grows.  Gauge kinds live in
 """
 import numpy as np
 
-from wcsph.io import atomic
+from wcsph.io.rows import open_rows
 
 from wcsph._jit import njit
 from wcsph.kernels import KERNELS, kernel_w
@@ -219,26 +219,9 @@ class GaugeFile:
         self.gauge = gauge
         self.path = path
         self.next_t = next_t
-        if resume_t is not None and path.exists():
-            keep = []
-            for line in path.read_text(encoding="utf-8").splitlines(keepends=True):
-                if not line.endswith("\n"):
-                    continue  # a partial last line, cut by a crash
-                try:
-                    t = float(line.split(",", 1)[0])
-                except ValueError:
-                    keep.append(line)  # '#' lines and the header row
-                    continue
-                if t <= resume_t * (1.0 + 1e-8) + 1e-12:  # rows carry 9 significant digits
-                    keep.append(line)
-            atomic.write_text(path, "".join(keep))
-            self.f = open(path, "a", encoding="utf-8")
-            return
-        self.f = open(path, "w", encoding="utf-8")
-        self.f.write(f"# wcsph gauge '{gauge.name}': {gauge.describe}\n")
-        self.f.write("# units: " + ", ".join(f"{c} [{u}]" for c, u in zip(gauge.columns, gauge.units)) + "\n")
-        self.f.write(",".join(gauge.columns) + "\n")
-        self.f.flush()
+        self.f = open_rows(path, [f"wcsph gauge '{gauge.name}': {gauge.describe}",
+                                  "units: " + ", ".join(f"{c} [{u}]" for c, u in zip(gauge.columns, gauge.units))],
+                           gauge.columns, resume_t)
 
     def due(self, t):
         return t >= self.next_t - 1e-12

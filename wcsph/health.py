@@ -16,7 +16,8 @@ pressure noise
     0.09-0.88 (mean 0.45).
 particles through a wall
     fluid particles farther than half the wall's thickness on the wall side of
-    a wall polyline (:func:`wcsph.geometry.through_walls`).
+    a wall polyline (:func:`wcsph.geometry.through_walls`), and those removed
+    on leaving the domain after going through one (:mod:`wcsph.outflow`).
 
 The class of a run (``run.json["health"]["class"]``), worst first:
   leaking   fluid particles went through a wall, whether or not the run then
@@ -91,6 +92,7 @@ class Health:
         self.n_fluid = d.n_fluid
         self.noise = []
         self.leaked = []
+        self.outflow = None  # the removed particles (wcsph.outflow), with checks.out_of_domain = "remove"
 
     def sample(self, solver):
         """Measure the present state; returns (particle id, quantity, value, detail) of a stop, or None."""
@@ -99,12 +101,14 @@ class Health:
         fluid = s.kind == 0
         through = geometry.through_walls(s.x[fluid], s.y[fluid], self.walls, self.depth)
         n_through = int(np.count_nonzero(through))
+        gone = self.outflow.through if self.outflow is not None else 0  # removed after going through a wall
         self.noise.append(noise)
-        self.leaked.append(n_through)
-        if n_through > self.leak_stop * self.n_fluid:  # the first such particle is named
-            first = int(s.id[np.flatnonzero(fluid)[np.argmax(through)]])
-            return first, LEAK, n_through, (
-                f"{n_through} of {self.n_fluid} fluid particles, over checks.leak_stop = {self.leak_stop:g} of them")
+        self.leaked.append(n_through + gone)
+        if n_through + gone > self.leak_stop * self.n_fluid:  # the first such particle still here is named
+            first = int(s.id[np.flatnonzero(fluid)[np.argmax(through)]]) if n_through else -1
+            return first, LEAK, n_through + gone, (
+                f"{n_through + gone} of {self.n_fluid} fluid particles" + (f" ({gone} of them removed)" if gone else "")
+                + f", over checks.leak_stop = {self.leak_stop:g} of them")
         if not math.isfinite(noise) or noise > self.noise_stop:
             worst = int(s.id[np.argmax(np.where(fluid, np.abs(s.tmp), -1.0))])  # s.tmp: p - <p> from the measure
             return worst, "pressure noise", noise, (
@@ -132,4 +136,6 @@ class Health:
         return {"class": cls, "pressure_noise_mean": round(mean, 6),
                 "pressure_noise_max": round(float(noise.max()), 6) if noise.size else 0.0,
                 "noisy_threshold": self.noisy, "leaked_max": leaked_max,
-                "leaked_final": self.leaked[-1] if self.leaked else 0, "samples": int(noise.size)}
+                "leaked_final": self.leaked[-1] if self.leaked else 0, "samples": int(noise.size),
+                **({"removed": self.outflow.removed, "removed_through_walls": self.outflow.through,
+                    "removed_mass": self.outflow.mass} if self.outflow is not None else {})}

@@ -5,6 +5,7 @@
   particles.pvd          ParaView collection (valid at every moment)
   particles_NNNNNN.vtu   frames every ``output.every`` seconds of physical time
   <gauge>.csv            one file per ``[[gauges]]`` entry
+  removed.csv            fluid particles removed on leaving the domain (``checks.out_of_domain = "remove"``)
   checkpoint.npz         the whole state, every ``checkpoint.every_frames`` frames, at the end, on a signal
   run.json               version, commit, deck hash, threads, counts, timings, status
 A run that goes unstable writes its last good state as a final frame, marks
@@ -29,13 +30,14 @@ from wcsph.health import LEAK, Health
 from wcsph.io import atomic, checkpoint
 from wcsph.io.runinfo import base_info
 from wcsph.io.vtu import PVDWriter, frame_name, write_frame
+from wcsph.outflow import NAME as REMOVED, Outflow
 from wcsph.physics.eos import tait
 from wcsph.scene import resolved
 from wcsph.solver import Solver
 from wcsph.warmup import warm_up
 
 #: files a run writes (anything else in the folder belongs to the user)
-OWN_FILES = ("resolved.toml", "particles.pvd", "run.json", checkpoint.NAME)
+OWN_FILES = ("resolved.toml", "particles.pvd", "run.json", checkpoint.NAME, REMOVED)
 #: deck keys a resumed run may change
 RESUMABLE = {("time", "t_end"), ("time", "max_steps"), ("derived", "steps_estimate")}
 
@@ -64,6 +66,7 @@ class Run:
         self.step_wall = 0.0
         self.next_frame = self.deck.output.every
         self.stop_signal = None
+        self.outflow = None
 
     # --- output -------------------------------------------------------------------------------
     def _frame(self, solver, level_n=False, t=None):
@@ -83,7 +86,8 @@ class Run:
         arrays, scalars = solver.snapshot()
         meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame,
                     gauges={g.gauge.name: g.next_t for g in gauges}, pvd=self.pvd.entries,
-                    step_wall=self.step_wall, resolved=resolved(self.deck, self.d))
+                    step_wall=self.step_wall, resolved=resolved(self.deck, self.d),
+                    outflow=self.outflow.counts() if self.outflow is not None else None)
         checkpoint.write(self.out / checkpoint.NAME, arrays, meta)
 
     def _info(self, solver, status, **extra):
@@ -103,6 +107,7 @@ class Run:
     def _start_fresh(self, solver):
         self.pvd = PVDWriter(self.out / "particles.pvd")
         gauges = make_gauges(self.deck, self.d, self.out, probes=self.scene.probes)
+        self._start_outflow()
         solver.prepare()
         self._frame(solver)
         for g in gauges:
@@ -130,8 +135,13 @@ class Run:
                 f.unlink()
         gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"],
                              probes=self.scene.probes)
+        self._start_outflow(resume_t=t_ck, counts=meta.get("outflow"))
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
+
+    def _start_outflow(self, resume_t=None, counts=None):
+        if self.deck.checks.out_of_domain == "remove":
+            self.outflow = self.health.outflow = Outflow(self.out / REMOVED, resume_t, counts)
 
     def _on_signal(self, signum, frame):
         self.stop_signal = signum
@@ -167,6 +177,8 @@ class Run:
                 signal.signal(sig, handler)
             for g in gauges:
                 g.close()
+            if self.outflow is not None:
+                self.outflow.close()
 
     def _loop(self, solver, gauges):
         deck, d, rep = self.deck, self.d, self.rep
@@ -187,8 +199,14 @@ class Run:
                 self.step_wall += time.perf_counter() - t0
                 s = solver.state
                 code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
+                if code == 5 and self.outflow is not None and s.kind[i] == 0:  # fluid out: removed, not a stop
+                    self.outflow.take(solver, self.health.through)
+                    s = solver.state
+                    code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
                     detail = _band_detail(code, lo, hi, d.domain)
+                    if code == 5 and s.kind[i] == 0:
+                        detail += '; checks.out_of_domain = "remove" would take such fluid out and go on'
                     if code == 5 and s.kind[i] == 0 and self.health.through(s.x[i], s.y[i]):
                         detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
                                    "particles were through walls at the last health sample): a wall of more layers "
@@ -244,6 +262,9 @@ class Run:
         elif h["class"] == "leaking":
             rep.warn(f"fluid leaked through a wall: up to {h['leaked_max']} particles (add boundary layers "
                      f"or lower time.cfl)")
+        if h.get("removed"):
+            rep.warn(f"{h['removed']} fluid particles left the domain and were removed ({h['removed_mass']:.4g} kg/m, "
+                     f"{h['removed_through_walls']} of them through a wall first; listed in {REMOVED})")
         limits = ", ".join(f"{k} {v}" for k, v in solver.limiter_counts.items())
         rep.say(f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
                 f"(stepping {self.step_wall:.1f} s, {info['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s, "

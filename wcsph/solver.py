@@ -29,7 +29,7 @@ from wcsph.physics.eos import tait
 from wcsph.physics.shifting import shift_vectors
 from wcsph.physics.sps import strain
 from wcsph.rhs import rates
-from wcsph.state import CARRIED, FIELD_NAMES, GRADIENT, STRESS
+from wcsph.state import CARRIED, FIELD_NAMES, GRADIENT, LEVEL_N, STRESS, State
 from wcsph.timestep import CRITERIA, LIMITERS, max_rate, step_limit
 
 LIMITER_NAMES = LIMITERS
@@ -179,6 +179,26 @@ class Solver:
         self.moved = 0.0
         self.rebuilds += 1
 
+    def remove(self, gone):
+        """Drop the particles where the mask ``gone`` is true (fluid that left the domain).  The neighbour list
+        is rebuilt from the kept particles' positions at its last build, as a checkpoint restores it: the same
+        list less the removed, still valid for the skin, and the order still the cell order of that build."""
+        self._shrink(~np.asarray(gone, bool))
+        perm = self.search.sort(self.xb, self.yb)
+        if not np.array_equal(perm, np.arange(perm.size)):  # cannot happen: a subsequence of a sorted order
+            raise AssertionError("particles out of the cell order of the last list build")
+        self.search.build(self.xb, self.yb)
+        self._eos()
+
+    def _shrink(self, keep):
+        s, ns = self.state, self.search
+        new = State(**{name: getattr(s, name)[keep] for name in FIELD_NAMES})
+        for name in (*CARRIED, *LEVEL_N):  # level n too: a stop later in this step writes the last good state
+            getattr(new, name)[:] = getattr(s, name)[keep]
+        self.state = new
+        self.xb, self.yb = self.xb[keep], self.yb[keep]
+        self.search = NeighborSearch(ns.grid, new.n, ns.radius, columns=ns.nbr.shape[1])
+
     # --- checkpoints ------------------------------------------------------------------------------
     SCALARS = ("step_no", "t", "dt", "moved", "expect", "rebuilds", "filter_fallbacks")
 
@@ -193,6 +213,9 @@ class Solver:
 
     def restore(self, arrays, scalars):
         s = self.state
+        if arrays["x"].shape[0] < s.n and np.isin(arrays["id"], s.id).all():  # particles removed before it
+            self._shrink(np.isin(s.id, arrays["id"]))
+            s = self.state
         if arrays["x"].shape != s.x.shape:
             raise ValueError(f"checkpoint holds {arrays['x'].shape[0]} particles, the deck makes {s.n}")
         for name in FIELD_NAMES:

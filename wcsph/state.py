@@ -28,6 +28,9 @@ STRESS = ("txx", "txy", "tyy")
 GRADIENT = ("grx", "gry")
 CARRIED = STRESS + GRADIENT
 
+#: the scratch copies of level n that ``save_level`` makes (the predictor-corrector's, and a stop's last good state)
+LEVEL_N = ("x0", "y0", "u0", "v0", "rho_n")
+
 #: scratch arrays (float64), one per name
 SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy")
 

@@ -1,0 +1,30 @@
+"""CSV files a run appends rows to as it goes (gauges, removed particles).
+
+'#' lines, then a header row, then one row per sample or event whose first column is the time,
+each flushed when written.  On resume a file keeps its rows up to the checkpoint's time (later
+ones, written before a crash, would be duplicated) and is appended to.
+"""
+from wcsph.io import atomic
+
+
+def open_rows(path, comments, columns, resume_t=None):
+    """The open file to append rows to: ``path`` truncated to ``resume_t`` when resuming and present, else a
+    new file with the ``comments`` ('#' lines) and the ``columns`` header row."""
+    if resume_t is not None and path.exists():
+        keep = []
+        for line in path.read_text(encoding="utf-8").splitlines(keepends=True):
+            if not line.endswith("\n"):
+                continue  # a partial last line, cut by a crash
+            try:
+                t = float(line.split(",", 1)[0])
+            except ValueError:
+                keep.append(line)  # '#' lines and the header row
+                continue
+            if t <= resume_t * (1.0 + 1e-8) + 1e-12:  # rows carry 9 significant digits
+                keep.append(line)
+        atomic.write_text(path, "".join(keep))
+        return open(path, "a", encoding="utf-8")
+    f = open(path, "w", encoding="utf-8")
+    f.write("".join(f"# {c}\n" for c in comments) + ",".join(columns) + "\n")
+    f.flush()
+    return f
