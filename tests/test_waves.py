@@ -75,3 +75,40 @@ def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
     eta[bump] = 1.02 * H
     assert abs(xs[np.argmax(eta)] - (xc + 0.13)) < 0.01
     assert abs(_peak_time(xs, eta) - xc) < 0.01
+
+
+def test_the_array_dispersion_and_transfer_functions_are_the_scalar_ones():
+    from wcsph.waves import BIESEL, _biesel_array, wavenumbers
+
+    T = np.array([0.5, 1.0, 2.0, 4.7, 10.0, 30.0])
+    for d in (0.2, 1.0, 4.0):
+        k = wavenumbers(2 * np.pi / T, d)
+        assert np.allclose(k, [wavenumber(t, d) for t in T], rtol=1e-13, atol=0)
+        for motion, f in BIESEL.items():
+            assert np.allclose(_biesel_array(motion, k * d), [f(v) for v in k * d], rtol=1e-12, atol=0)
+    assert wavenumbers(np.array([0.0]), 1.0)[0] == 0.0 and _biesel_array("flap", np.array([0.0]))[0] == 0.0
+
+
+@pytest.mark.parametrize("motion", ["piston", "flap"])
+def test_a_paddles_linear_wave_settles_to_biesels_and_its_front_moves_at_the_group_velocity(motion):
+    """Long after a ramped start the wave is (H/2) cos(omega t - k x) for X = (S/2) sin(omega t): the Biesel
+    height, in phase with the paddle's velocity, at the phase speed; the front arrives at x / c_g."""
+    from types import SimpleNamespace
+
+    from wcsph.boundaries.wavemakers import Regular
+
+    T, d, H = 2.0, 1.0, 0.1
+    spec = SimpleNamespace(period=T, depth=d, height=H, ramp_periods=1.0, start=0.0)
+    law = Regular(spec, 9.81, motion)
+    k, omega = law.k, 2 * np.pi / T
+    cg = 0.5 * omega / k * (1 + 2 * k * d / np.sinh(2 * k * d))
+    x = 10.0
+    t, eta = law.linear_wave(x, 150.0)
+    late = t > 100.0
+    assert np.max(np.abs(eta[late] - 0.5 * H * np.cos(omega * t[late] - k * x))) < 0.005 * H
+    x = 60.0                                      # the front: the envelope at half height after x / c_g
+    t, eta = law.linear_wave(x, 80.0)
+    env = np.array([np.max(np.abs(eta[(t > s - T / 2) & (t < s + T / 2)])) for s in t[::50]])
+    t_half = t[::50][np.argmax(env > 0.25 * H)]
+    assert abs(t_half - (x / cg + 0.5 * T)) < 1.5 * T   # at the phase speed it would be 18 s earlier
+    assert abs(x / (omega / k) + 0.5 * T - t_half) > 4 * T

@@ -73,25 +73,26 @@ def _shepard_at(x, y, kind, p, u, v, xp, yp, h, kernel):
     return sp / sw, su / sw, sv / sw
 
 
-def _theory(derived, spec_wavemaker):
-    """eta(x, t) of the wave the wavemaker aims at, or None."""
+def _theory(derived, deck):
+    """eta(x, t) of the wave the wavemaker aims at, or None: the solitary wave, or for regular waves linear
+    theory with the dispersive start-up of the ramped motion (``Regular.linear_wave``; computed once per x)."""
     w = derived.wavemaker
-    if not w or spec_wavemaker is None:
+    spec = deck.wavemaker if deck is not None else None
+    if not w or spec is None:
         return None
-    x0, t0 = spec_wavemaker.x0, spec_wavemaker.start
+    x0, t0 = spec.x0, spec.start
     if w["kind"] == "piston_solitary":
-        H, k, c, lam = spec_wavemaker.height, w["k"], w["celerity"], w["lam"]
+        H, k, c, lam = spec.height, w["k"], w["celerity"], w["lam"]
         return lambda x, t: H / np.cosh(k * (x - (x0 + c * max(t - t0, 0.0) - lam))) ** 2
     if w["kind"] in ("piston_regular", "flap_regular"):
-        H, k, omega = spec_wavemaker.height, w["k"], 2 * np.pi / spec_wavemaker.period
-        kd = w["kd"]
-        cg = 0.5 * omega / k * (1 + 2 * kd / np.sinh(2 * kd))
-        ramp = spec_wavemaker.ramp_periods * spec_wavemaker.period
+        from wcsph.boundaries.wavemakers import make_law
+
+        law, series = make_law(spec, derived.g), {}
 
         def eta(x, t):
-            tr = t - t0 - (x - x0) / cg
-            r = 0.0 if tr <= 0 else (1.0 if tr >= ramp or ramp == 0 else 0.5 * (1 - np.cos(np.pi * tr / ramp)))
-            return 0.5 * H * r * np.cos(omega * (t - t0) - k * (x - x0))
+            if x not in series:
+                series[x] = law.linear_wave(x - x0, deck.time.t_end)
+            return float(np.interp(t, *series[x]))
         return eta
     return None
 
@@ -112,7 +113,7 @@ class Elevation:
         self.level = spec.level if spec.level is not None else level
         self.method, self.h = spec.surface, derived.h
         self.kernel = KERNELS[deck.physics.kernel.kind] if deck is not None else 0
-        self.theory = _theory(derived, deck.wavemaker if deck is not None else None)
+        self.theory = _theory(derived, deck)
         self.columns = ("t", "eta") + (("eta_theory",) if self.theory else ())
         self.units = self.units[: len(self.columns)]
         how = ("fluid volume fraction 1/2 (kernel sum)" if self.method == "kernel"

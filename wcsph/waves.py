@@ -12,6 +12,8 @@ Solitary wave (Boussinesq 1872; Rayleigh 1876):
 Goring's (1978) piston law dX/dt = c eta(X, t) / (d + eta(X, t)) integrates exactly to
     X(t) = (H / (k d)) [tanh(k (c t - X - lam)) + tanh(k lam)],   k lam = 3.8,
 solved for X by Newton's method at each time; the full stroke is S = 2 H / (k d).
+A paddle's linear wave (``paddle_wave``): each Fourier component of its motion through the
+transfer function, carried at its own phase speed, so the start-up transient is the dispersive one.
 All lengths in m, times in s.
 """
 import math
@@ -43,6 +45,63 @@ def biesel_flap(kd):
 
 
 BIESEL = {"piston": biesel_piston, "flap": biesel_flap}
+
+
+def wavenumbers(omega, depth, g=9.81):
+    """k [1/m] of the dispersion relation for each angular frequency in ``omega`` (0 where omega = 0)."""
+    w2 = np.asarray(omega, float) ** 2
+    k = np.where(w2 > 0, w2 / g / np.sqrt(np.tanh(np.maximum(w2 * depth / g, 1e-300))), 0.0)
+    for _ in range(50):
+        t = np.tanh(k * depth)
+        df = g * t + g * k * depth * (1.0 - t * t)
+        step = np.where(w2 > 0, (g * k * t - w2) / np.where(df > 0, df, 1.0), 0.0)
+        k = k - step
+        if np.all(np.abs(step) <= 1e-14 * np.maximum(k, 1e-300)):
+            break
+    return k
+
+
+def _biesel_array(motion, kd):
+    """H/S of :data:`BIESEL` for an array of kd (0 at kd = 0): the formulas as written up to kd = 1, above
+    it divided through by exp(2 kd), so that deep-water components do not overflow."""
+    kd = np.asarray(kd, float)
+    out = np.zeros_like(kd)
+    lo, hi = (kd > 0) & (kd <= 1.0), kd > 1.0
+    k = kd[lo]
+    sh, ch, den = np.sinh(k), np.cosh(k), np.sinh(2 * k) + 2 * k
+    out[lo] = 4 * sh * sh / den if motion == "piston" else 4 * (sh / k) * (k * sh - ch + 1.0) / den
+    k = kd[hi]
+    e1, e2 = np.exp(-k), np.exp(-2 * k)
+    den = (1.0 - e2 * e2) + 4 * k * e2                  # (sinh 2kd + 2kd) 2 exp(-2kd)
+    if motion == "piston":
+        out[hi] = 2 * (1.0 - e2) ** 2 / den
+    else:
+        out[hi] = 2 * (1.0 - e2) * (k * (1.0 - e2) - 1.0 - e2 + 2 * e1) / (k * den)
+    return out
+
+
+def paddle_wave(displacement, motion, depth, x, t_end, dt, g=9.81):
+    """(t, eta): the linear wave a paddle moving by ``displacement(t)`` (its stroke at the still-water level,
+    the array for times 0, dt, 2 dt, ..., at rest before 0) makes at distance ``x`` from its rest position, up to
+    ``t_end``: every Fourier component of the motion through the Biesel transfer function of ``motion``
+    ("piston" or "flap"), in phase with the paddle's velocity, carried to x at its own phase speed.  So the
+    start-up transient is the dispersive one (a front that spreads, the first waves of a ramped train above
+    and below the steady height), which a ramp envelope moving at the group velocity is not.  Evanescent
+    modes are left out: they decay as exp(-k_1 x) with k_1 d > pi/2, to under 5 % of their amplitude two
+    depths from the paddle.  No reflections: a flume without end."""
+    X = np.asarray(displacement, float)
+    n_end = X.size
+    # a record long enough that the wave of the motion's end, and its periodic image, arrive after t_end
+    n = 1 << int(math.ceil(math.log2(8 * n_end)))
+    taper = min(n_end, n_end // 8 + 1)
+    rec = np.zeros(n)
+    rec[:n_end] = X
+    rec[n_end:n_end + taper] = X[-1] * 0.5 * (1 + np.cos(np.pi * np.arange(taper) / taper))
+    omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
+    k = wavenumbers(omega, depth, g)
+    spec = np.fft.rfft(rec) * 1j * _biesel_array(motion, k * depth) * np.exp(-1j * k * x)
+    t = np.arange(int(round(t_end / dt)) + 1) * dt
+    return t, np.fft.irfft(spec, n)[:t.size]
 
 
 def solitary_k(height, depth, form="boussinesq"):

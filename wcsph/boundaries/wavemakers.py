@@ -69,6 +69,7 @@ class Regular(Law):
         super().__init__(spec)
         self.motion = motion
         self.omega = 2.0 * math.pi / spec.period
+        self.g = g
         self.k = waves.wavenumber(spec.period, spec.depth, g)
         kd = self.k * spec.depth
         self.ratio = waves.BIESEL[motion](kd)
@@ -92,6 +93,14 @@ class Regular(Law):
 
     def span(self):
         return self.ramp + 2.0 * self.period
+
+    def linear_wave(self, distance, t_end):
+        """(t, eta) of linear theory ``distance`` from the paddle up to ``t_end``, with the dispersive start-up
+        of this law's ramped motion (:func:`wcsph.waves.paddle_wave`), sampled every T/200."""
+        dt = self.period / 200.0
+        q = np.array([self.at(t)[0] for t in np.arange(int(t_end / dt) + 2) * dt])
+        stroke = self.depth * np.tan(q) if self.motion == "flap" else q  # the flap's at the still-water level
+        return waves.paddle_wave(stroke, self.motion, self.depth, distance, t_end, dt, self.g)
 
 
 class FromFile(Law):

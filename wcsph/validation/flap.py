@@ -68,17 +68,38 @@ def score(run_dir, deck, gauge="eta_1L"):
     found = waves_at(g["t"], g["eta"], 0.2 * w.height)
     pick = found[1:3]
     res = dict(target_H=w.height, target_T=w.period, gauge_surface=gauge_surface(notes), waves=[dict(t=a, H=h, T=T) for a, h, T in found])
+    tl, el = linear_at(deck, gauge)
+    g["eta_linear"] = np.interp(g["t"], tl, el)
+    lin = waves_at(tl, el, 0.2 * w.height)[1:3]
     if len(pick) == 2:
         res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
         # linear theory's H is twice the first harmonic: crest-to-trough also holds the 2nd and 3rd
         res["first_harmonic_ratio"] = first_harmonic(g["t"], g["eta"], pick[0][0], w.period) / w.height
+        # the same waves of linear theory with its dispersive start-up, which are not yet the target
+        res["linear"] = dict(H_ratio=[h / w.height for _, h, _ in lin],
+                             first_harmonic_ratio=first_harmonic(tl, el, lin[0][0], w.period) / w.height)
+        res["H_ratio_vs_linear"] = [h / hl for (_, h, _), (_, hl, _) in zip(pick, lin)]
     near = Path(run_dir) / "eta_2d.csv"
     if gauge == "eta_1L" and near.exists():
         _, g2 = read_csv(near)
         w2 = waves_at(g2["t"], g2["eta"], 0.2 * w.height)[1:5]
+        t2, e2 = linear_at(deck, "eta_2d")
         res["near"] = dict(gauge="eta_2d", H_ratio=[h / w.height for _, h, _ in w2],
-                           T_ratio=[T / w.period for _, _, T in w2])
+                           T_ratio=[T / w.period for _, _, T in w2],
+                           linear_H_ratio=[h / w.height for _, h, _ in waves_at(t2, e2, 0.2 * w.height)[1:5]])
     return res, g
+
+
+def linear_at(deck, gauge):
+    """(t, eta) of linear theory at the deck's gauge ``gauge``, with the dispersive start-up of the ramped
+    flap (``Regular.linear_wave``): waves 2 and 3 at one wavelength are 1.033 and 1.006 of the target."""
+    import math
+
+    from wcsph.boundaries.wavemakers import make_law
+
+    w = deck.wavemaker
+    x = next(s.x for s in deck.gauges if s.name == gauge)
+    return make_law(w, math.hypot(*deck.physics.gravity)).linear_wave(x - w.x0, deck.time.t_end)
 
 
 #: --variant -> (its run folders' prefix under --runs, its JSON and PNG name under --out)
@@ -87,7 +108,8 @@ NAMES = {"fine": ("flap_waves_fine", "flap_waves"), "none": ("flap_waves", "flap
 def _summary(res):
     """The ensemble's numbers of one run: worst errors and the first harmonic."""
     hr, tr = res.get("H_ratio", [float("nan")] * 2), res.get("T_ratio", [float("nan")] * 2)
-    return dict(H_ratio=hr, T_ratio=tr, H_error_max=max(abs(1 - v) for v in hr),
+    return dict(H_ratio=hr, T_ratio=tr, H_ratio_vs_linear=res.get("H_ratio_vs_linear"),
+                H_error_max=max(abs(1 - v) for v in hr),
                 T_error_max=max(abs(1 - v) for v in tr), first_harmonic_ratio=res.get("first_harmonic_ratio"))
 
 
@@ -125,16 +147,16 @@ def main(argv=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 3.4), dpi=120)
+    fig, ax = plt.subplots(figsize=(8, 3.8), dpi=120)
     ax.plot(g["t"], g["eta"], label="wcsph, gauge one wavelength from the flap")
-    if "eta_theory" in g:
-        ax.plot(g["t"], g["eta_theory"], "k--", lw=0.8, label="linear theory (target H, ramped)")
+    ax.plot(g["t"], g["eta_linear"], "k--", lw=0.8, label="linear theory with its dispersive start-up")
     for wv in res["waves"][1:3]:
         ax.axvspan(wv["t"], wv["t"] + wv["T"], color="C1", alpha=0.12)
     hr = res.get("H_ratio", [float("nan")] * 2)
     ax.set(xlabel="t [s]", ylabel="eta [m]",
-           title=f"Case 3: flap, d = 4 m (d/dx = {4.0 / deck.particles.dx:.0f}), T = 4.7 s, H = 1.02 m; "
-                 f"waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}")
+           title=f"Case 3: flap, d = 4 m (d/dx = {4.0 / deck.particles.dx:.0f}), T = 4.7 s, H = 1.02 m\n"
+                 f"waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}; against linear theory "
+                 + ", ".join(f"{v:.3f}" for v in res.get("H_ratio_vs_linear", [float("nan")] * 2)))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()

@@ -32,13 +32,15 @@ def _flap_ensemble(flap):
         return []
     out = ["Three runs that differ only in the CFL number (a change of the step far below the discretisation "
            "error):", "",
-           "| CFL | H / H_target, waves 2 and 3 | T / T_target, waves 2 and 3 | 2 a1 / H_target | meets both goals |",
-           "|---|---|---|---|---|"]
+           "| CFL | H / H_target, waves 2 and 3 | T / T_target, waves 2 and 3 | 2 a1 / H_target | meets both goals "
+           "| H / linear theory's, waves 2 and 3 |",
+           "|---|---|---|---|---|---|"]
     for m in flap["ensemble"]:
         ok = m["H_error_max"] <= 0.05 and m["T_error_max"] <= 0.01
+        vs = m.get("H_ratio_vs_linear") or [float("nan")] * 2
         out.append(f"| {m['cfl']:g} | {m['H_ratio'][0]:.3f}, {m['H_ratio'][1]:.3f} | "
                    f"{m['T_ratio'][0]:.4f}, {m['T_ratio'][1]:.4f} | {m['first_harmonic_ratio']:.3f} | "
-                   f"{'yes' if ok else 'no'} |")
+                   f"{'yes' if ok else 'no'} | {vs[0]:.3f}, {vs[1]:.3f} |")
     st = flap["ensemble_stats"]
     return out + ["", f"Worst height error {st['H_error_max']['mean']:.1%} on average ({st['H_error_max']['min']:.1%} "
                   f"to {st['H_error_max']['max']:.1%}), worst period error {st['T_error_max']['mean']:.1%} "
@@ -87,6 +89,8 @@ def main():
     if flap:
         hr = flap.get("H_ratio", [float("nan")] * 2)
         tr = flap.get("T_ratio", [float("nan")] * 2)
+        lin = flap.get("linear", {}).get("H_ratio", [float("nan")] * 2)
+        vs = flap.get("H_ratio_vs_linear", [float("nan")] * 2)
         variant = flap.get("variant", "none")
         how = f"`--variant {variant}`" if variant != "none" else "the deck as shipped"
         out += ["## Case 3: flap wavemaker against linear theory (the paper's figure 6 and table 3)", "",
@@ -96,9 +100,17 @@ def main():
                 f"level is {flap['stroke']:.3f} m (the paper has 2.11 m). `decks/flap_waves.toml` with {how}: "
                 f"dx = {flap['dx']:g} m (d/{4.0 / flap['dx']:.0f}), {flap['n_particles']:,} particles, "
                 f"{flap['wall_s']:.0f} s{_threads(flap)}.", "",
-                "| wave at the gauge one wavelength out | H / H_target | T / T_target |", "|---|---|---|",
-                f"| 2nd | {hr[0]:.3f} | {tr[0]:.4f} |", f"| 3rd | {hr[1]:.3f} | {tr[1]:.4f} |", "",
-                "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %.", ""]
+                "| wave at the gauge one wavelength out | H / H_target | T / T_target | linear theory's H / H_target "
+                "| H / linear theory's |", "|---|---|---|---|---|",
+                *(f"| {nth} | {hr[i]:.3f} | {tr[i]:.4f} | {lin[i]:.3f} | {vs[i]:.3f} |"
+                  for i, nth in enumerate(("2nd", "3rd"))), "",
+                "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %. Linear theory here is the wave of "
+                "the deck's ramped flap motion with its dispersive start-up (`wcsph.waves.paddle_wave`: every "
+                "Fourier component of the motion through Biesel's transfer function at its own phase speed; the "
+                "gauges' `eta_theory` column). Waves 2 and 3 are still in that start-up: linear theory puts them "
+                f"at {lin[0]:.3f} and {lin[1]:.3f} of the steady target, so against it the measured heights are "
+                f"{vs[0]:.3f} and {vs[1]:.3f}, and the 2nd wave is short of the theory by more than the goal allows "
+                "of the target.", ""]
         out += _flap_ensemble(flap)
         coarse = _load("flap_waves_default.json")
         if coarse and coarse.get("ensemble"):
@@ -107,17 +119,18 @@ def main():
             out += _flap_ensemble(coarse)
         if "first_harmonic_ratio" in flap:
             out += [f"The first harmonic over those two periods (a least-squares fit of the mean and harmonics 1-3) is "
-                    f"2 a1 = {flap['first_harmonic_ratio']:.3f} H_target: that is the height linear theory predicts; "
+                    f"2 a1 = {flap['first_harmonic_ratio']:.3f} H_target: that is the height linear theory predicts "
+                    f"(with its start-up, {flap.get('linear', {}).get('first_harmonic_ratio', float('nan')):.3f}); "
                     "crest-to-trough H also holds the odd harmonics of this steep wave (H/d = 0.26: for a third-order "
                     "Stokes wave of this height, kd = 0.97, Fenton's (1985) coefficients give 2 a1 = 0.967 H).", ""]
         if flap.get("near"):
             near = ", ".join(f"{h:.3f}" for h in flap["near"]["H_ratio"])
-            out += [f"Two depths (8 m) from the flap, waves 2 to 5 have H / H_target = {near}. Linear theory "
-                    "for the same ramped flap motion (propagating mode, by Fourier superposition) gives 0.99 and "
-                    "1.01 for the waves that pass the far gauge at the same times, so the start-up transient does "
-                    "not explain the shortfall. Where the height goes (the first harmonic is 0.92-0.95 of the "
-                    "target two depths out at d/20 and d/40 alike, and falls by about 0.2-0.3 % per metre after "
-                    "that; XSPH, which this deck switches off, cost another 4-5 %): README, section Validation.", ""]
+            lin_near = ", ".join(f"{h:.3f}" for h in flap["near"].get("linear_H_ratio", []))
+            out += [f"Two depths (8 m) from the flap, waves 2 to 5 have H / H_target = {near} (linear theory: "
+                    f"{lin_near}). The crest-to-trough height leaves the flap in full, then; its first harmonic "
+                    "does not (0.92-0.95 of the target two depths out at d/20 and d/40 alike, against 1.00 in "
+                    "linear theory over the same waves), and it falls by about 0.2-0.3 % per metre after that "
+                    "(XSPH, which this deck switches off, cost another 4-5 %): README, section Validation.", ""]
     sol = _load("solitary_piston.json")
     if sol:
         out += ["## Case 4: solitary wave from a Goring piston, H0/h0 = 0.285 (the paper's figure 8)", "",
