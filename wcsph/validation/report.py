@@ -53,15 +53,16 @@ def main():
            "JSON files beside the figures in `docs/validation/`. Goals are those of the project's issues.", "",
            "Cases 1 to 4 (case 3 at d/40), the beach at dx = 1 cm and both heights at the paper's dx = 0.5 cm were "
            "last run after commit abd3c7d, which put the wall particles on the fluid's lattice (still water used "
-           "to start with up to 1 g of net acceleration at lattice walls). H0/h0 = 0.3 at 0.5 cm ran with three "
-           "wall layers (`--set boundaries.layers=3`): with the deck's two it stopped at t = 2.98 s, when a fluid "
-           "particle that had sunk through the bed 0.3 m in front of the paddle left the domain. The Pareto "
-           "charts, the PySPH comparison and the stability map were run before abd3c7d. With the paper's staggered walls the change moved the scores of "
-           "cases 1 to 4 by less than their run-to-run spread; on the beach at 1 cm, where no spread was "
-           "measured, the crest's deviation from Green's law went from 7.7 / 11.2 / 12.5 % to 13.1 / 10.6 / 13.9 % "
-           "(H0/h0 = 0.2 / 0.3 / 0.4; at 0.2 the highest crest, where its scoring ends, moved from x = 5.16 to 5.51 m), "
-           "and at 0.5 cm from 11.5 % to 10.4 % for H0/h0 = 0.3 (x_b from 6.59 to 6.52 m; three wall layers) and "
-           "from 11.8 % to 13.0 % for H0/h0 = 0.4 (x_b from 6.47 to 6.35 m).", ""]
+           "to start with up to 1 g of net acceleration at lattice walls). The beach deck has three wall layers "
+           "since this report's last beach runs, and every beach row ran with them: with the paper's two, "
+           "H0/h0 = 0.3 at 0.5 cm stopped at t = 2.98 s, when a fluid particle that had sunk through the bed 0.3 m "
+           "in front of the paddle left the domain, and 0.4 ended with 3 particles through the bed. The Pareto "
+           "charts, the PySPH comparison and the stability map were run before abd3c7d. With the paper's staggered "
+           "walls the change moved the scores of cases 1 to 4 by less than their run-to-run spread. On the beach, "
+           "where no spread was measured, the crest's deviation from Green's law where h >= h0/2 went at 1 cm from "
+           "7.7 / 11.2 / 12.5 % before abd3c7d to 13.1 / 10.6 / 13.9 % after it with two layers and 12.2 / 10.7 / "
+           "13.8 % with three (H0/h0 = 0.2 / 0.3 / 0.4), and at 0.5 cm from 11.5 and 11.8 % to 10.4 and 12.8 % "
+           "(H0/h0 = 0.3 and 0.4, three layers; 0.4 with two: 13.0 %).", ""]
     mm = _load("dam_break.json")
     if mm:
         out += ["## Case 1: dam break against Martin & Moyce (1952), table 2 (the paper's figure 3)", "",
@@ -159,7 +160,7 @@ def main():
             peak = (f"{max(j['u_tip'] for j in jet) / (9.81 * r['h_b']) ** 0.5:.2f} ({len(jet)} frames)"
                     if jet and r.get("h_b") else "")
             how = "" if r.get("x_face") is not None else " (highest crest: no vertical face)"
-            walls = f", {r['layers']} wall layers" if r.get("layers", 2) != 2 else ""
+            walls = f", {r.get('layers', 2)} wall layers"  # (JSON without the key: two, the deck's before 3)
             out.append(f"| {r['H0'] / r['h0']:.1f} | {r['dx']:g} m{walls} | {r['x_b']:.2f}{how} | {r['h_b']:.3f} | "
                        f"{r['Hb_over_hb']:.2f} ({r['S0']:.3f}, {r['grilli_Hb_over_hb']:.2f}) | {r['breaker']} "
                        f"({r['grilli_type']}) | {r.get('green_max_rel_dev', float('nan')):.1%} / "
