@@ -166,3 +166,20 @@ def test_atomic_files_get_the_usual_permissions(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+def test_resume_accepts_a_checkpoint_from_before_a_new_deck_key_at_its_default(tmp_path):
+    """A checkpoint written before checks.out_of_domain existed resumes while the key holds its default
+    ("stop", what the older version did); set to anything else it is a change and refused."""
+    out = tmp_path / "run"
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.01", "--out", str(out), "--quiet").returncode == 0
+    arrays, meta = checkpoint.read(out / "checkpoint.npz")
+    del meta["resolved"]["checks"]["out_of_domain"]
+    meta.pop("format")
+    checkpoint.write(out / "checkpoint.npz", arrays, meta)
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", 'checks.out_of_domain="remove"',
+              "--resume", str(out))
+    assert r.returncode == 2 and "checks.out_of_domain" in r.stderr
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--resume", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "run.json").read_text())["t"] >= 0.02 - 1e-9

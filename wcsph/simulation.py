@@ -46,10 +46,28 @@ def resolved_text(scene):
     return tomli_w.dumps(resolved(scene.deck, scene.derived))
 
 
-def _differences(a, b, path=()):
+_NO_DEFAULT = object()
+
+
+def _default(deck, path):
+    """The schema's default for the deck key at ``path``, or _NO_DEFAULT (required, in a list, or derived)."""
+    from pydantic import BaseModel
+
+    obj = deck
+    for key in path[:-1]:
+        obj = getattr(obj, key, None)
+    field = type(obj).model_fields.get(path[-1]) if isinstance(obj, BaseModel) else None
+    return _NO_DEFAULT if field is None or field.is_required() else field.get_default(call_default_factory=True)
+
+
+def _differences(a, b, path=(), deck=None):
+    """(key, checkpointed, now) of each resolved-deck value that differs.  A key the checkpoint lacks (a
+    later version added it) is no difference when it holds its default, which is how the older run behaved."""
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted(set(a) | set(b)):
-            yield from _differences(a.get(k), b.get(k), path + (k,))
+            yield from _differences(a.get(k), b.get(k), path + (k,), deck)
+    elif a is None and deck is not None and b == _default(deck, path):
+        return
     elif a != b and path[-2:] not in RESUMABLE and path not in RESUMABLE:
         yield ".".join(map(str, path)), a, b
 
@@ -119,7 +137,7 @@ class Run:
         if not path.exists():
             raise DeckError(("--resume", str(self.out), f"no {checkpoint.NAME} there to resume from"))
         arrays, meta = checkpoint.read(path)
-        diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d)))
+        diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
         if diffs:
             raise DeckError([(k, b, f"differs from the checkpointed run ({a!r}); only time.t_end and "
                               f"time.max_steps may change on --resume") for k, a, b in diffs[:5]])
