@@ -280,6 +280,19 @@ class Domain(Model):
     periodic_x: Bool = Field(False, description="periodic in x: walls must tile the period exactly")
 
 
+def _apart(v):
+    if v[0] == v[1]:
+        raise ValueError("needs [start, end] with start != end")
+    return v
+
+
+class Damping(Model):
+    """A damping zone (physics/damping.py): fluid velocity relaxed from nothing at x[0] to ``rate`` at x[1]."""
+
+    x: Annotated[Pair, AfterValidator(_apart)] = Field(description="[start, end] [m]; end may lie left of start")
+    rate: Pos = Field(description="relaxation rate at the end of the zone [1/s]: u *= exp(-rate s^2 dt)")
+
+
 class SurgeFront(Model):
     """Leading edge of the fluid: max x of fluid particles + dx/2, written as CSV."""
 
@@ -389,6 +402,7 @@ class Deck(Model):
     wavemaker: Optional[Wavemaker] = None
     reference: Optional[Reference] = None
     gauges: list[Gauge] = []
+    damping: list[Damping] = Field([], description="damping zones, a numerical beach: [[damping]] x = [start, end], rate")
     variants: dict[str, dict[str, Any]] = Field(
         {}, description="named sets of overrides (key path = value, as --set); `wcsph run DECK --variant NAME` "
         "applies one before any --set, e.g. the paper's resolution beside a cheaper default")

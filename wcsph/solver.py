@@ -10,7 +10,8 @@ The step, in the order it runs:
      the RHS pass for the next evaluation); dt from those rates (Monaghan or Courant);
   4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
      n+1 (+ EOS), boundary densities clamped to >= rho0;
-  5. with ``physics.shifting``, the fluid particles shifted down the gradient of
+  5. in each ``[[damping]]`` zone the fluid velocity relaxed towards rest (``physics/damping.py``);
+     with ``physics.shifting``, the fluid particles shifted down the gradient of
      particle concentration (``physics/shifting.py``), then wrapped if periodic.
 The list stays valid while every particle has moved less than skin/2 since it
 was built: ``moved`` bounds that motion by the sum of dt * max|U| per step.
@@ -24,6 +25,7 @@ from wcsph.integrators import advance, finish, wrap_x
 from wcsph.kernels import KERNELS
 from wcsph.neighbors import Grid, NeighborSearch, gather
 from wcsph.physics import filters
+from wcsph.physics.damping import damp
 from wcsph.physics.diffusion import density_gradient
 from wcsph.physics.eos import tait
 from wcsph.physics.shifting import shift_vectors
@@ -93,6 +95,7 @@ class Solver:
         self.xb = np.empty(n)        # positions at the last list build (checkpoints rebuild the same list)
         self.yb = np.empty(n)
         self.filter_fallbacks = 0
+        self.damping = [(z.x[0], z.x[1], z.rate) for z in deck.damping]
 
     @staticmethod
     def _columns(deck):
@@ -266,6 +269,8 @@ class Solver:
         self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
         self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
         self._place(self.t + dt)
+        for start, end, rate in self.damping:     # numerical beaches: fluid velocity relaxed to rest
+            damp(s.x, s.u, s.v, s.kind, start, end, rate, dt)
         umax_half = max_rate(s.xu, s.xv)
         self.moved += dt * umax_half
         if self.shifting:
