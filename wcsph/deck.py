@@ -6,34 +6,14 @@ discriminated union, and no value is ever evaluated as code.  Units are SI.
 ``wcsph schema`` writes the JSON Schema of this model for editors.
 
 Cross-checks that need several keys at once (h/dx, c0 against 10 v_max, fluid
-inside the tank, output interval against t_end, memory) live in
-:mod:`wcsph.deck_checks`; the derived constants in :mod:`wcsph.scene`.
+inside the tank, output interval against t_end, memory) and the derived constants
+live in :mod:`wcsph.scene`; the value types every key is built from in :mod:`wcsph.deck_types`.
 """
 from typing import Any, Annotated, Literal, Optional, Union
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict
+from pydantic import Field, Strict
 
-Float = Annotated[float, Strict()]
-Pos = Annotated[float, Strict(), Field(gt=0)]
-NonNeg = Annotated[float, Strict(), Field(ge=0)]
-Fraction = Annotated[float, Strict(), Field(ge=0, le=1)]
-Int = Annotated[int, Strict()]
-Pair = Annotated[list[Float], Field(min_length=2, max_length=2)]
-
-
-def _ordered(v):
-    if not v[0] < v[1]:
-        raise ValueError("needs [lo, hi] with lo < hi")
-    return v
-
-
-Span = Annotated[Pair, AfterValidator(_ordered)]
-Text = Annotated[str, Strict()]
-Bool = Annotated[bool, Strict()]
-
-
-class Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+from wcsph.deck_types import Bool, Ends, Float, Fraction, Model, NonNeg, Pair, Pos, Span, Text
 
 
 # --- particles -------------------------------------------------------------------------------
@@ -280,16 +260,10 @@ class Domain(Model):
     periodic_x: Bool = Field(False, description="periodic in x: walls must tile the period exactly")
 
 
-def _apart(v):
-    if v[0] == v[1]:
-        raise ValueError("needs [start, end] with start != end")
-    return v
-
-
 class Damping(Model):
     """A damping zone (physics/damping.py): fluid velocity relaxed from nothing at x[0] to ``rate`` at x[1]."""
 
-    x: Annotated[Pair, AfterValidator(_apart)] = Field(description="[start, end] [m]; end may lie left of start")
+    x: Ends = Field(description="[start, end] [m]; end may lie left of start")
     rate: Pos = Field(description="relaxation rate at the end of the zone [1/s]: u *= exp(-rate s^2 dt)")
 
 
