@@ -220,9 +220,8 @@ class GaugeFile:
         self.gauge = gauge
         self.path = path
         self.next_t = next_t
-        self.f = open_rows(path, [f"wcsph gauge '{gauge.name}': {gauge.describe}",
-                                  "units: " + ", ".join(f"{c} [{u}]" for c, u in zip(gauge.columns, gauge.units))],
-                           gauge.columns, resume_t)
+        self.f = open_rows(path, f"wcsph gauge '{gauge.name}': {gauge.describe}", gauge.columns, gauge.units,
+                           resume_t)
 
     def due(self, t):
         return t >= self.next_t - 1e-12

@@ -32,9 +32,8 @@ class Outflow:
     """``removed.csv`` and the counts of the particles removed so far (restored from a checkpoint on resume)."""
 
     def __init__(self, path, resume_t=None, counts=None):
-        self.f = open_rows(path, ["wcsph: fluid particles removed on leaving the domain (checks.out_of_domain = "
-                                  '"remove")', "units: " + ", ".join(f"{c} [{u}]" for c, u in zip(COLUMNS, UNITS))],
-                           COLUMNS, resume_t)
+        self.f = open_rows(path, 'wcsph: fluid particles removed on leaving the domain (checks.out_of_domain = '
+                           '"remove")', COLUMNS, UNITS, resume_t)
         counts = counts or {}
         self.removed = int(counts.get("removed", 0))
         self.through = int(counts.get("through_walls", 0))

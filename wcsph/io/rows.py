@@ -7,9 +7,9 @@ ones, written before a crash, would be duplicated) and is appended to.
 from wcsph.io import atomic
 
 
-def open_rows(path, comments, columns, resume_t=None):
+def open_rows(path, comment, columns, units, resume_t=None):
     """The open file to append rows to: ``path`` truncated to ``resume_t`` when resuming and present, else a
-    new file with the ``comments`` ('#' lines) and the ``columns`` header row."""
+    new file with two '#' lines (``comment``, then each column's unit) and the ``columns`` header row."""
     if resume_t is not None and path.exists():
         keep = []
         for line in path.read_text(encoding="utf-8").splitlines(keepends=True):
@@ -25,6 +25,7 @@ def open_rows(path, comments, columns, resume_t=None):
         atomic.write_text(path, "".join(keep))
         return open(path, "a", encoding="utf-8")
     f = open(path, "w", encoding="utf-8")
-    f.write("".join(f"# {c}\n" for c in comments) + ",".join(columns) + "\n")
+    f.write(f"# {comment}\n# units: " + ", ".join(f"{c} [{u}]" for c, u in zip(columns, units)) + "\n"
+            + ",".join(columns) + "\n")
     f.flush()
     return f
