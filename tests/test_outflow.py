@@ -24,6 +24,8 @@ SPILL = {
     "output": {"every": 0.05},
     "checkpoint": {"every_frames": 1},
     "checks": {"out_of_domain": "remove"},
+    # a mass gauge measures from the start's state, which a resumed run must rebuild, not take from the checkpoint
+    "gauges": [{"kind": "elevation", "name": "mass", "every": 0.05, "x": 0.1, "level": 0.1, "surface": "mass"}],
 }
 
 
@@ -97,6 +99,9 @@ def test_a_run_resumed_after_removals_is_bit_identical_to_a_straight_run(tmp_pat
     r = wcsph("run", deck, "--resume", str(split), "--quiet")
     assert r.returncode == 0, r.stderr
     assert (straight / "removed.csv").read_text() == (split / "removed.csv").read_text()
+    assert (straight / "mass.csv").read_text() == (split / "mass.csv").read_text()
+    _, g = read_csv(straight / "mass.csv")
+    assert abs(g["eta"][0]) < 1e-3 and g["eta"][-1] < -0.03  # the block slumps and runs off the plate
     a, b = (meshio.read(d / _frames(d)[-1]) for d in (straight, split))
     assert np.array_equal(a.points, b.points)
     for key in ("velocity", "density", "id"):

@@ -110,3 +110,52 @@ def test_elevation_and_crest_gauges_read_the_kernel_surface(tmp_path):
         # the CSV header names the method, and the validation reads it back
         assert gauge_surface([gauge.describe]) == method == gauge_surface([crest.describe])
     assert gauge_surface(["highest fluid particle above y = 0.2 m"]) == "top"  # a file from before the key
+
+
+def test_mass_depth_matches_numpy_twin_and_reads_a_lattice_depth():
+    """mass_depth against brute-force NumPy on a disordered cloud, and the depth of a still lattice to 1 % of dx
+    (the sum over the lattice of the smoothing weight is 1 to ~2e-4 at w = 4h)."""
+    from wcsph.surface import mass_depth
+
+    rng = np.random.default_rng(11)
+    x, y, vol, kind = _block(0.1)
+    x = x + rng.normal(0.0, 0.2 * DX, x.size)
+    m = 1000.0 * vol * rng.uniform(0.95, 1.05, x.size)
+    kind[rng.random(x.size) < 0.05] = 1
+    w = 4 * H
+    for xp in (0.17, 0.3, 0.411):
+        q = np.abs(x - xp) / w
+        fl = (kind == 0) & (q < 1)
+        twin = np.sum(m[fl] / 1000.0 * 1.25 * (1 - q[fl]) ** 3 * (1 + 3 * q[fl])) / w
+        assert mass_depth(x, kind, m, xp, w, 1000.0) == pytest.approx(twin, rel=1e-12)
+    assert np.isnan(mass_depth(x, kind, m, 5.0, w, 1000.0))                    # no fluid within w
+    x, y, vol, kind = _block(0.2)
+    for xp in np.linspace(0.1, 0.5, 9):
+        assert abs(mass_depth(x, kind, 1000.0 * vol, xp, w, 1000.0) - 0.2) < 0.01 * DX
+
+
+def test_mass_gauge_follows_the_column_mass_not_the_surface_layer():
+    """Elevation surface = "mass": 0 on still water; +dx with one more row on top; and when the top two rows
+    crowd together (as a disordered surface layer does), the kernel surface moves but the mass level does not."""
+    from types import SimpleNamespace
+
+    from wcsph.gauges import Elevation
+
+    x, y, vol, kind = _block(0.2, width=0.4)
+    rho = np.full(x.size, 1000.0)
+    state = SimpleNamespace(x=x, y=y, kind=kind, m=vol * rho, rho=rho)
+    derived = SimpleNamespace(dx=DX, h=H, rho0=1000.0, wavemaker=None)
+    spec = SimpleNamespace(name="g", every=0.1, x=0.2, level=0.2, surface="mass", width=None)
+    mass = Elevation(spec, derived, initial=state)
+    kern = Elevation(SimpleNamespace(name="k", every=0.1, x=0.2, level=0.2, surface="kernel"), derived)
+    assert abs(mass.sample(0.0, state)[1]) < 0.01 * DX
+    assert mass.describe.endswith("surface = mass")
+    row = np.abs(y - y.max()) < 1e-12
+    more = SimpleNamespace(x=np.r_[x, x[row]], y=np.r_[y, y[row] + DX], kind=np.r_[kind, kind[row]],
+                           m=np.r_[state.m, state.m[row]], rho=np.r_[rho, rho[row]])
+    assert mass.sample(0.0, more)[1] == pytest.approx(DX, abs=1e-3 * DX)
+    crowd = y.copy()
+    crowd[row] -= 0.4 * DX                                                     # the top row sinks towards the next
+    crowded = SimpleNamespace(x=x, y=crowd, kind=kind, m=state.m, rho=rho)
+    assert abs(kern.sample(0.0, crowded)[1]) > 0.2 * DX                          # the kernel surface drops
+    assert abs(mass.sample(0.0, crowded)[1]) < 0.01 * DX                         # the mass level stays

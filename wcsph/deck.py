@@ -288,7 +288,11 @@ class Elevation(Model):
     every: Pos
     x: Float = Field(description="gauge position [m]")
     level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's")
-    surface: SurfaceMethod = "kernel"
+    surface: Annotated[Literal["kernel", "top", "mass"], Field(
+        description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
+                    'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
+                    'particles arrange: for mean levels (set-up, set-down); the column must be wet at the start')] = "kernel"
+    width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
 class Probe(Model):

@@ -11,7 +11,7 @@ from wcsph.io.rows import open_rows
 
 from wcsph._jit import njit
 from wcsph.kernels import KERNELS, kernel_w
-from wcsph.surface import column_surface, crest_near
+from wcsph.surface import column_surface, crest_near, mass_depth
 
 
 @njit
@@ -102,12 +102,15 @@ class Elevation:
 
     ``surface = "kernel"`` (the default): where the fluid's kernel-summed volume
     fraction is 1/2 (:mod:`wcsph.surface`); ``"top"``: the highest fluid particle
-    within dx of x, + dx/2.
+    within dx of x, + dx/2; ``"mass"``: the kernel surface of the start (``initial``,
+    the scene's state) plus the change since then of the fluid mass per unit length
+    over rho0 at x (``surface.mass_depth``, radius ``width``, default 4h): for mean
+    levels, which the kernel surface lets creep up as the surface layer disorders.
     """
 
     units = ("s", "m", "m")
 
-    def __init__(self, spec, derived, deck=None, level=None):
+    def __init__(self, spec, derived, deck=None, level=None, initial=None):
         self.name, self.every, self.x = spec.name, spec.every, spec.x
         self.dx = derived.dx
         self.level = spec.level if spec.level is not None else level
@@ -116,15 +119,26 @@ class Elevation:
         self.theory = _theory(derived, deck)
         self.columns = ("t", "eta") + (("eta_theory",) if self.theory else ())
         self.units = self.units[: len(self.columns)]
-        how = ("fluid volume fraction 1/2 (kernel sum)" if self.method == "kernel"
-               else "top fluid particle within dx, + dx/2")
-        self.describe = (f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, {how} (NaN: dry); "
-                         f"surface = {self.method}")
+        how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2"}
+        if self.method == "mass":
+            self.width, self.rho0 = getattr(spec, "width", None) or 4.0 * derived.h, derived.rho0
+            if initial is None:
+                raise ValueError("a mass elevation gauge needs the scene's initial state")
+            self.eta0 = self._kernel(initial)
+            self.d0 = mass_depth(initial.x, initial.kind, initial.m, self.x, self.width, self.rho0)
+            how["mass"] = (f"the start's kernel surface {self.eta0:+.6g} m plus the change of the fluid mass per "
+                           f"unit length / rho0, Wendland-smoothed over {self.width:g} m")
+        self.describe = (f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, "
+                         f"{how[self.method]} (NaN: dry); surface = {self.method}")
+
+    def _kernel(self, state):
+        return column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel) - self.level
 
     def sample(self, t, state):
         if self.method == "kernel":
-            top = column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel)
-            eta = top - self.level
+            eta = self._kernel(state)
+        elif self.method == "mass":
+            eta = self.eta0 + mass_depth(state.x, state.kind, state.m, self.x, self.width, self.rho0) - self.d0
         else:
             _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
             eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan
@@ -237,13 +251,16 @@ class GaugeFile:
         self.f.close()
 
 
-def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, probes=None):
-    """One GaugeFile per deck gauge; ``probes`` maps probe names to their (moved) positions."""
+def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, probes=None, initial=None):
+    """One GaugeFile per deck gauge; ``probes`` maps probe names to their (moved) positions; ``initial``: the
+    scene's state at t = 0 (what mass elevation gauges measure from, on a resume too)."""
     next_t = next_t or {}
     level = still_level(deck)
     out = []
     for spec in deck.gauges:
         kw = {"where": probes[spec.name]} if probes and spec.name in probes else {}
+        if spec.kind == "elevation":
+            kw["initial"] = initial
         gauge = GAUGES[spec.kind](spec, derived, deck, level, **kw)
         out.append(GaugeFile(gauge, out_dir / f"{spec.name}.csv", resume_t, next_t.get(spec.name, 0.0)))
     return out

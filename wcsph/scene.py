@@ -216,6 +216,8 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     for i, gauge in enumerate(deck.gauges):
         if gauge.kind in ("elevation", "crest", "runup") and gauge.level is None and not has_level:
             problems.append((f"gauges[{i}].level", None, "needed: the deck has no still_water region to take it from"))
+        if getattr(gauge, "width", None) is not None and gauge.surface != "mass":
+            problems.append((f"gauges[{i}].width", gauge.width, 'only used with surface = "mass"'))
     names = [g.name for g in deck.gauges]
     for i, name in enumerate(names):
         if names.index(name) != i:
@@ -323,7 +325,22 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
     probes = _place_probes(deck, state, walls + _paddle_lines(deck), dx, warnings)
+    _check_mass_gauges(deck, d, state)
     return Scene(deck, d, state, warnings, str(deck_dir), probes)
+
+
+def _check_mass_gauges(deck, d, state):
+    """A mass elevation gauge measures the change of the water column from the start: it must start wet."""
+    fluid_x = state.x[state.kind == 0]
+    bad = []
+    for i, g in enumerate(deck.gauges):
+        if g.kind == "elevation" and g.surface == "mass":
+            w = g.width or 4.0 * d.h
+            if not (np.abs(fluid_x - g.x) < w).any():
+                bad.append((f"gauges[{i}].x", g.x, f'surface = "mass" needs fluid within width = {w:g} m of x at '
+                            f'the start (it measures the change of the water column); use "kernel" here'))
+    if bad:
+        raise DeckError(bad)
 
 
 def _place_probes(deck, state, lines, dx, warnings):

@@ -19,6 +19,7 @@ SIGINT / SIGTERM finish the step, write a frame and a checkpoint, and raise
 import signal
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import tomli_w
 
@@ -124,7 +125,7 @@ class Run:
     # --- start: fresh or from a checkpoint ----------------------------------------------------------
     def _start_fresh(self, solver):
         self.pvd = PVDWriter(self.out / "particles.pvd")
-        gauges = make_gauges(self.deck, self.d, self.out, probes=self.scene.probes)
+        gauges = make_gauges(self.deck, self.d, self.out, probes=self.scene.probes, initial=self.initial)
         self._start_outflow()
         solver.prepare()
         self._frame(solver)
@@ -152,7 +153,7 @@ class Run:
             if f.name not in {e[1] for e in self.pvd.entries}:
                 f.unlink()
         gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"],
-                             probes=self.scene.probes)
+                             probes=self.scene.probes, initial=self.initial)
         self._start_outflow(resume_t=t_ck, counts=meta.get("outflow"))
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
@@ -180,6 +181,8 @@ class Run:
         rep.say(f"kernels {'compiled' if compiled else 'loaded from cache'} in {self.compile_s:.1f} s")
         layer, threads = _jit.threading_info()
         self.info = base_info(deck, d, text, threads, layer)
+        # the state at t = 0, before the solver sorts it or a checkpoint overwrites it: mass gauges measure from it
+        self.initial = SimpleNamespace(**{k: getattr(self.scene.state, k).copy() for k in ("x", "y", "kind", "m", "rho")})
         solver = Solver(self.scene)
         self.health = Health(self.scene)
         gauges = self._start_resumed(solver) if self.resume else self._start_fresh(solver)

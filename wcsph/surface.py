@@ -15,6 +15,18 @@ that threshold a kernel-summed mass (DualSPHysics' water-level gauges) rest on
 the same idea.
 
 ``column_surface`` is the kernel; ``surface_along`` maps it over many x.
+
+``mass_depth`` reads the water column another way, for mean levels: the fluid's
+mass per unit length over rho0 at x, smoothed in x with a 1D Wendland C2 weight
+of radius w,
+
+    D(x) = sum_b (m_b / rho0) K(|x - x_b| / w) / w,   K(s) = 5/4 (1 - s)^3 (1 + 3 s),  s < 1,
+
+so that a change of D is the change of the column's mass (exact in the mean: mass
+is conserved), whatever the particles' arrangement at the surface.  The kernel
+surface is not: as the surface layer grows disordered its 1/2 level creeps up
+(a fifth to a third of dx over 60 s of the flap deck at d/20), while the column's
+mass does not.  The weight takes ~(k w)^2 / 21 off a wave of wavenumber k.
 """
 import numpy as np
 
@@ -87,6 +99,21 @@ def column_surface(x, y, vol, kind, xp, h, kernel):
         f_hi = f_lo
         lo = hi - step
     return np.nan
+
+
+@njit
+def mass_depth(x, kind, m, xp, w, rho0):
+    """D(xp) above, or NaN where no fluid lies within w of xp."""
+    s = 0.0
+    found = False
+    inv_w = 1.0 / w
+    for i in range(x.shape[0]):
+        if kind[i] == 0:
+            q = abs(x[i] - xp) * inv_w
+            if q < 1.0:
+                found = True
+                s += m[i] * (1.0 - q) ** 3 * (1.0 + 3.0 * q)
+    return 1.25 * s * inv_w / rho0 if found else np.nan
 
 
 @njit(parallel=True)
