@@ -19,7 +19,7 @@ def _shift(f, ns, kernel="cubic_spline", coef=2.0, dt=1e-3, threshold=1.5, cap=0
     n = len(f["x"])
     sx, sy = np.full(n, np.nan), np.full(n, np.nan)
     biggest = shift_vectors(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, H,
-                            KERNELS[kernel], 0.0, coef, dt, threshold, cap, sx, sy)
+                            KERNELS[kernel], 0.0, coef, dt, threshold, cap, sx, sy, *(np.full(n, np.nan) for _ in range(6)))
     return np.stack([sx, sy], axis=1), biggest
 
 
@@ -65,9 +65,9 @@ def test_uniform_lattice_shifts_nowhere_normal_to_bed_or_surface():
     assert np.abs(s[bed | top, 1]).max() < 1e-12 * DX       # not into the bed, not out of the surface
     inner = fluid & (f["x"] > 3 * DX) & (f["x"] < 13 * DX) & (f["y"] < 13 * DX)
     assert np.abs(s[inner]).max() < 1e-12 * DX              # nothing at all away from the block's edges
-    second = fluid & (f["y"] > 14 * DX) & (f["y"] < 15 * DX) & (f["x"] > 3 * DX) & (f["x"] < 13 * DX)
-    assert np.all(s[second, 1] > 0)                          # the row below the surface (div r above the
-    assert np.all(np.abs(s[second, 0]) < 1e-12 * DX)         # threshold) drifts up: see physics/shifting.py
+    below = fluid & (f["y"] > 12 * DX) & (f["y"] < 15 * DX) & (f["x"] > 3 * DX) & (f["x"] < 13 * DX)
+    assert np.abs(s[below]).max() < 1e-12 * DX               # the rows below the surface (div r above the
+    # threshold, within 2h of it) see its deficit but must not drift up into it: see physics/shifting.py
 
 
 def test_shifting_evens_out_a_disordered_block():

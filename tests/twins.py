@@ -134,24 +134,28 @@ def pressure_deviation(x, y, p, m, rho, kind, h, kernel):
 
 def shift_vectors(x, y, u, v, rho, m, kind, h, kernel, coef, dt, threshold, cap):
     """Fickian shifting, (n, 2): -coef h |u| dt grad C over fluid neighbours, its wall-normal part removed
-    where walls are near, its surface-normal part removed where div r < threshold, none below threshold/2."""
+    where walls are near, its surface-normal part removed where div r < threshold or a fluid particle within
+    2h has div r < threshold (the surface's vicinity), none on the surface below threshold/2, nor where the surface or its vicinity
+    meets a wall."""
     dx, dy, r, mask = pairs(x, y, 2 * h)
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
     V = m / rho
     gradW = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)         # grad_a W_ab, (n, n, 2)
     fluid = kind == 0
+    gc = np.einsum("b,abi->ai", V * fluid, gradW)
+    gw = np.einsum("b,abi->ai", V * ~fluid, gradW)
+    div_r = -np.einsum("b,ab->a", V, dx * gradW[..., 0] + dy * gradW[..., 1])
+    surface = fluid & (div_r < threshold)
     out = np.zeros((len(x), 2))
     for a in np.flatnonzero(fluid):
-        gc = np.einsum("b,bi->i", V * fluid, gradW[a])
-        gw = np.einsum("b,bi->i", V * ~fluid, gradW[a])
-        div_r = -np.sum(V * (dx[a] * gradW[a, :, 0] + dy[a] * gradW[a, :, 1]))
-        s = -coef * h * np.hypot(u[a], v[a]) * dt * gc
-        for normal, near in ((gw, np.linalg.norm(gw) > 0), (gc + gw, div_r < threshold)):
-            if near:
+        near = surface[a] or bool(np.any(surface & mask[a] & (np.arange(len(x)) != a)))
+        s = -coef * h * np.hypot(u[a], v[a]) * dt * gc[a]
+        for normal, on in ((gw[a], np.linalg.norm(gw[a]) > 0), (gc[a] + gw[a], near)):
+            if on and np.linalg.norm(normal) > 0:
                 nn = normal / np.linalg.norm(normal)
                 s = s - (s @ nn) * nn
-        if div_r < 0.5 * threshold or (div_r < threshold and np.linalg.norm(gw) > 0):
+        if (surface[a] and div_r[a] < 0.5 * threshold) or (near and np.linalg.norm(gw[a]) > 0):
             s = np.zeros(2)
         if np.linalg.norm(s) > cap * h:
             s = s * cap * h / np.linalg.norm(s)

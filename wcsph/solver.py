@@ -154,7 +154,8 @@ class Solver:
         s, ns = self.state, self.search
         coef, threshold, cap = self.shift_args
         biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                                self.period, coef, dt, threshold, cap, s.shx, s.shy)
+                                self.period, coef, dt, threshold, cap, s.shx, s.shy,
+                                s.sh_gcx, s.sh_gcy, s.sh_gwx, s.sh_gwy, s.sh_div, s.sh_near)
         s.x += s.shx
         s.y += s.shy
         self.moved += biggest
