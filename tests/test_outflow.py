@@ -6,6 +6,7 @@ import xml.etree.ElementTree as ET
 
 import meshio
 import numpy as np
+import pytest
 import tomli_w
 
 from tests.conftest import WCSPH
@@ -150,3 +151,35 @@ def test_removed_particles_that_went_through_a_wall_still_count_against_leak_sto
     assert health["removed_through_walls"] == rows["through_wall"].sum() == rows["id"].size  # all sank through the bed
     assert r.returncode == 3 and "particles through a wall" in r.stderr and "of them removed" in r.stderr
     assert health["leaked_max"] > 0.01 * json.loads((tmp_path / "run.json").read_text())["n_fluid"]
+
+
+def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(tmp_path):
+    """c0 = 3 v_max: the dam break's foot sinks into the bed below 0.8 rho0 at t ~ 0.1 s.  By default that stops
+    the run, naming the option; with checks.out_of_band = "remove" those particles go to removed.csv
+    (out_of_band = 1, their density outside the band), the run reaches t_end, and the fluid mass left plus the
+    mass removed is the mass at the start."""
+    from tests.conftest import DECKS
+
+    deck = str(DECKS / "dam_break_martin_moyce.toml")
+    sets = ("--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.2", "--set", "output.every=0.05")
+    stop = tmp_path / "stop"
+    r = wcsph("run", deck, *sets, "--out", str(stop), "--quiet")
+    assert r.returncode == 3 and "density outside checks.rho_band" in r.stderr, r.stderr
+    assert 'checks.out_of_band = "remove"' in r.stderr and "Traceback" not in r.stderr
+    out = tmp_path / "remove"
+    r = wcsph("run", deck, *sets, "--set", "checks.out_of_band=remove", "--out", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    info = json.loads((out / "run.json").read_text())
+    _, rows = read_csv(out / "removed.csv")
+    n = rows["id"].size
+    health = info["health"]
+    assert n > 0 and health["removed"] == health["removed_out_of_band"] == n
+    rho0 = load_deck(deck).particles.rho0
+    assert np.all(rows["out_of_band"] == 1) and np.all((rows["rho"] < 0.8 * rho0) | (rows["rho"] > 1.25 * rho0))
+    ck, _ = checkpoint.read(out / "checkpoint.npz")
+    from wcsph.scene import build
+
+    start = build(load_deck(out / "resolved.toml")).state  # c0 sets the hydrostatic density, hence the masses
+    m0 = start.m[start.kind == 0].sum()
+    assert ck["x"].size == start.x.size - n
+    assert ck["m"][ck["kind"] == 0].sum() + health["removed_mass"] == pytest.approx(m0, rel=1e-12)

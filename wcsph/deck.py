@@ -202,6 +202,9 @@ class Checks(Model):
         "stop", description="a fluid particle outside the domain: stop the run (exit 3), or remove it and go on "
         "(listed in removed.csv, counted in run.json; DualSPHysics' excluded particles). Wall and paddle particles "
         "outside it always stop the run")
+    out_of_band: Literal["stop", "remove"] = Field(
+        "stop", description="a fluid density outside rho_band: stop the run (exit 3), or remove the particle and go "
+        "on (listed in removed.csv, counted in run.json; DualSPHysics' RhopOut)")
 
 
 # --- wavemakers ------------------------------------------------------------------------------

@@ -92,7 +92,7 @@ class Health:
         self.n_fluid = d.n_fluid
         self.noise = []
         self.leaked = []
-        self.outflow = None  # the removed particles (wcsph.outflow), with checks.out_of_domain = "remove"
+        self.outflow = None  # the removed particles (wcsph.outflow), with checks.out_of_domain or out_of_band "remove"
 
     def sample(self, solver):
         """Measure the present state; returns (particle id, quantity, value, detail) of a stop, or None."""
@@ -138,4 +138,5 @@ class Health:
                 "noisy_threshold": self.noisy, "leaked_max": leaked_max,
                 "leaked_final": self.leaked[-1] if self.leaked else 0, "samples": int(noise.size),
                 **({"removed": self.outflow.removed, "removed_through_walls": self.outflow.through,
-                    "removed_mass": self.outflow.mass} if self.outflow is not None else {})}
+                    "removed_mass": self.outflow.mass, "removed_out_of_band": self.outflow.density}
+                   if self.outflow is not None else {})}

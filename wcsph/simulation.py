@@ -5,7 +5,8 @@
   particles.pvd          ParaView collection (valid at every moment)
   particles_NNNNNN.vtu   frames every ``output.every`` seconds of physical time
   <gauge>.csv            one file per ``[[gauges]]`` entry
-  removed.csv            fluid particles removed on leaving the domain (``checks.out_of_domain = "remove"``)
+  removed.csv            fluid particles removed on leaving the domain or the density band
+                         (``checks.out_of_domain`` / ``checks.out_of_band = "remove"``)
   checkpoint.npz         the whole state, every ``checkpoint.every_frames`` frames, at the end, on a signal
   run.json               version, commit, deck hash, threads, counts, timings, status
 A run that goes unstable writes its last good state as a final frame, marks
@@ -31,7 +32,7 @@ from wcsph.health import LEAK, Health
 from wcsph.io import atomic, checkpoint
 from wcsph.io.runinfo import base_info
 from wcsph.io.vtu import PVDWriter, frame_name, write_frame
-from wcsph.outflow import NAME as REMOVED, Outflow
+from wcsph.outflow import NAME as REMOVED, Outflow, out_of_band
 from wcsph.physics.eos import tait
 from wcsph.scene import resolved
 from wcsph.solver import Solver
@@ -158,8 +159,13 @@ class Run:
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
 
+    def _removes(self, code):
+        """Whether the deck removes fluid that fails check ``code`` (4: density band, 5: domain) instead of stopping."""
+        checks = self.deck.checks
+        return (checks.out_of_band if code == 4 else checks.out_of_domain) == "remove"
+
     def _start_outflow(self, resume_t=None, counts=None):
-        if self.deck.checks.out_of_domain == "remove":
+        if "remove" in (self.deck.checks.out_of_domain, self.deck.checks.out_of_band):
             self.outflow = self.health.outflow = Outflow(self.out / REMOVED, resume_t, counts)
 
     def _on_signal(self, signum, frame):
@@ -220,14 +226,17 @@ class Run:
                 self.step_wall += time.perf_counter() - t0
                 s = solver.state
                 code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
-                if code == 5 and self.outflow is not None and s.kind[i] == 0:  # fluid out: removed, not a stop
-                    self.outflow.take(solver, self.health.through)
+                while code in (4, 5) and s.kind[i] == 0 and self._removes(code):  # removed, not a stop
+                    gone = out_of_band(s, lo, hi) if code == 4 else None
+                    self.outflow.take(solver, self.health.through, gone, "density" if code == 4 else "domain")
                     s = solver.state
                     code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
                     detail = _band_detail(code, lo, hi, d.domain)
                     if code == 5 and s.kind[i] == 0:
                         detail += '; checks.out_of_domain = "remove" would take such fluid out and go on'
+                    if code == 4:
+                        detail += '; checks.out_of_band = "remove" would take such fluid out and go on'
                     if code == 5 and s.kind[i] == 0 and self.health.through(s.x[i], s.y[i]):
                         detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
                                    "particles were through walls at the last health sample): a wall of more layers "
@@ -284,7 +293,10 @@ class Run:
             rep.warn(f"fluid leaked through a wall: up to {h['leaked_max']} particles (add boundary layers "
                      f"or lower time.cfl)")
         if h.get("removed"):
-            rep.warn(f"{h['removed']} fluid particles left the domain and were removed ({h['removed_mass']:.4g} kg/m, "
+            band = h.get("removed_out_of_band", 0)
+            what = (f"were removed, {h['removed'] - band} on leaving the domain and {band} the density band"
+                    if band else "left the domain and were removed")
+            rep.warn(f"{h['removed']} fluid particles {what} ({h['removed_mass']:.4g} kg/m, "
                      f"{h['removed_through_walls']} of them through a wall first; listed in {REMOVED})")
         limits = ", ".join(f"{k} {v}" for k, v in solver.limiter_counts.items())
         rep.say(f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
