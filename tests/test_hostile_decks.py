@@ -104,7 +104,10 @@ CORPUS = [
      'only used with surface = "mass"'),
     ("mass gauge dry at the start", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.2,
                                                       "level": 0.05, "surface": "mass"}), "gauges[0].x",
-     "needs fluid within width"),
+     "needs water under the whole window"),
+    ("mass gauge window past the water's edge", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01,
+                                                                  "x": 0.05, "level": 0.1, "surface": "mass"}),
+     "gauges[0].x", "near a wall or the water's edge"),
     ("unknown top-level table", _set("turbulence", {"kind": "sps"}), "turbulence", "unknown key"),
     ("name missing", _set("name", _DEL), "name", "required key is missing"),
     ("name not a string", _set("name", 7), "name", "valid string"),
@@ -186,3 +189,14 @@ def test_mutated_decks_are_rejected_cleanly_or_accepted(path, value):
         top = path.split(".")[0]
         assert top in msg or "physics.eos.v_max" in msg, msg
         assert "Traceback" not in msg
+
+
+def test_a_mass_gauge_inside_the_paddles_travel_is_refused():
+    """The flap's top travels about 2 m (the derived stroke): a mass gauge whose window reaches it is refused."""
+    data = read_toml(DECKS / "flap_waves.toml")
+    data["gauges"] = [{"kind": "elevation", "name": "m", "every": 0.1, "x": 2.0, "surface": "mass"}]
+    with pytest.raises(DeckError) as e:
+        build(validate(data))
+    assert "gauges[0].x" in e.value.render() and "paddle's travel" in e.value.render()
+    data["gauges"][0]["x"] = 8.0
+    build(validate(data))  # two depths out it is clear

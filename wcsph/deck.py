@@ -294,7 +294,8 @@ class Elevation(Model):
     surface: Annotated[Literal["kernel", "top", "mass"], Field(
         description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
                     'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
-                    'particles arrange: for mean levels (set-up, set-down); the column must be wet at the start')] = "kernel"
+                    'particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at the start, '
+                    'clear of walls and the paddle\'s travel')] = "kernel"
     width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
