@@ -155,7 +155,8 @@ def shift_vectors(x, y, u, v, rho, m, kind, h, kernel, coef, dt, threshold, cap)
             if on and np.linalg.norm(normal) > 0:
                 nn = normal / np.linalg.norm(normal)
                 s = s - (s @ nn) * nn
-        if (surface[a] and div_r[a] < 0.5 * threshold) or (near and np.linalg.norm(gw[a]) > 0):
+        flat = np.linalg.norm(gc[a] + gw[a]) == 0.0                 # a surface particle with no normal
+        if (surface[a] and (div_r[a] < 0.5 * threshold or flat)) or (near and np.linalg.norm(gw[a]) > 0):
             s = np.zeros(2)
         if np.linalg.norm(s) > cap * h:
             s = s * cap * h / np.linalg.norm(s)
