@@ -183,3 +183,30 @@ def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(t
     m0 = start.m[start.kind == 0].sum()
     assert ck["x"].size == start.x.size - n
     assert ck["m"][ck["kind"] == 0].sum() + health["removed_mass"] == pytest.approx(m0, rel=1e-12)
+
+
+def test_resuming_a_removed_csv_from_before_out_of_band_gets_the_column_filled(tmp_path):
+    """A removed.csv written before the out_of_band column (nine columns): on resume its header and units
+    become this version's and its rows get out_of_band = 0 (they left the domain), so every row has ten."""
+    deck = str(_deck(tmp_path))
+    out = tmp_path / "run"
+    assert wcsph("run", deck, "--set", "time.t_end=0.3", "--out", str(out), "--quiet").returncode == 0
+    path = out / "removed.csv"
+    old = []
+    for line in path.read_text().splitlines():
+        if line.startswith("# units:"):
+            line = line.rsplit(", out_of_band", 1)[0]
+        elif not line.startswith("#"):
+            line = line.rsplit(",", 1)[0]
+        old.append(line + "\n")
+    path.write_text("".join(old))
+    r = wcsph("run", deck, "--resume", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    notes, rows = read_csv(path)
+    assert "out_of_band" in notes[1] and rows["out_of_band"].size == rows["id"].size > 0
+    assert np.all(rows["out_of_band"] == 0)
+    body = [line for line in path.read_text().splitlines() if not line.startswith("#")]
+    assert body[0].endswith(",out_of_band") and all(line.count(",") == 9 for line in body)
+    path.write_text("".join(line.replace(",through_wall", ",wall") for line in old))  # not a prefix: refused
+    r = wcsph("run", deck, "--set", "time.t_end=0.6", "--resume", str(out), "--quiet")
+    assert r.returncode == 2 and "--resume" in r.stderr and "Traceback" not in r.stderr

@@ -43,7 +43,8 @@ class Outflow:
 
     def __init__(self, path, resume_t=None, counts=None):
         self.f = open_rows(path, 'wcsph: fluid particles removed on leaving the domain (checks.out_of_domain = '
-                           '"remove") or the density band (checks.out_of_band = "remove")', COLUMNS, UNITS, resume_t)
+                           '"remove") or the density band (checks.out_of_band = "remove")', COLUMNS, UNITS, resume_t,
+                           fill=("0",))  # a file from before out_of_band: its rows left the domain
         counts = counts or {}
         self.removed = int(counts.get("removed", 0))
         self.through = int(counts.get("through_walls", 0))
