@@ -42,6 +42,7 @@ class Solver:
         deck, d = scene.deck, scene.derived
         self.state = scene.state
         self.d = d
+        self._shift_work = None  # shifting's scratch arrays, made on its first call
         ph = deck.physics
         self.h = d.h
         self.kernel = KERNELS[ph.kernel.kind]
@@ -153,9 +154,11 @@ class Solver:
         """Particle shifting at level n+1 (``physics/shifting.py``); the list stays valid: ``moved`` counts it."""
         s, ns = self.state, self.search
         coef, threshold, cap = self.shift_args
+        work = self._shift_work
+        if work is None or work[0].shape[0] != s.n:  # only runs that shift pay for these (and after a removal)
+            work = self._shift_work = tuple(np.empty(s.n) for _ in range(6))
         biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                                self.period, coef, dt, threshold, cap, s.shx, s.shy,
-                                s.sh_gcx, s.sh_gcy, s.sh_gwx, s.sh_gwy, s.sh_div, s.sh_near)
+                                self.period, coef, dt, threshold, cap, s.shx, s.shy, *work)
         s.x += s.shx
         s.y += s.shy
         self.moved += biggest

@@ -32,8 +32,7 @@ CARRIED = STRESS + GRADIENT
 LEVEL_N = ("x0", "y0", "u0", "v0", "rho_n")
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy",
-           "sh_gcx", "sh_gcy", "sh_gwx", "sh_gwy", "sh_div", "sh_near")
+SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy")
 
 
 class State:
