@@ -76,3 +76,36 @@ def test_walls_off_the_lattice_are_put_on_it(layout, phase):
     x0, y0, _ = geometry.wall_points(line, DX, 2, layout)
     bed0 = (np.abs(y0 - first) < 1e-9) & (x0 > 0) & (x0 < 0.55)
     assert _on(x0[bed0], phase + 0.5)                                          # half a dx off
+
+
+@pytest.mark.parametrize("layout, layers", [("staggered", 2), ("lattice", 3)])
+def test_periodic_bed_tiles_the_period_and_still_water_stays_in_balance(layout, layers):
+    """A bed across a periodic domain: each layer holds period/dx particles, dx apart across the seam too
+    (a staggered odd layer reaches both ends of the polyline: x0 and x1 are one position, kept once), and
+    still water over it feels the same force in every column, at the seam included."""
+    lx = 40 * DX
+    scene = build(validate({
+        "name": "periodic_bed", "particles": {"dx": DX, "h_over_dx": 1.3},
+        "fluid": [{"kind": "still_water", "x": [0.0, lx], "level": 0.2}],
+        "boundaries": {"layers": layers, "layout": layout,
+                       "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [lx, 0.0]]}]},
+        "domain": {"x": [0.0, lx], "y": [-0.1, 0.4], "periodic_x": True},
+        "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0}},
+        "time": {"t_end": 1.0}, "output": {"every": 1.0, "enabled": False}}))
+    s = scene.state
+    wall = s.kind == 1
+    assert np.all((s.x[wall] >= 0.0) & (s.x[wall] < lx))
+    for row in np.unique(np.round(s.y[wall] / DX, 6)):
+        xs = np.sort(s.x[wall & (np.abs(s.y / DX - row) < 1e-6)])
+        assert xs.size == 40
+        gaps = np.diff(np.r_[xs, xs[0] + lx])
+        assert np.allclose(gaps, DX, atol=1e-9 * DX)
+    solver = Solver(scene)
+    solver.prepare()
+    solver._rates()
+    s = solver.state
+    fluid = s.kind == 0
+    assert np.abs(s.ax[fluid]).max() < 1e-9 * 9.81
+    for row in np.unique(np.round(s.y[fluid] / DX, 6)):
+        ay = s.ay[fluid & (np.abs(s.y / DX - row) < 1e-6)]
+        assert np.ptp(ay) < 1e-9 * 9.81                                   # every column alike
