@@ -138,3 +138,32 @@ def test_sweep_on_an_existing_scheduler(tmp_path):
         assert "point-tiny" in cluster.scheduler.task_prefixes  # the point ran as a task of that cluster
     rows = list(csv.DictReader((tmp_path / "out" / "table.csv").open()))
     assert [row["status"] for row in rows] == ["done"]
+
+
+def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(tmp_path):
+    text = SWEEP.split("[[cases]]")[0]
+    path = _write(tmp_path, text)
+    out = tmp_path / "out"
+    assert wcsph("sweep", str(path), "--out", str(out), "--workers", "2").returncode == 0
+    points = sorted(out.glob("points/*/point.json"))
+    assert len(points) == 2
+    first = json.loads(points[0].read_text())
+    ran = json.loads((points[0].parent / "run.json").read_text())["code_sha"]
+    assert first["code_sha"] == ran and len(ran) == 16
+    first["code_sha"] = "0" * 16                        # as if an older solver had run it
+    points[0].write_text(json.dumps(first))
+    stamp = points[0].stat().st_mtime_ns
+    again = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    assert again.returncode == 0, again.stderr
+    assert "2 done before, 0 to run" in again.stdout
+    assert "warning: 1 of the 2 points done before were run by other solver code" in again.stdout
+    assert "--rerun-stale" in again.stdout
+    rows = {r["point"]: r for r in csv.DictReader((out / "table.csv").open())}
+    assert rows[first["point"]]["stale"] == "1" and rows[first["point"]]["code_sha"] == "0" * 16
+    assert [r["stale"] for p, r in rows.items() if p != first["point"]] == [""]
+    assert points[0].stat().st_mtime_ns == stamp        # reused, not rerun
+    fresh = wcsph("sweep", str(path), "--out", str(out), "--workers", "1", "--rerun-stale")
+    assert fresh.returncode == 0, fresh.stderr
+    assert "1 done before, 1 to run" in fresh.stdout and "warning" not in fresh.stdout
+    assert json.loads(points[0].read_text())["code_sha"] == ran
+    assert all(r["stale"] == "" for r in csv.DictReader((out / "table.csv").open()))

@@ -6,7 +6,7 @@
     wcsph schema [--out FILE]
     wcsph render RUN_DIR --time T [--time T ...] [--field F] [--window X0 X1 Y0 Y1] [--out PATH]
     wcsph compare RUN
-    wcsph sweep SWEEP [--out DIR] [--scheduler ADDRESS] [--workers N] [--threads N] [--rerun-failed]
+    wcsph sweep SWEEP [--out DIR] [--scheduler ADDRESS] [--workers N] [--threads N] [--rerun-failed] [--rerun-stale]
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
 unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file
@@ -229,9 +229,10 @@ def compare(run_dir):
 @click.option("--workers", type=click.IntRange(1, 1024), default=None, help="local workers [cores // threads]")
 @click.option("--threads", type=click.IntRange(1, 256), default=None, help="numba threads per point [1]")
 @click.option("--rerun-failed", is_flag=True, help="run again the points that did not finish done")
+@click.option("--rerun-stale", is_flag=True, help="run again the points that other solver code ran (code_sha)")
 @click.option("--dry-run", is_flag=True, help="list the points and their overrides, run nothing")
 @_guard
-def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, dry_run):
+def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, rerun_stale, dry_run):
     """Run every point of SWEEP (a base deck and a grid of overrides) on Dask; writes table.csv."""
     from wcsph.sweep.execute import execute
     from wcsph.sweep.plan import load_plan
@@ -241,7 +242,7 @@ def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, dry_run):
         for p in plan.points:
             click.echo(f"{p.label}: " + " ".join(f"--set {s}" for s in p.sets))
         return
-    rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo)
+    rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo, rerun_stale=rerun_stale)
     counts = {}
     for r in rows:
         counts[r.get("status")] = counts.get(r.get("status"), 0) + 1

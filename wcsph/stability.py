@@ -109,9 +109,10 @@ def main(argv=None):
     ap.add_argument("sweep")
     ap.add_argument("--docs", default=str(DOCS))
     ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument("--rerun-stale", action="store_true", help="run again the points other solver code ran")
     args = ap.parse_args(argv)
     plan = load_plan(args.sweep, workers=args.workers)
-    execute(plan)
+    execute(plan, rerun_stale=args.rerun_stale)
     from wcsph.sweep.execute import previous
 
     rows = [previous(p) or {"point": p.label, "status": "missing"} for p in plan.points]

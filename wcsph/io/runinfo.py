@@ -1,4 +1,5 @@
 """``run.json``: what ran, on what, how fast, and how it ended."""
+import functools
 import hashlib
 import json
 import platform
@@ -14,6 +15,25 @@ def deck_hash(resolved_text):
     return hashlib.sha256(resolved_text.encode("utf-8")).hexdigest()[:16]
 
 
+#: what does not change a run's results: scoring, charts, sweeps, pictures, benchmarks, progress display
+NOT_SOLVER = ("validation", "pareto", "sweep", "schema", "render.py", "render_options.py", "bench.py",
+              "stability.py", "progress.py")
+
+
+@functools.lru_cache(maxsize=1)
+def code_sha():
+    """A hash of the source that makes a run's results: every module of the package but ``NOT_SOLVER``.
+    Unlike the git commit it does not change with the docs or the tests, and it sees uncommitted edits."""
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        rel = path.relative_to(root)
+        if rel.parts[0] in NOT_SOLVER:
+            continue
+        h.update(str(rel.as_posix()).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
 def git_commit():
     here = Path(__file__).resolve().parent
     try:
@@ -27,6 +47,7 @@ def base_info(deck, derived, resolved_text, threads, layer):
     return {
         "wcsph_version": wcsph.__version__,
         "git_commit": git_commit(),
+        "code_sha": code_sha(),
         "deck_name": deck.name,
         "deck_hash": deck_hash(resolved_text),
         "numba_version": numba.__version__,

@@ -175,6 +175,7 @@ def main(argv=None):
     ap.add_argument("--pysph-python", default=None, help="PySPH's interpreter (none: wcsph points only)")
     ap.add_argument("--docs", default=str(DOCS))
     ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument("--rerun-stale", action="store_true", help="run again the points other solver code ran")
     args = ap.parse_args(argv)
     plan = load_plan(args.sweep, workers=args.workers)
     tasks = []
@@ -182,7 +183,7 @@ def main(argv=None):
         for dx in plan.report.get("pysph_dx", []):
             folder = (plan.out / "pysph" / f"dx={dx:g}").resolve()
             tasks.append((f"pysph_dx={dx:g}", pysph_point, (args.pysph_python, dx, str(folder))))
-    rows = execute(plan, tasks=tasks)
+    rows = execute(plan, tasks=tasks, rerun_stale=args.rerun_stale)
     for r in rows:
         r.setdefault("code", "wcsph")
     docs = Path(args.docs)

@@ -12,8 +12,11 @@ A finished point leaves ``point.json`` in its folder; a second run of the
 sweep reuses it and only runs the points without one (or, with
 ``rerun_failed``, those that did not finish ``done``).  A point whose deck,
 overrides applied, has changed since (a hash of it) is run again; a comment,
-the name or the variants of the base deck do not count.  ``table.csv`` is
-rewritten (atomically) as each point arrives.
+the name or the variants of the base deck do not count.  A point run by other
+solver code (``run.json``'s ``code_sha``, a hash of the modules that make a
+run's results) is reused but marked ``stale`` in the table, with a warning;
+``rerun_stale`` runs such points again.  ``table.csv`` is rewritten
+(atomically) as each point arrives.
 """
 import csv
 import io
@@ -25,12 +28,13 @@ import time
 from pathlib import Path
 
 from wcsph.io import atomic
+from wcsph.io.runinfo import code_sha
 
 #: statuses after which a point is not run again (unless rerun_failed)
 FINAL = ("done", "unstable", "bad_deck")
 EXIT_STATUS = {0: "done", 2: "bad_deck", 3: "unstable", 4: "interrupted", 5: "write_error"}
 FIXED_COLUMNS = ["point", "status", "exit_code", "class", "wall_s", "step_wall_s", "compile_s", "steps",
-                 "n_particles", "particle_steps_per_s", "pressure_noise", "leaked_max"]
+                 "n_particles", "particle_steps_per_s", "pressure_noise", "leaked_max", "code_sha", "stale"]
 
 
 def run_point(point, deck, run_opts):
@@ -59,7 +63,8 @@ def run_point(point, deck, run_opts):
                     "compile_s": info.get("compile_s"), "steps": info.get("steps"),
                     "n_particles": info.get("n_particles"),
                     "particle_steps_per_s": info.get("particle_steps_per_s"),
-                    "pressure_noise": health.get("pressure_noise_mean"), "leaked_max": health.get("leaked_max")})
+                    "pressure_noise": health.get("pressure_noise_mean"), "leaked_max": health.get("leaked_max"),
+                    "code_sha": info.get("code_sha")})
     if status == "done" and run_opts.get("compare", True):
         row.update(_score(folder))
     atomic.write_json(folder / "point.json", dict(row, sets=point["sets"], deck_sha=point.get("deck_sha", "")))
@@ -86,8 +91,9 @@ def _rescore(point, row):
     return row
 
 
-def previous(point, rerun_failed=False):
-    """The row a point left in an earlier sweep, if it need not run again."""
+def previous(point, rerun_failed=False, rerun_stale=False):
+    """The row a point left in an earlier sweep, if it need not run again; ``stale`` is set in it when
+    other solver code than this ran it (a point from before run.json had a code_sha counts as such)."""
     path = Path(point.folder) / "point.json"
     if not path.exists():
         return None
@@ -99,6 +105,11 @@ def previous(point, rerun_failed=False):
         return None  # another point, or the same overrides on a changed deck
     if row.get("status") not in (("done",) if rerun_failed else FINAL):
         return None
+    ran = row.get("code_sha")
+    stale = row.get("status") != "bad_deck" and ran != code_sha()     # a bad deck never ran
+    if stale and rerun_stale:
+        return None
+    row["stale"] = 1 if stale else ""
     row.pop("sets", None)
     row.pop("deck_sha", None)
     return row
@@ -128,7 +139,7 @@ def make_client(scheduler=None, workers=1):
     return Client(cluster), cluster
 
 
-def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None):
+def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None, rerun_stale=False):
     """Run every point of ``plan`` not already done; returns the rows of the whole table.
 
     ``tasks`` (optional) lists extra (label, function, args) tasks to run on the same cluster
@@ -141,7 +152,7 @@ def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None):
     plan.out.mkdir(parents=True, exist_ok=True)
     rows, todo = [], []
     for p in plan.points:
-        old = previous(p, rerun_failed)
+        old = previous(p, rerun_failed, rerun_stale)
         if old and old["status"] == "done" and "compare" in old and plan.run.compare:
             old = _rescore(p, old)  # the run is good; only its scoring failed before
         (rows.append(old) if old else todo.append(p))
@@ -151,6 +162,10 @@ def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None):
     total = len(plan.points) + len(extra)
     log(f"{plan.name}: {len(plan.points)} points, {len(rows)} done before, {len(todo)} to run"
         + (f", {len(extra)} other tasks" if extra else "") + f" -> {plan.out}")
+    stale = sum(1 for r in rows if r.get("stale"))
+    if stale:
+        log(f"warning: {stale} of the {len(rows)} points done before were run by other solver code than this "
+            f"(code_sha {code_sha()}; the table marks them stale): pass --rerun-stale to run them again")
     if not todo and not extra:
         return rows
     workers = plan.cluster.workers or default_workers(plan.run.numba_threads)
