@@ -37,8 +37,14 @@ def read_gauge(path):
 
 
 def gauges(run):
-    """Every gauge CSV in a run folder (removed.csv is not a gauge)."""
-    return sorted(p for p in Path(run).glob("*.csv") if p.name != "removed.csv")
+    """Every gauge CSV in a run folder: those whose first line says so (removed.csv and files that
+    other scripts left there are not gauges)."""
+    found = []
+    for path in sorted(Path(run).glob("*.csv")):
+        with open(path, encoding="utf-8") as f:
+            if f.readline().startswith("# wcsph gauge"):
+                found.append(path)
+    return found
 
 
 def differences(cols, t0=0.0):

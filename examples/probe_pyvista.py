@@ -5,7 +5,7 @@
 Reads ``particles.pvd`` (the same collection ParaView opens), keeps the fluid (point data ``kind`` == 0)
 and interpolates ``pressure`` onto each point with a Gaussian kernel of radius R (default 2 h, from the
 run's resolved.toml), as ParaView's *Point Interpolator* does. Writes RUN/probes_pyvista.csv (t, one
-pressure column per point; empty where no fluid particle is within R). For pictures, use
+pressure column per point; NaN where no fluid particle is within R, as in the deck's gauges). For pictures, use
 ``wcsph render RUN --time T``. Deck gauges (``kind = "probe"``) do this while the run goes;
 this is for points you think of afterwards.
 """
@@ -65,7 +65,7 @@ def main(argv=None):
         w = csv.writer(f)
         w.writerow(["t"] + [f"p({x:g},{y:g})" for x, y in points])
         for r in rows:
-            w.writerow([f"{r[0]:.6g}"] + ["" if np.isnan(v) else f"{v:.6g}" for v in r[1:]])
+            w.writerow([f"{r[0]:.6g}"] + [f"{v:.6g}" for v in r[1:]])
     print(f"wrote {out} ({len(rows)} frames)")
 
 

@@ -66,7 +66,9 @@ def test_probe_pyvista_reads_the_hydrostatic_start_and_every_frame(flap_run):
     t0, p0, dry = rows[1]
     assert float(t0) == 0.0
     assert float(p0) == pytest.approx(1000.0 * 9.81 * (4.0 - 1.0), rel=0.01)   # still water at the start
-    assert all(r[2] == "" for r in rows[1:])                         # 5 m above the water: no fluid near
+    assert all(np.isnan(float(r[2])) for r in rows[1:])              # 5 m above the water: no fluid near
+    pg = _load("plot_gauges")
+    assert "probes_pyvista" not in [p.stem for p in pg.gauges(flap_run)]   # not a gauge of the run
 
 
 def test_resolution_study_runs_scores_and_summarises(tmp_path):
