@@ -107,6 +107,17 @@ def wall_points(points, dx, layers, layout, origin=None):
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(areas)
 
 
+def wrap_periodic(x, y, area, span, dx):
+    """Wall particles of a domain periodic in x, wrapped into [x0, x1) with each position kept once: a wall
+    that spans the period puts a particle at both of its ends on a layer whose phase is 0 (the odd layers of
+    "staggered"), and those are one periodic position."""
+    x = span[0] + np.mod(x - span[0], span[1] - span[0])
+    x = np.where(x >= span[1] - 1e-9 * dx, span[0], x)
+    _, first = np.unique(np.round(np.column_stack([x, y]) / (1e-6 * dx)), axis=0, return_index=True)
+    keep = np.sort(first)
+    return x[keep], y[keep], area[keep]
+
+
 def distance_to_rect(x, y, rx, ry):
     """Euclidean distance from points to the rectangle rx x ry (0 inside)."""
     ddx = np.maximum(np.maximum(rx[0] - x, x - rx[1]), 0.0)

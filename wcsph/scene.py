@@ -288,16 +288,6 @@ class Scene:
     probes: dict = field(default_factory=dict)
 
 
-def _wrap_walls(x, y, area, span, dx):
-    """Wall particles of a periodic domain wrapped into [x0, x1), each position once: a wall that spans the
-    period puts a particle at both ends of layers whose lattice phase is 0 (odd staggered layers)."""
-    x = span[0] + np.mod(x - span[0], span[1] - span[0])
-    x = np.where(x >= span[1] - 1e-9 * dx, span[0], x)
-    _, first = np.unique(np.round(np.column_stack([x, y]) / (1e-6 * dx)), axis=0, return_index=True)
-    keep = np.sort(first)
-    return x[keep], y[keep], area[keep]
-
-
 def build(deck: Deck, deck_dir=".") -> Scene:
     d = derive(deck, deck_dir)
     warnings = cross_check(deck, d, deck_dir)
@@ -318,7 +308,7 @@ def build(deck: Deck, deck_dir=".") -> Scene:
         for line in lines:
             x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout, origin)
             if deck.domain is not None and deck.domain.periodic_x:
-                x, y, area = _wrap_walls(x, y, area, deck.domain.x, dx)
+                x, y, area = geometry.wrap_periodic(x, y, area, deck.domain.x, dx)
             p = np.zeros_like(y)
             for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
                 bx, by = _fluid_rect(b, deck)

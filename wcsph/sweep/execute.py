@@ -87,7 +87,8 @@ def _score(folder):
 def _rescore(point, row):
     row = {k: v for k, v in row.items() if k != "compare" and not k.startswith("m_")}
     row.update(_score(Path(point.folder)))
-    atomic.write_json(Path(point.folder) / "point.json", dict(row, sets=point.sets, deck_sha=point.deck_sha))
+    kept = {k: v for k, v in row.items() if k != "stale"}   # stale is this sweep's verdict, not the point's
+    atomic.write_json(Path(point.folder) / "point.json", dict(kept, sets=point.sets, deck_sha=point.deck_sha))
     return row
 
 
