@@ -6,7 +6,8 @@
 #
 # Environment: WCSPH (the wcsph command, default: wcsph on PATH or .venv/bin/wcsph), JOBS (runs at once,
 # default: the number of cores), DECK (default decks/dam_break_martin_moyce.toml), SETS (more --set options
-# for every run, e.g. SETS="--set time.cfl=0.2").
+# for every run, e.g. SETS="--set time.cfl=0.2"), A (the length that a/dx divides, default 0.057 m, the
+# shipped dam break's column width: set it with another DECK).
 # Exit status: 0 when every run finished and was scored, 1 otherwise; the summary lists every run either way.
 set -u
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,7 +16,7 @@ ratios=${*:-10 15 20}
 deck=${DECK:-$here/decks/dam_break_martin_moyce.toml}
 wcsph=${WCSPH:-$(command -v wcsph || echo "$here/.venv/bin/wcsph")}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
-a=0.057                                   # the column width of the shipped deck [m]
+a=${A:-0.057}                             # the column width of the shipped deck [m]
 mkdir -p "$out"
 
 # One numba thread per run, so JOBS runs share the cores without oversubscribing them (wcsph already asks
