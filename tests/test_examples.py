@@ -121,3 +121,19 @@ def test_gradient_correction_keeps_a_progressive_wave_and_its_phase_speed():
     plain = pw.run(**kw)
     assert plain["amplitude_per_period"][-1] < 2.0 / 3.0 * plain["amplitude_start"]
     assert plain["celerity_error"] > 0.015
+
+
+def test_gradient_correction_keeps_a_standing_wave_and_its_period():
+    """The same surface started at rest, d/10, three periods: a standing wave whose period linear theory gives,
+    2 pi / sqrt(g k tanh kd), with no loss.  Corrected, the period is within 1 % and the crest after two periods
+    over 3/4 of the start; plain, the period is over 1.5 % short and the crest under 2/3 (measured: +0.23 % and
+    0.85, against -2.4 % and 0.57)."""
+    pw = _load("progressive_wave")
+    kw = dict(depth=4.0, wavelength=25.6, amplitude=0.25, dx=0.4, periods=3.0, standing=True)
+    kgc = pw.run(**kw, sets=["physics.gradient_correction.kind=\"kgc\""])
+    assert len(kgc["extremes"]) == 6 and kgc["extremes"][0] == pytest.approx(0.25, rel=0.02)
+    assert abs(kgc["period_error"]) < 0.01
+    assert kgc["amplitude_per_period"][-1] > 0.75 * kgc["extremes"][0]
+    plain = pw.run(**kw)
+    assert plain["period_error"] < -0.015
+    assert plain["amplitude_per_period"][-1] < 2.0 / 3.0 * plain["extremes"][0]
