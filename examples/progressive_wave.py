@@ -19,8 +19,9 @@ against linear theory, sqrt(g/k tanh kd), and the amplitude period by period. Li
 viscosity nu damps the amplitude by exp(-2 nu k^2 t), nothing at nu = 1e-6 m^2/s: whatever decay you
 see is the method's. ``--standing`` starts the same surface and pressure at rest instead: a standing
 wave eta = a cos kx cos wt (two progressive waves, one each way), whose period is read from the zero
-crossings of Re A and whose amplitude from its extremes, half a period apart. ``--set`` takes deck overrides as ``wcsph run`` does, e.g.
-``--set physics.density_filter.every=30`` or ``--set physics.viscosity.kind=none``.
+crossings of Re A and whose amplitude from its extremes, half a period apart. ``--set`` takes deck
+overrides as ``wcsph run`` does, e.g. ``--set physics.density_filter.every=30`` or
+``--set physics.viscosity.kind=none``.
 """
 import argparse
 import json
