@@ -109,3 +109,38 @@ def test_periodic_bed_tiles_the_period_and_still_water_stays_in_balance(layout, 
     for row in np.unique(np.round(s.y[fluid] / DX, 6)):
         ay = s.ay[fluid & (np.abs(s.y / DX - row) < 1e-6)]
         assert np.ptp(ay) < 1e-9 * 9.81                                   # every column alike
+
+
+def _still(level, dx=DX):
+    return validate({
+        "name": "fill", "particles": {"dx": dx, "h_over_dx": 1.3},
+        "fluid": [{"kind": "still_water", "x": [0.0, 30 * dx], "level": level}],
+        "boundaries": {"layers": 2, "layout": "lattice",
+                       "walls": [{"kind": "tank", "x": [0.0, 30 * dx], "y": [0.0, 30 * dx]}]},
+        "gauges": [{"kind": "elevation", "name": "eta", "x": 15 * dx, "every": 0.1}],
+        "time": {"t_end": 1.0}, "output": {"every": 1.0, "enabled": False}})
+
+
+@pytest.mark.parametrize("level, dx, rows", [(4.0, 4.0 / 15, 15), (4.0, 0.266667, 15), (0.3, DX, 15),
+                                             (0.305, DX, 15), (0.315, DX, 16)])
+def test_still_water_fills_the_whole_rows_nearest_its_level(level, dx, rows):
+    """Still water fills the whole number of lattice rows nearest to its depth: dx given rounded (4 m at
+    dx = 0.266667 m is 14.99998 rows) used to lose a row, 7 % of the flap deck's water at d/15. Where the
+    rows miss the level by more than 1 % of dx the deck gets a warning naming fluid[0].level, and the
+    hydrostatic pressure and the gauges' still-water level are those of the rows' surface."""
+    from wcsph.gauges import still_level
+
+    scene = build(_still(level, dx))
+    s = scene.state
+    fluid = s.kind == 0
+    ys = np.unique(np.round(s.y[fluid] / dx, 6))
+    assert ys.size == rows and np.isclose(ys.max() + 0.5, rows)
+    top = rows * dx
+    off = abs(top - level) > 0.01 * dx
+    assert [w for w in scene.warnings if w.startswith("fluid[0].level")] == ([] if not off else scene.warnings[:1])
+    assert still_level(scene.deck) == pytest.approx(top, abs=1e-6 * dx)
+    # the surface row's pressure is that of dx/2 of water above it, whatever the level said: the same
+    # initial state as a deck whose level is the rows' surface
+    exact = build(_still(top, dx)).state
+    assert np.allclose(s.rho[fluid], exact.rho[exact.kind == 0], rtol=1e-12, atol=0.0)
+    assert np.array_equal(s.rho, exact.rho) or not off

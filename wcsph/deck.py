@@ -42,7 +42,8 @@ class StillWater(Model):
 
     kind: Literal["still_water"]
     x: Span = Field(description="[x0, x1]: from the paddle face to the far end [m]")
-    level: Float = Field(description="still-water level y [m]")
+    level: Float = Field(description="still-water level y [m]; filled with the whole number of dx rows nearest to it "
+                                     "above the bed (a warning where those miss it by over 1 % of dx)")
     hydrostatic: Bool = True
 
 
@@ -201,7 +202,7 @@ class Elevation(Model):
     name: Text
     every: Pos
     x: Float = Field(description="gauge position [m]")
-    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's")
+    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
     surface: Annotated[Literal["kernel", "top", "mass"], Field(
         description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
                     'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '

@@ -216,11 +216,10 @@ GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "probe": Probe, "cr
 
 
 def still_level(deck):
-    """The still-water level of the deck's first still_water region, if any."""
-    for f in deck.fluid:
-        if f.kind == "still_water":
-            return f.level
-    return None
+    """The still-water level of the deck's first still_water region as filled (whole lattice rows), if any."""
+    from wcsph.scene import still_water_level
+
+    return still_water_level(deck)
 
 
 class GaugeFile:

@@ -170,10 +170,24 @@ def through_walls(x, y, polylines, depth):
     return ~left & (dist > depth) & ~free
 
 
+def lattice_rows(y_base, level, dx):
+    """How many lattice rows of spacing dx fill y_base to ``level``: the whole number nearest (level - y_base) / dx.
+
+    (Rounding down would drop a row whenever dx is given rounded: 4 m at dx = 0.266667 m is 14.99998 rows.)"""
+    return int(round((level - y_base) / dx))
+
+
+def lattice_top(y_base, level, dx):
+    """The free surface of those rows, y_base + rows * dx; ``level`` itself where that is within 1e-6 dx of it."""
+    top = y_base + lattice_rows(y_base, level, dx) * dx
+    return level if abs(top - level) <= 1e-6 * dx else top
+
+
 def still_water_points(x_span, level, dx, y_base, polylines):
-    """Lattice points from x0 to x1 below ``level``, on the fluid side of every wall, dx/2 clear of it."""
+    """Lattice points from x0 to x1 in the rows below ``level`` (``lattice_rows``), on the fluid side of every
+    wall, dx/2 clear of it."""
     nx = int(round((x_span[1] - x_span[0]) / dx))
-    ny = int(np.floor((level - y_base) / dx + 1e-9))
+    ny = lattice_rows(y_base, level, dx)
     xs = x_span[0] + (np.arange(nx) + 0.5) * dx
     ys = y_base + (np.arange(ny) + 0.5) * dx
     gx, gy = (a.ravel() for a in np.meshgrid(xs, ys, indexing="xy"))

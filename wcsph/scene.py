@@ -16,6 +16,7 @@ from wcsph import geometry
 from wcsph.boundaries.wavemakers import make_law
 from wcsph.deck import Block, Deck, Polyline, StillWater, Tank
 from wcsph.errors import DeckError
+from wcsph.gauge_setup import check_mass_gauges, place_probes
 from wcsph.kernels import KERNELS
 from wcsph.physics.eos import density_from_pressure, tait_B
 from wcsph.state import State
@@ -73,11 +74,19 @@ def _bed(deck):
     return min(float(np.min(line[:, 1])) for line in wall_lines(deck))
 
 
-def _fluid_rect(f, deck):
-    """(x span, [bottom, top]) of a fluid region; top is its free surface."""
+def _fluid_rect(f, deck, declared=False):
+    """(x span, [bottom, top]) of a fluid region; top is its free surface: for still water that of the whole
+    lattice rows it is filled with (geometry.lattice_top), or with ``declared`` the deck's level."""
     if isinstance(f, StillWater):
-        return f.x, [_bed(deck), f.level]
+        bed = _bed(deck)
+        return f.x, [bed, f.level if declared else geometry.lattice_top(bed, f.level, deck.particles.dx)]
     return f.x, f.y
+
+
+def still_water_level(deck):
+    """The free surface of the deck's first still_water region as filled (what gauges measure from), or None."""
+    f = next((f for f in deck.fluid if isinstance(f, StillWater)), None)
+    return None if f is None else _fluid_rect(f, deck)[1][1]
 
 
 def _block_count(b, dx, deck=None):
@@ -161,10 +170,16 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     problems, warnings = [], []
     dx = d.dx
     for i, b in enumerate(deck.fluid):
-        for ax, (lo, hi) in zip(("x", "y"), _fluid_rect(b, deck)):
+        for ax, (lo, hi) in zip(("x", "y"), _fluid_rect(b, deck, declared=True)):
             if hi - lo < dx:
                 key = f"fluid[{i}].{ax}" if isinstance(b, Block) or ax == "x" else f"fluid[{i}].level"
                 problems.append((key, [lo, hi], f"must span at least one dx = {dx:g} m with {ax}0 < {ax}1"))
+        top = _fluid_rect(b, deck)[1][1]
+        if isinstance(b, StillWater) and abs(top - b.level) > 0.01 * dx and b.level - _bed(deck) >= dx:
+            depth = b.level - _bed(deck)
+            warnings.append(f"fluid[{i}].level = {b.level:g}: the depth {depth:g} m over the bed is {depth / dx:.3f} dx "
+                            f"(dx = {dx:g} m); filled with {geometry.lattice_rows(_bed(deck), b.level, dx)} rows, "
+                            f"the still water's surface is at {top:.6g} m, and gauges measure from there")
     for i, w in enumerate(deck.boundaries.walls):
         if isinstance(w, Tank):
             for ax in ("x", "y"):
@@ -324,66 +339,9 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     d.n_fluid = int(np.count_nonzero(kind == 0))
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
-    probes = _place_probes(deck, state, walls + _paddle_lines(deck), dx, warnings)
-    _check_mass_gauges(deck, d, state)
+    probes = place_probes(deck, state, walls + _paddle_lines(deck), dx, warnings)
+    check_mass_gauges(deck, d, state)
     return Scene(deck, d, state, warnings, str(deck_dir), probes)
-
-
-def _check_mass_gauges(deck, d, state):
-    """A mass elevation gauge measures the change of the water column from the start, over [x - width, x + width]:
-    that window must be under water at the start in every column (its weight is cut at a wall or the fluid's
-    edge, and the level change read short), clear of the paddle's travel and of a periodic seam, and the start's
-    kernel surface at x must exist."""
-    from wcsph.surface import column_surface
-
-    fl = state.kind == 0
-    fluid_x = np.sort(state.x[fl])
-    stroke = (d.wavemaker or {}).get("stroke")
-    bad = []
-    for i, g in enumerate(deck.gauges):
-        if g.kind != "elevation" or g.surface != "mass":
-            continue
-        w = g.width or 4.0 * d.h
-        cols = np.arange(g.x - w, g.x + w + 0.25 * d.dx, 0.5 * d.dx)
-        k = np.clip(np.searchsorted(fluid_x, cols), 1, max(fluid_x.size - 1, 1))
-        near = np.minimum(np.abs(fluid_x[k - 1] - cols), np.abs(fluid_x[k] - cols)) if fluid_x.size > 1 else cols
-        if fluid_x.size < 2 or (near > 0.75 * d.dx).any():
-            bad.append((f"gauges[{i}].x", g.x, f'surface = "mass" needs water under the whole window x -/+ width = '
-                        f'{w:g} m at the start (near a wall or the water\'s edge it reads the level change short); '
-                        f'move x or shrink width, or use "kernel" here'))
-            continue
-        if deck.wavemaker is not None and stroke is not None and g.x - w < deck.wavemaker.x0 + abs(stroke):
-            bad.append((f"gauges[{i}].x", g.x, f'surface = "mass": the window x - width = {g.x - w:g} m reaches the '
-                        f'paddle\'s travel (x0 + stroke = {deck.wavemaker.x0 + abs(stroke):g} m)'))
-        if deck.domain is not None and deck.domain.periodic_x and not (
-                deck.domain.x[0] <= g.x - w and g.x + w <= deck.domain.x[1]):
-            bad.append((f"gauges[{i}].x", g.x, f'surface = "mass": the window x -/+ {w:g} m crosses the periodic seam'))
-        eta0 = column_surface(state.x, state.y, state.m / state.rho, state.kind, g.x, d.h,
-                              KERNELS[deck.physics.kernel.kind])
-        if not np.isfinite(eta0):
-            bad.append((f"gauges[{i}].x", g.x, 'surface = "mass": no kernel surface at x at the start to measure from'))
-    if bad:
-        raise DeckError(bad)
-
-
-def _place_probes(deck, state, lines, dx, warnings):
-    """Probes closer than 2 dx to a wall (or outside the fluid) move to the nearest fluid particle clear of it."""
-    out = {}
-    fl = state.kind == 0
-    fx, fy = state.x[fl], state.y[fl]
-    clear = geometry.signed_distance(fx, fy, lines) >= 2 * dx
-    for i, g in enumerate(deck.gauges):
-        if g.kind != "probe":
-            continue
-        d = float(geometry.signed_distance(np.array([g.x]), np.array([g.y]), lines)[0])
-        if d >= 2 * dx or not clear.any():
-            out[g.name] = (g.x, g.y)
-            continue
-        j = int(np.argmin(np.where(clear, np.hypot(fx - g.x, fy - g.y), np.inf)))
-        out[g.name] = (float(fx[j]), float(fy[j]))
-        warnings.append(f"gauges[{i}] '{g.name}' at ({g.x:g}, {g.y:g}) is on or behind a wall; "
-                        f"moved into the fluid to ({fx[j]:.6g}, {fy[j]:.6g})")
-    return out
 
 
 def resolved(deck: Deck, d: Derived) -> dict:
