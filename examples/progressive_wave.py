@@ -121,15 +121,15 @@ def run(depth=4.0, wavelength=25.6, amplitude=0.25, dx=0.2, periods=5.0, sets=()
     if standing:
         measured, extremes = standing_measures(t, a.real)
         per = extremes[0::2]                      # the crests at t = 0, T, 2T, ...: one per period
-        return dict(common, standing=True, period_measured=measured, period_error=measured / period - 1.0,
-                    amplitude_per_period=per, extremes=extremes,
-                    decay_per_period=[1.0 - per[i + 1] / per[i] for i in range(len(per) - 1)])
-    phase = np.unwrap(np.angle(a))
-    c = -np.polyfit(t, phase, 1)[0] / k                  # exp(-i k (x - c t)): the phase falls at k c
-    # |A| per period: the mean over each period (a reflected part would beat at twice the frequency)
-    per = [float(np.abs(a[(t >= i * period) & (t < (i + 1) * period)]).mean()) for i in range(int(periods))]
-    return dict(common, celerity=float(c), celerity_linear=omega / k, celerity_error=float(c * k / omega - 1.0),
-                amplitude_per_period=per,
+        res = dict(common, standing=True, period_measured=measured, period_error=measured / period - 1.0,
+                   extremes=extremes)
+    else:
+        phase = np.unwrap(np.angle(a))
+        c = -np.polyfit(t, phase, 1)[0] / k              # exp(-i k (x - c t)): the phase falls at k c
+        # |A| per period: the mean over each period (a reflected part would beat at twice the frequency)
+        per = [float(np.abs(a[(t >= i * period) & (t < (i + 1) * period)]).mean()) for i in range(int(periods))]
+        res = dict(common, celerity=float(c), celerity_linear=omega / k, celerity_error=float(c * k / omega - 1.0))
+    return dict(res, amplitude_per_period=per,
                 decay_per_period=[1.0 - per[i + 1] / per[i] for i in range(len(per) - 1)])
 
 

@@ -66,7 +66,8 @@ def test_coarse_dam_break_against_martin_moyce(tmp_path):
 def test_coarse_flap_waves_against_linear_theory(tmp_path):
     # case 3 at d/10 (the deck: d/20; `make validate`: d/20 and d/40), to 24 s, scored as the validation does:
     # waves 2 and 3 one wavelength from the flap, by the mass gauge. Measured: H = 0.925, 0.961 of the target,
-    # T = 1.014, 0.984, first harmonic 2 a1 = 0.896 H; without the gradient correction 0.815, 0.791 and 0.785
+    # T = 1.014, 0.984 (the two together 0.999), first harmonic 2 a1 = 0.896 H; without the gradient correction
+    # 0.815, 0.791 and 0.785
     from wcsph.validation.flap import score as flap_score
 
     deck = load_deck(DECKS / "flap_waves.toml", ["particles.dx=0.4", "time.t_end=24.0", "output.enabled=false"])
@@ -76,4 +77,5 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
     assert res["gauge_surface"] == "mass"
     assert all(abs(1 - r) < 0.10 for r in res["H_ratio"]), res["H_ratio"]
     assert all(abs(1 - r) < 0.025 for r in res["T_ratio"]), res["T_ratio"]
+    assert abs(1 - res["T_train_ratio"]) < 0.01, res["T_train_ratio"]
     assert res["first_harmonic_ratio"] > 0.85

@@ -4,7 +4,10 @@ Wave heights come from zero up-crossing analysis of the elevation gauge one
 wavelength from the paddle: wave n is the trace between up-crossings n and
 n + 1 after the wave front arrives, H_n = max - min, T_n = the crossing
 interval.  Scored: waves 2 and 3 (the paper's second and third periods)
-against the target H (goal: within 5 %) and T (within 1 %).  Beside them,
+against the target H (goal: within 5 %) and T (within 1 %).  Beside the two
+periods, ``T_train_ratio``: the period of waves 2 and 3 together (the time from
+up-crossing 2 to up-crossing 4, halved), which the timing noise of a single
+crossing moves half as much; it is reported, not scored.  Beside them,
 ``first_harmonic_ratio``: 2 a1 / H from a fit of harmonics 1-3 over those two
 periods, the amplitude linear theory predicts (crest-to-trough H of a steep wave
 also holds its bound harmonics).  The gauge two depths
@@ -72,11 +75,12 @@ def score(run_dir, deck, gauge="eta_1L"):
     g["eta_linear"] = np.interp(g["t"], tl, el)
     lin = waves_at(tl, el, 0.2 * w.height)[1:3]
     if len(pick) == 2:
-        res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick])
+        res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick],
+                   T_train_ratio=sum(T for _, _, T in pick) / (2 * w.period))
         # linear theory's H is twice the first harmonic: crest-to-trough also holds the 2nd and 3rd
         res["first_harmonic_ratio"] = first_harmonic(g["t"], g["eta"], pick[0][0], w.period) / w.height
         # the same waves of linear theory with its dispersive start-up, which are not yet the target
-        res["linear"] = dict(H_ratio=[h / w.height for _, h, _ in lin],
+        res["linear"] = dict(H_ratio=[h / w.height for _, h, _ in lin], T_ratio=[T / w.period for _, _, T in lin],
                              first_harmonic_ratio=first_harmonic(tl, el, lin[0][0], w.period) / w.height)
         res["H_ratio_vs_linear"] = [h / hl for (_, h, _), (_, hl, _) in zip(pick, lin)]
     near = Path(run_dir) / "eta_2d.csv"
@@ -110,7 +114,8 @@ def _summary(res):
     hr, tr = res.get("H_ratio", [float("nan")] * 2), res.get("T_ratio", [float("nan")] * 2)
     return dict(H_ratio=hr, T_ratio=tr, H_ratio_vs_linear=res.get("H_ratio_vs_linear"),
                 H_error_max=max(abs(1 - v) for v in hr),
-                T_error_max=max(abs(1 - v) for v in tr), first_harmonic_ratio=res.get("first_harmonic_ratio"))
+                T_error_max=max(abs(1 - v) for v in tr), T_train_ratio=res.get("T_train_ratio", float("nan")),
+                first_harmonic_ratio=res.get("first_harmonic_ratio"))
 
 
 def main(argv=None):
@@ -142,7 +147,7 @@ def main(argv=None):
             return _summary(score(run_dir, d2)[0])
 
         res["ensemble"], res["ensemble_stats"] = cfl_ensemble(
-            deck.time.cfl, _summary(res), member, ("H_error_max", "T_error_max", "first_harmonic_ratio"))
+            deck.time.cfl, _summary(res), member, ("H_error_max", "T_error_max", "T_train_ratio", "first_harmonic_ratio"))
     import matplotlib
 
     matplotlib.use("Agg")

@@ -48,19 +48,23 @@ def _flap_ensemble(flap):
         return []
     out = ["Three runs that differ only in the CFL number (a change of the step far below the discretisation "
            "error):", "",
-           "| CFL | H / H_target, waves 2 and 3 | T / T_target, waves 2 and 3 | 2 a1 / H_target | meets both goals "
-           "| H / linear theory's, waves 2 and 3 |",
-           "|---|---|---|---|---|---|"]
+           "| CFL | H / H_target, waves 2 and 3 | T / T_target, waves 2 and 3 | the two waves' period / T_target "
+           "| 2 a1 / H_target | meets both goals | H / linear theory's, waves 2 and 3 |",
+           "|---|---|---|---|---|---|---|"]
     for m in flap["ensemble"]:
         ok = m["H_error_max"] <= 0.05 and m["T_error_max"] <= 0.01
         vs = m.get("H_ratio_vs_linear") or [float("nan")] * 2
         out.append(f"| {m['cfl']:g} | {m['H_ratio'][0]:.3f}, {m['H_ratio'][1]:.3f} | "
-                   f"{m['T_ratio'][0]:.4f}, {m['T_ratio'][1]:.4f} | {m['first_harmonic_ratio']:.3f} | "
+                   f"{m['T_ratio'][0]:.4f}, {m['T_ratio'][1]:.4f} | {m.get('T_train_ratio', float('nan')):.4f} | "
+                   f"{m['first_harmonic_ratio']:.3f} | "
                    f"{'yes' if ok else 'no'} | {vs[0]:.3f}, {vs[1]:.3f} |")
     st = flap["ensemble_stats"]
     return out + ["", f"Worst height error {st['H_error_max']['mean']:.1%} on average ({st['H_error_max']['min']:.1%} "
                   f"to {st['H_error_max']['max']:.1%}), worst period error {st['T_error_max']['mean']:.1%} "
-                  f"({st['T_error_max']['min']:.1%} to {st['T_error_max']['max']:.1%}).", ""]
+                  f"({st['T_error_max']['min']:.1%} to {st['T_error_max']['max']:.1%})."
+                  + (f" The period of waves 2 and 3 together (up-crossing 2 to 4, halved; reported, not scored) is "
+                     f"{st['T_train_ratio']['min']:.4f} to {st['T_train_ratio']['max']:.4f} of the target."
+                     if "T_train_ratio" in st else ""), ""]
 
 
 def main():
@@ -116,6 +120,7 @@ def main():
         hr = flap.get("H_ratio", [float("nan")] * 2)
         tr = flap.get("T_ratio", [float("nan")] * 2)
         lin = flap.get("linear", {}).get("H_ratio", [float("nan")] * 2)
+        lin_t = flap.get("linear", {}).get("T_ratio", [float("nan")] * 2)
         vs = flap.get("H_ratio_vs_linear", [float("nan")] * 2)
         variant = flap.get("variant", "none")
         how = f"`--variant {variant}`" if variant != "none" else "the deck as shipped"
@@ -127,8 +132,8 @@ def main():
                 f"dx = {flap['dx']:g} m (d/{4.0 / flap['dx']:.0f}), {flap['n_particles']:,} particles, "
                 f"{flap['wall_s']:.0f} s{_threads(flap)}.", "",
                 "| wave at the gauge one wavelength out | H / H_target | T / T_target | linear theory's H / H_target "
-                "| H / linear theory's |", "|---|---|---|---|---|",
-                *(f"| {nth} | {hr[i]:.3f} | {tr[i]:.4f} | {lin[i]:.3f} | {vs[i]:.3f} |"
+                "| H / linear theory's | linear theory's T / T_target |", "|---|---|---|---|---|---|",
+                *(f"| {nth} | {hr[i]:.3f} | {tr[i]:.4f} | {lin[i]:.3f} | {vs[i]:.3f} | {lin_t[i]:.4f} |"
                   for i, nth in enumerate(("2nd", "3rd"))), "",
                 "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %. Linear theory here is the wave of "
                 "the deck's ramped flap motion with its dispersive start-up (`wcsph.waves.paddle_wave`: every "
