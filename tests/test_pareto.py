@@ -54,3 +54,50 @@ def test_wave_height_scores_have_scalars_for_sweep_tables(monkeypatch):
     res = _wave_height("run", None, type("Ref", (), {"gauge": "g"})())
     assert res["H_ratio_2"] == 0.9 and res["H_ratio_3"] == 1.02 and res["T_ratio_3"] == 0.995
     assert math.isclose(res["H_error_max"], 0.1) and math.isclose(res["T_error_max"], 0.005)
+
+
+def test_pysph_point_runs_an_interpreter_given_by_a_relative_path(tmp_path, monkeypatch):
+    """The Makefile passes PySPH's interpreter as .pysph-venv/bin/python and the point runs in its own
+    folder: the path is the caller's. A stand-in interpreter writes the surge front of Martin & Moyce's
+    own table, which the point must then score as 0 error."""
+    import json
+    import os
+    import stat
+    import sys
+
+    import numpy as np
+
+    from wcsph.pareto.tasks import A, HEIGHT, pysph_point
+    from wcsph.reference import read_csv
+    from wcsph.validation.surge import MM_TABLE2
+
+    _, ref = read_csv(MM_TABLE2)
+    scale = math.sqrt(HEIGHT / A * 9.81 / A)                       # T = t sqrt(n^2 g / a), Z = x / a
+    rows = "".join(f"{T / scale:.9g},{Z * A:.9g}\n" for T, Z in zip(ref["T"], ref["Z"]))
+    fake = tmp_path / "venv" / "bin" / "python"
+    fake.parent.mkdir(parents=True)
+    fake.write_text(f"#!{sys.executable}\nimport json, sys\nout = sys.argv[sys.argv.index('--out') + 1]\n"
+                    f"open(out + '/surge_front.csv', 'w').write('# stand-in\\nt,x_front\\n' + {rows!r})\n"
+                    "json.dump(dict(finite=True, steps=10, n_particles=100, step_wall_s=0.1, setup_s=0.0,\n"
+                    "               particle_steps_per_s=1e4), open(out + '/pysph.json', 'w'))\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
+    monkeypatch.chdir(tmp_path)
+    row = pysph_point(os.path.join("venv", "bin", "python"), 0.00475, "points/p")
+    assert row["status"] == "done", row
+    assert row["m_rms"] < 1e-6 and abs(row["m_shift"]) < 1e-9
+    assert json.loads((tmp_path / "points" / "p" / "point.json").read_text())["status"] == "done"
+    assert np.isfinite(row["m_max"])
+
+
+def test_head_to_head_stops_with_a_message_when_pysph_fails(tmp_path, capsys):
+    """A PySPH run that does not finish ends the head-to-head with exit 1, a message naming the
+    interpreter, and the previous JSON left as it was (it used to raise KeyError: 'step_wall_s')."""
+    from wcsph.pareto.headtohead import main
+
+    out = tmp_path / "h2h.json"
+    out.write_text("{}")
+    rc = main(["--pysph-python", str(tmp_path / "no-such-python"), "--dx", "0.00475", "--repeats", "1",
+               "--out", str(out)])
+    assert rc == 1
+    assert "no-such-python" in capsys.readouterr().err
+    assert out.read_text() == "{}"

@@ -53,6 +53,10 @@ def main(argv=None):
                 times[f"wcsph_cfl{cfl}"].append(t)
                 steps[f"wcsph_cfl{cfl}"], errors[f"wcsph_cfl{cfl}"] = n, e
             row = pysph_point(args.pysph_python, args.dx, str(tmp / f"p{i}"))
+            if row["status"] != "done":
+                print(f"PySPH's run {i + 1} ({args.pysph_python}, dx = {args.dx:g} m) did not finish: "
+                      f"{row['status']}, {row.get('message', '')}; {args.out} is left as it was", file=sys.stderr)
+                return 1
             times["pysph"].append(row["step_wall_s"])
             steps["pysph"], errors["pysph"] = row["steps"], row["m_rms"]
             print(f"round {i + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in times.items()), flush=True)

@@ -5,6 +5,7 @@ scores its surge front with the same function and the same experiment as
 ``wcsph compare`` (:func:`wcsph.validation.surge.score`).
 """
 import json
+import os
 import subprocess
 import time
 from pathlib import Path
@@ -19,7 +20,10 @@ def pysph_point(python, dx, folder, timeout_s=3600):
     from wcsph.reference import read_csv
     from wcsph.validation.surge import MM_TABLE2, nondimensional, score
 
-    folder = Path(folder)
+    folder = Path(folder).resolve()
+    # run in the point's folder: an interpreter given as a relative path (the Makefile's .pysph-venv/bin/python)
+    # is the caller's, so resolve it first; a bare name is left to PATH
+    python = os.path.abspath(python) if os.sep in str(python) else str(python)
     done = folder / "point.json"
     if done.exists():
         row = json.loads(done.read_text())
