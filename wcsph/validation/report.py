@@ -74,19 +74,26 @@ def main():
            "Case 3 as shipped (d/20) was last run after commit 36cfc99, the kernel gradient correction of the "
            "pressure term, which the flap deck has switched on since, and is scored by mass gauges; "
            f"{_fine_flap_words()} "
-           "Cases 1, 2 and 4, the beach at dx = 1 cm and both heights at the paper's dx = 0.5 cm were "
+           "Case 4 was last run after commit cebb2d8 (its h0/15 fills 15 rows, 0.199995 m, where 0.2 m had been "
+           "taken for its surface; its scores moved by under 0.1 %). "
+           "Cases 1 and 2, the beach at dx = 1 cm and both heights at the paper's dx = 0.5 cm were "
            "last run after commit abd3c7d, which put the wall particles on the fluid's lattice (still water used "
            "to start with up to 1 g of net acceleration at lattice walls). The beach deck has three wall layers "
            "since this report's last beach runs, and every beach row ran with them: with the paper's two, "
            "H0/h0 = 0.3 at 0.5 cm stopped at t = 2.98 s, when a fluid particle that had sunk through the bed 0.3 m "
            "in front of the paddle left the domain, and 0.4 ended with 3 particles through the bed. The Pareto "
            "charts, the PySPH comparison and the stability map were rerun after abd3c7d on 2026-12-15, before the "
-           "gradient correction. On 2026-12-17, when the machine ran at about half its 2026-12-15 speed, the flap's "
-           "chart was rerun with the correction and mass gauges (commit 99503b1), and the square column's, the "
-           "solitary wave's and the stability map with --rerun-stale (0b3eb0c), the correction off: those three "
-           "gave the same classes and scores (four solitary profile errors moved in the 16th digit) and the "
-           "same step counts but for one square-column point, which took 32 more (13,732), with the same "
-           "scores; only their solve times changed. With the paper's staggered "
+           "gradient correction, and all of them again on 2026-12-17 and 18 with --rerun-stale after cebb2d8, which "
+           "fills still water with the whole number of rows nearest its depth (before it, the flap's d/15, "
+           "dx = 0.266667 m, had 14 rows of its 4 m) and measures gauges from the rows' surface where they miss the "
+           "level. That week the machine ran at about half its 2026-12-15 speed, so those charts' solve times are "
+           "not comparable with older ones. The flap's chart has the gradient correction and the mass gauges the "
+           "deck now uses; its d/10 and d/20 points reproduced to the last digit and its d/15 points changed (the "
+           "missing row). The dam break's wcsph points, the square column's and the stability map gave the same "
+           "steps, classes and scores as their previous rows; of the solitary wave's only the h0/15 points moved "
+           "(their 15 rows fill 0.199995 m; crest and celerity within 0.5 %), and of the beach's the 1.5 cm point "
+           "now measures from its 13 rows' surface, 0.195 m (both beach points' previous rows predate the deck's "
+           "third wall layer). With the paper's staggered "
            "walls abd3c7d moved the scores of cases 1 to 4 by less than their run-to-run spread. On the beach, "
            "where no spread was measured, the crest's deviation from Green's law where h >= h0/2 went at 1 cm from "
            "7.7 / 11.2 / 12.5 % before abd3c7d to 13.1 / 10.6 / 13.9 % after it with two layers and 12.2 / 10.7 / "
@@ -269,11 +276,21 @@ def _pct(v):
     return "" if v is None else f"{v:.1%}"
 
 
-CASES = (("pareto_dam_break", "1, dam break", "dam_break_martin_moyce.toml", "the paper's settings: `--variant paper`"),
-         ("pareto_issa", "2, square column", "dam_break_issa.toml", "the paper's settings: `--variant paper`"),
+CASES = (("pareto_dam_break", "1, dam break", "dam_break_martin_moyce.toml",
+          "uses it; the paper's settings: `--variant paper`"),
+         ("pareto_issa", "2, square column", "dam_break_issa.toml", "uses it; the paper's settings: `--variant paper`"),
          ("pareto_flap", "3, flap wavemaker", "flap_waves.toml", None),
-         ("pareto_solitary", "4, solitary wave", "solitary_piston.toml", "h0/20: `--variant fine`"),
+         ("pareto_solitary", "4, solitary wave", "solitary_piston.toml", "uses it; h0/20: `--variant fine`"),
          ("pareto_beach", "5-7, breaking on a beach", "solitary_beach.toml", None))
+
+
+def _flap_shipped_words():
+    """Why the flap deck stays at d/20 where d/15 is the chart's cheapest point: the CFL ensembles' errors."""
+    d20, d15 = ((_load(f) or {}).get("ensemble_stats") for f in ("flap_waves_default.json", "flap_waves_d15.json"))
+    r = {k: f"{v['H_error_max']['min']:.1%}-{v['H_error_max']['max']:.1%}"
+         for k, v in (("20", d20), ("15", d15)) if v}
+    return "stays at d/20" if len(r) < 2 else (f"stays at d/20, whose worst height errors over three CFLs ({r['20']}) keep more margin than d/15's "
+            f"({r['15']}, `flap_waves_d15.json`): `--set particles.dx=0.266667` for the cheaper run")
 
 
 def _cheapest_section():
@@ -287,7 +304,7 @@ def _cheapest_section():
         goal = ", ".join(f"{q.get('label', q['column'])} <= {_pct(q['goal'])}"
                          for q in res.get("requirement", [])).replace("|", "\\|")
         c = res.get("cheapest_meeting_requirement")
-        shipped = (f"uses it; {variant}" if c and variant else
+        shipped = (variant if c and variant else _flap_shipped_words() if c and name == "pareto_flap" else
                    "keeps its settings: no point swept meets the goal")
         out.append(f"| {case} | {goal} | " + (f"`{c['point'].rsplit('-', 1)[0]}`" if c else "none") + " | "
                    + (f"{c['step_wall_s']:.1f} s" if c else "") + f" | `decks/{deck}` {shipped} |")
