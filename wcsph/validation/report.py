@@ -276,21 +276,21 @@ def _pct(v):
     return "" if v is None else f"{v:.1%}"
 
 
+def _flap_shipped_words():
+    """Why the flap deck stays at d/20 where d/15 is the chart's cheapest point: the CFL ensembles' errors."""
+    st = {k: (_load(f"flap_waves_{f}.json") or {}).get("ensemble_stats") for k, f in (("20", "default"), ("15", "d15"))}
+    r = {k: f"{v['H_error_max']['min']:.1%}-{v['H_error_max']['max']:.1%}" for k, v in st.items() if v}
+    return "stays at d/20" if len(r) < 2 else (
+        f"stays at d/20, whose worst height errors over three CFLs ({r['20']}) keep more margin than d/15's "
+        f"({r['15']}, `flap_waves_d15.json`): `--set particles.dx=0.266667` for the cheaper run")
+
+
 CASES = (("pareto_dam_break", "1, dam break", "dam_break_martin_moyce.toml",
           "uses it; the paper's settings: `--variant paper`"),
          ("pareto_issa", "2, square column", "dam_break_issa.toml", "uses it; the paper's settings: `--variant paper`"),
-         ("pareto_flap", "3, flap wavemaker", "flap_waves.toml", None),
+         ("pareto_flap", "3, flap wavemaker", "flap_waves.toml", _flap_shipped_words),
          ("pareto_solitary", "4, solitary wave", "solitary_piston.toml", "uses it; h0/20: `--variant fine`"),
          ("pareto_beach", "5-7, breaking on a beach", "solitary_beach.toml", None))
-
-
-def _flap_shipped_words():
-    """Why the flap deck stays at d/20 where d/15 is the chart's cheapest point: the CFL ensembles' errors."""
-    d20, d15 = ((_load(f) or {}).get("ensemble_stats") for f in ("flap_waves_default.json", "flap_waves_d15.json"))
-    r = {k: f"{v['H_error_max']['min']:.1%}-{v['H_error_max']['max']:.1%}"
-         for k, v in (("20", d20), ("15", d15)) if v}
-    return "stays at d/20" if len(r) < 2 else (f"stays at d/20, whose worst height errors over three CFLs ({r['20']}) keep more margin than d/15's "
-            f"({r['15']}, `flap_waves_d15.json`): `--set particles.dx=0.266667` for the cheaper run")
 
 
 def _cheapest_section():
@@ -304,7 +304,7 @@ def _cheapest_section():
         goal = ", ".join(f"{q.get('label', q['column'])} <= {_pct(q['goal'])}"
                          for q in res.get("requirement", [])).replace("|", "\\|")
         c = res.get("cheapest_meeting_requirement")
-        shipped = (variant if c and variant else _flap_shipped_words() if c and name == "pareto_flap" else
+        shipped = ((variant() if callable(variant) else variant) if c and variant else
                    "keeps its settings: no point swept meets the goal")
         out.append(f"| {case} | {goal} | " + (f"`{c['point'].rsplit('-', 1)[0]}`" if c else "none") + " | "
                    + (f"{c['step_wall_s']:.1f} s" if c else "") + f" | `decks/{deck}` {shipped} |")
