@@ -118,7 +118,7 @@ def test_refuses_to_overwrite_an_earlier_run(small_run):
     out, _ = small_run
     before = (out / "run.json").read_bytes()
     r = wcsph("run", DAM, *SMALL, "--out", str(out))
-    assert r.returncode == 1 and "--force" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 2 and "--force" in r.stderr and "Traceback" not in r.stderr
     assert (out / "run.json").read_bytes() == before
 
 
@@ -193,3 +193,48 @@ def test_compare_without_a_reference_or_a_run_exits_2(small_run, tmp_path):
     (run / "resolved.toml").write_text(text.split("[reference]")[0])
     r = wcsph("compare", str(run))
     assert r.returncode == 2 and "names no [reference]" in r.stderr
+
+
+def test_a_users_file_named_like_a_gauge_is_not_overwritten_without_force(tmp_path):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "surge_front.csv").write_text("my own data\n")
+    r = wcsph("run", DAM, *SMALL, "--out", str(out))
+    assert r.returncode == 2 and "surge_front.csv" in r.stderr and "--force" in r.stderr
+    assert (out / "surge_front.csv").read_text() == "my own data\n" and sorted(p.name for p in out.iterdir()) == [
+        "surge_front.csv"]
+
+
+@pytest.mark.parametrize("args,key,fragment", [
+    (["--set", "derived.c0=1.0"], "derived.c0", "physics.eos.coef"),
+    (["--set", "physics.viscosity.kind=none"], "physics.viscosity.alpha",
+     "--set 'physics.viscosity={kind = \"none\"}'"),
+    (["--set", 'name=""'], "name", "must be a file name"),
+    (["--set", 'name="../../elsewhere"'], "name", "must be a file name"),
+    (["--set", 'gauges[0].name="a/b"'], "gauges[0].name", "must be a file name"),
+    (["--set", 'gauges[0].name="removed"'], "gauges[0].name", "removed.csv"),
+])
+def test_overrides_that_would_be_ignored_or_misread_are_refused(tmp_path, args, key, fragment):
+    r = wcsph("run", DAM, *SMALL, *args, "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and key in r.stderr and fragment in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_check_validates_every_variant_and_names_it(tmp_path):
+    text = open(DAM).read().replace("[variants.paper]", '[variants.paper]\n"time.cfll" = 0.3', 1)
+    assert text != open(DAM).read()
+    deck = tmp_path / "deck.toml"
+    deck.write_text(text)
+    r = wcsph("check", str(deck))
+    assert r.returncode == 2 and "variants.paper: time.cfll" in r.stderr and "did you mean 'cfl'" in r.stderr
+    r = wcsph("run", str(deck), "--variant", "paper", "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and "--variant paper" in r.stderr and not (tmp_path / "out").exists()
+
+
+def test_compare_on_a_run_too_short_to_score_is_one_clear_line(tmp_path):
+    out = tmp_path / "short"
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.005", "--set", "output.every=0.005", "--out",
+                 str(out), "--quiet").returncode == 0
+    r = wcsph("compare", str(out))
+    assert r.returncode == 1 and "cannot be scored" in r.stderr and "t_end = 0.005" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and "Warning" not in r.stderr and not (out / "metrics.json").exists()

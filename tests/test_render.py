@@ -117,13 +117,16 @@ def test_output_names():
     (["--time", "0.01", "--field", "vorticity"], "--field"),
     (["--time", "0.01", "--clim", "5", "1"], "--clim"),
     (["--time", "0.01", "--window", "0.1", "0.0", "0", "0.1"], "--window"),
+    (["--time", "0.01", "--window", "5", "6", "5", "6"], "--window"),  # holds no particle: no blank picture
 ])
 def test_errors_exit_2_naming_the_option(run_dir, tmp_path, args, key):
     target = tmp_path if key == "RUN_DIR" else run_dir
+    before = sorted(p.name for p in target.iterdir())
     r = wcsph("render", str(target), *args)
     assert r.returncode == 2, (r.stdout, r.stderr)
-    assert key in r.stderr
+    assert key in r.stderr and r.stderr.startswith("error:")  # a command line's mistake, not the deck's
     assert "Traceback" not in r.stderr + r.stdout
+    assert sorted(p.name for p in target.iterdir()) == before
 
 
 def test_missing_run_dir_exits_2(tmp_path):

@@ -184,3 +184,37 @@ def test_resume_accepts_a_checkpoint_from_before_a_new_deck_key_at_its_default(t
     r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--resume", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
     assert json.loads((out / "run.json").read_text())["t"] >= 0.02 - 1e-9
+
+
+def test_max_steps_stops_with_its_own_code_and_resumes(tmp_path):
+    """time.max_steps is a stop, not a blow-up: exit 6, a checkpoint, and --resume with more steps goes on."""
+    out = tmp_path / "run"
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", "time.max_steps=5", "--out", str(out))
+    info = json.loads((out / "run.json").read_text())
+    assert r.returncode == 6 and "stopped: time.max_steps = 5" in r.stderr and "unstable" not in r.stderr, r.stderr
+    assert info["status"] == "step_limit" and info["steps"] == 5 and info["health"]["class"] == "stable"
+    assert (out / "checkpoint.npz").exists() and "Traceback" not in r.stderr
+    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--resume", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "run.json").read_text())["status"] == "done"
+
+
+def test_resume_refuses_a_t_end_already_reached_and_keeps_the_run(tmp_path):
+    out = tmp_path / "run"
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--out", str(out), "--quiet").returncode == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    for t_end in ("0.02", "0.01"):  # nothing to do; and back in time
+        r = wcsph("run", DAM, *SMALL, "--set", f"time.t_end={t_end}", "--resume", str(out))
+        assert r.returncode == 2 and "time.t_end" in r.stderr and "already at t" in r.stderr, r.stderr
+        assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_resumed_run_keeps_the_health_samples_before_its_checkpoint(tmp_path):
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.03", "--out", str(straight), "--quiet").returncode == 0
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.015", "--out", str(split), "--quiet").returncode == 0
+    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.03", "--resume", str(split), "--quiet").returncode == 0
+    a, b = (json.loads((d / "run.json").read_text())["health"] for d in (straight, split))
+    assert b["samples"] == a["samples"] > 3
+    assert b["pressure_noise_mean"] == pytest.approx(a["pressure_noise_mean"], rel=1e-9)
+    assert b["pressure_noise_max"] == pytest.approx(a["pressure_noise_max"], rel=1e-9)

@@ -26,7 +26,7 @@ def _motion_deck(tmp_path, text, motion="piston"):
 @pytest.mark.parametrize("text,fragment", [
     ("x,t\n0,0\n1,0.1\n", "header 't,x'"),
     ("t,x\n0,0\n", "at least two data rows"),
-    ("t,x\n0,0\n1,abc\n", "data row 3 '1,abc': two numbers expected"),
+    ("t,x\n0,0\n1,abc\n", "line 3 '1,abc': two numbers expected"),
     ("t,x\n0,0\n1,nan\n", "values must be finite"),
     ("t,x\n0,0\n1,0.1\n1,0.2\n", "time must increase strictly"),
     ("t,x\n0,0\n1,0.1,7\n", "two numbers expected"),
@@ -59,6 +59,58 @@ def test_motion_file_interpolates_and_resolved_path_is_absolute(tmp_path):
     assert law.at(10.0) == (0.1, 0.0)
     scene = build(deck, tmp_path)
     assert resolved(deck, scene.derived)["wavemaker"]["path"] == str(tmp_path / "motion.csv")
+
+
+@pytest.mark.parametrize("motion,first,moved", [("piston", 0.3, 0.3), ("flap", 0.2, 0.45 * math.sin(0.2))])
+def test_motion_that_does_not_start_at_zero_is_refused(tmp_path, motion, first, moved):
+    """The paddle is built upright at x0: a motion starting elsewhere would jump it into the water at t = 0."""
+    col = "x" if motion == "piston" else "theta"
+    deck = _motion_deck(tmp_path, f"t,{col}\n0,{first}\n1,{first}\n", motion)
+    with pytest.raises(DeckError) as e:
+        build(deck, tmp_path)
+    msg = e.value.render()
+    assert msg.startswith("wavemaker.path") and "must start at 0" in msg and f"{moved:.4g} m" in msg, msg
+    build(_motion_deck(tmp_path, f"t,{col}\n0,0\n1,{first}\n", motion), tmp_path)  # from 0: accepted
+
+
+def test_motion_file_line_numbers_count_comments_and_a_byte_order_mark_is_read(tmp_path):
+    deck = _motion_deck(tmp_path, "\ufeff# from the lab\nt,x\n0,0\n# a note\n1,abc\n")
+    with pytest.raises(DeckError) as e:
+        build(deck, tmp_path)
+    assert "line 5 '1,abc'" in e.value.render()
+    law = make_law(_motion_deck(tmp_path, "\ufefft,x\n0,0\n1,0.1\n").wavemaker, 9.81, tmp_path)
+    assert law.at(0.5) == pytest.approx((0.05, 0.1))
+
+
+def test_resolved_motion_path_is_absolute_from_a_relative_deck_folder(tmp_path, monkeypatch):
+    deck = _motion_deck(tmp_path, "t,x\n0,0\n1,0.1\n")
+    monkeypatch.chdir(tmp_path.parent)
+    scene = build(deck, tmp_path.name)  # as `wcsph run name/deck.toml` passes the deck's folder
+    path = resolved(deck, scene.derived)["wavemaker"]["path"]
+    assert path == str(tmp_path / "motion.csv") and (tmp_path / "motion.csv").samefile(path)
+
+
+def test_paddle_whose_foot_leaves_the_bed_is_refused():
+    data = read_toml(SOL)
+    data["wavemaker"]["x0"] = -0.5  # the bed starts at x = -0.3: water would drain under the paddle
+    data["fluid"][0]["x"][0] = -0.5
+    with pytest.raises(DeckError) as e:
+        build(validate(data, ["particles.dx=0.05"]))
+    assert e.value.render().startswith("wavemaker.x0 = -0.5") and "drain under it" in e.value.render()
+
+
+def test_wave_beyond_what_exists_is_refused_and_inconsistent_depth_warns():
+    with pytest.raises(DeckError) as e:
+        build(validate(read_toml(SOL), ["particles.dx=0.05", "wavemaker.height=0.2"]))  # H0/h0 = 1
+    assert "wavemaker.height" in e.value.render() and "0.83" in e.value.render()
+    scene = build(validate(read_toml(SOL), ["particles.dx=0.05", "wavemaker.depth=0.3"]))
+    assert any(w.startswith("wavemaker.depth = 0.3") and "0.2 m deep" in w for w in scene.warnings), scene.warnings
+    data = read_toml(DECKS / "flap_waves.toml")
+    del data["gauges"][1]  # its mass window would reach the larger stroke
+    flap = validate(data, ["particles.dx=0.4", "wavemaker.height=2.9"])  # Miche: 2.75 m for T = 4.7 s in 4 m
+    assert any("Miche" in w for w in build(flap).warnings)
+    assert not any("Miche" in w for w in build(validate(read_toml(DECKS / "flap_waves.toml"),
+                                                         ["particles.dx=0.4"])).warnings)
 
 
 @pytest.mark.parametrize("motion", ["piston", "flap"])

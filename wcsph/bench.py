@@ -182,6 +182,7 @@ def long_run(steps, out):
     """Memory and file growth over a long run (the coarse dam break sloshing for ~1e5 steps)."""
     import wcsph  # noqa: F401
     from wcsph.deck_load import load_deck
+    from wcsph.errors import StepLimit
     from wcsph.progress import Reporter
     from wcsph.scene import build
     from wcsph.simulation import Run
@@ -203,9 +204,8 @@ def long_run(steps, out):
     rep = Probe("quiet")
     try:
         Run(build(deck), out, rep).run()
-    except Exception as e:  # the max_steps stop ends the loop on purpose
-        if "max_steps" not in str(e):
-            raise
+    except StepLimit:  # the max_steps stop ends the loop on purpose
+        pass
     rows = rep.rows
     half = len(rows) // 2
     grow = (rows[-1][2] - rows[half][2]) / 2**20

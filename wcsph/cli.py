@@ -10,7 +10,8 @@
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
 unstable, 4 stopped by SIGINT/SIGTERM with a checkpoint written, 5 a file
-could not be written (disk full, no permission), 1 anything else.  Errors are one clear message, never a traceback
+could not be written (disk full, no permission), 6 stopped at time.max_steps
+with a checkpoint written, 1 anything else.  Errors are one clear message, never a traceback
 (set WCSPH_DEBUG=1 to see one).
 """
 import json
@@ -20,7 +21,7 @@ from pathlib import Path
 
 import click
 
-from wcsph.errors import DeckError, InstabilityError, Interrupted
+from wcsph.errors import DeckError, InstabilityError, Interrupted, ScoreError, StepLimit
 
 SET_HELP = "override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal)"
 
@@ -36,17 +37,27 @@ def _guard(fn):
     def wrapper(*args, **kwargs):
         try:
             return fn(*args, **kwargs)
-        except DeckError as e:
-            _fail("deck error:\n" + "\n".join("  " + line for line in e.render().splitlines()), 2)
+        except DeckError as e:  # a command line's own mistake (--time, RUN_DIR) is no deck's
+            label = "deck error" if any(not (str(k).startswith("-") or str(k).isupper()) for k, _, _ in e.problems) \
+                else "error"
+            _fail(f"{label}:\n" + "\n".join("  " + line for line in e.render().splitlines()), 2)
         except InstabilityError as e:
             _fail(f"error: run {e}", 3)
         except Interrupted as e:
             _fail(f"interrupted: {e}", 4)
+        except StepLimit as e:
+            _fail(f"stopped: {e}", 6)
+        except ScoreError as e:
+            _fail(f"error: {e}", 1)
         except KeyboardInterrupt:
             _fail("interrupted", 130)
+        except BrokenPipeError:  # stdout closed by a pager or `head`: nothing more to say, nowhere to say it
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            sys.exit(1)
         except OSError as e:
             where = f" {e.filename}" if e.filename else ""
-            _fail(f"error: cannot write{where}: {e.strerror or e}; the last checkpoint is intact", 5)
+            kept = "; the last checkpoint is intact" if fn.__name__ == "run" else ""
+            _fail(f"error: cannot write{where}: {e.strerror or e}{kept}", 5)
         except SystemExit:
             raise
         except Exception as e:  # noqa: BLE001 - the promise is: no traceback, exit 1
@@ -81,18 +92,20 @@ def _prepare_out(out, deck, force, resume):
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         _fail(f"error: cannot create {out}: {e.strerror}", 5)
-    ours = [out / f for f in OWN_FILES if (out / f).exists()]
+    # every file this run would write, where one is there already (a gauge's CSV may be a user's own file)
+    ours = [p for p in [out / f for f in OWN_FILES] + sorted(out.glob("particles_*.vtu"))
+            + [out / f"{g.name}.csv" for g in deck.gauges] if p.exists()]
     if resume:
         if not (out / "checkpoint.npz").exists():
             _fail(f"error: --resume {out}: no checkpoint.npz there", 2)
         return
     if ours and not force:
-        _fail(f"error: {out} holds an earlier run ({ours[0].name}); use --force to replace it "
-              f"or --out to choose another folder", 1)
+        _fail(f"error: {out} holds files this run would write ({', '.join(p.name for p in ours[:3])}"
+              f"{', ...' if len(ours) > 3 else ''}): an earlier run's; use --force to replace them "
+              f"or --out to choose another folder", 2)
     if force:
-        for path in ours + sorted(out.glob("particles_*.vtu")) + [out / f"{g.name}.csv" for g in deck.gauges]:
-            if path.exists():
-                path.unlink()
+        for path in ours:
+            path.unlink()
     probe = out / ".wcsph-write-test"
     try:
         probe.write_text("")
@@ -135,10 +148,12 @@ def run(deck, sets, variant, out, force, resume, quiet, progress):
 @click.option("--variant", default=None, metavar="NAME", help=VARIANT_HELP)
 @_guard
 def check(deck, sets, variant):
-    """Validate DECK and print what a run would be, without running it."""
+    """Validate DECK (and each of its [variants]) and print what a run would be, without running it."""
+    from wcsph.deck_load import check_variants
     from wcsph.scene import build
 
     d = _load(deck, sets, variant)
+    check_variants(deck)
     scene = build(d, deck.parent)
     k = scene.derived
     rows = [
@@ -152,8 +167,8 @@ def check(deck, sets, variant):
         ("mass", f"{k.mass_fluid:.6g} kg/m (fluid particle, rho0 dx^2)"),
         ("first dt", f"{k.dt0:.4g} s (CFL {d.time.cfl:g}, {d.time.dt_criterion})"),
         ("steps", f"~{k.steps_estimate:,} to t_end = {d.time.t_end:g} s"),
-        ("frames", f"{int(d.time.t_end / d.output.every) + 1} (every {d.output.every:g} s)"
-                   + ("" if d.output.enabled else ", output disabled")),
+        ("frames", f"{int(d.time.t_end / d.output.every) + 1} (every {d.output.every:g} s)" if d.output.enabled
+                   else f"none (output disabled; health checked every {d.output.every:g} s)"),
         ("domain", "x {:.4g}..{:.4g}, y {:.4g}..{:.4g} m".format(*k.domain)),
     ]
     for key, value in rows:

@@ -7,10 +7,14 @@ The deck's ``[reference]`` table says what to compare (``kind``):
   breaking     breaking point, breaker type and Green's law shoaling of a solitary wave on a beach
 The numbers are printed and written to ``RUN/metrics.json`` (atomically).
 """
+import json
+import warnings
 from pathlib import Path
 
+import numpy as np
+
 from wcsph.deck_load import load_deck
-from wcsph.errors import MISSING, DeckError
+from wcsph.errors import MISSING, DeckError, ScoreError
 from wcsph.io import atomic
 
 
@@ -51,6 +55,24 @@ def compare(run_dir):
     ref = deck.reference
     if ref is None:
         raise DeckError(("reference", MISSING, "the run's deck names no [reference] to compare with"))
+    try:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # empty means of a short run: reported below
+            metrics = _score(run_dir, deck, ref)
+    except (ValueError, IndexError, KeyError, ZeroDivisionError, TypeError, OSError) as e:
+        try:
+            info = json.loads((run_dir / "run.json").read_text())
+            how = f"it ended ({info.get('status')}) at t = {info.get('t', float('nan')):.4g} s of time.t_end = {deck.time.t_end:g} s"
+        except (OSError, ValueError):
+            how = "it has no readable run.json"
+        raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: {how}, too "
+                         f"few data for it ({type(e).__name__}: {e})") from None
+    out = dict(reference=ref.model_dump(), metrics=metrics)
+    atomic.write_json(run_dir / "metrics.json", out)
+    return out
+
+
+def _score(run_dir, deck, ref):
     if ref.kind == "surge_front":
         metrics = _surge(run_dir, deck, ref)
     elif ref.kind == "solitary":
@@ -66,6 +88,4 @@ def compare(run_dir):
             metrics["Hb_over_hb_vs_grilli"] = metrics["Hb_over_hb"] / metrics["grilli_Hb_over_hb"]
     else:
         metrics = _wave_height(run_dir, deck, ref)
-    out = dict(reference=ref.model_dump(), metrics=metrics)
-    atomic.write_json(run_dir / "metrics.json", out)
-    return out
+    return metrics

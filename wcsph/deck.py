@@ -14,7 +14,7 @@ from typing import Any, Annotated, Literal, Optional, Union
 from pydantic import Field, Strict
 
 from wcsph.deck_physics import Physics  # the [physics] table
-from wcsph.deck_types import Bool, Ends, Float, Fraction, Model, NonNeg, Pair, Pos, Span, Text
+from wcsph.deck_types import Bool, Ends, Float, Fraction, Model, Name, NonNeg, Pair, Pos, Span, Text
 
 
 # --- particles -------------------------------------------------------------------------------
@@ -186,7 +186,7 @@ class SurgeFront(Model):
     """Leading edge of the fluid: max x of fluid particles + dx/2, written as CSV."""
 
     kind: Literal["surge_front"]
-    name: Text = "surge_front"
+    name: Name = "surge_front"
     every: Pos = Field(description="physical time between samples [s]")
 
 
@@ -199,7 +199,7 @@ class Elevation(Model):
     """Free-surface elevation above still water at x (NaN when dry); theory beside it when a wavemaker gives one."""
 
     kind: Literal["elevation"]
-    name: Text
+    name: Name
     every: Pos
     x: Float = Field(description="gauge position [m]")
     level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
@@ -215,7 +215,7 @@ class Probe(Model):
     """Pressure and velocity at a point (Shepard interpolation); moved into the fluid if placed on a wall."""
 
     kind: Literal["probe"]
-    name: Text
+    name: Name
     every: Pos
     x: Float
     y: Float
@@ -225,7 +225,7 @@ class Crest(Model):
     """Height above still water and position of the highest fluid particle (optionally within x = [x0, x1])."""
 
     kind: Literal["crest"]
-    name: Text = "crest"
+    name: Name = "crest"
     every: Pos
     x: Optional[Span] = None
     level: Optional[Float] = None
@@ -236,7 +236,7 @@ class Runup(Model):
     """Highest elevation above still water reached by fluid particles beyond x_from (the shoreline)."""
 
     kind: Literal["runup"]
-    name: Text = "runup"
+    name: Name = "runup"
     every: Pos
     x_from: Float
     level: Optional[Float] = None
@@ -282,7 +282,7 @@ Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReferen
 
 
 class Deck(Model):
-    name: Text
+    name: Name
     description: Text = ""
     particles: Particles
     fluid: Annotated[list[Fluid], Field(min_length=1)]

@@ -78,13 +78,13 @@ def read_toml(path):
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise DeckError((str(path), MISSING, "deck file not found")) from None
+        raise DeckError(("DECK", str(path), "deck file not found")) from None
     except (OSError, UnicodeDecodeError) as e:
-        raise DeckError((str(path), MISSING, f"cannot read the deck: {e}")) from None
+        raise DeckError(("DECK", str(path), f"cannot read the deck: {e}")) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise DeckError((str(path), MISSING, f"not valid TOML: {e}")) from None
+        raise DeckError(("DECK", str(path), f"not valid TOML: {e}")) from None
 
 
 def literal(value):
@@ -110,21 +110,54 @@ def variant_overrides(data, variant):
 def load_deck(path, overrides=(), variant=None):
     """Deck from a TOML file with a variant's and then ``key.path=value`` overrides applied."""
     data = read_toml(path)
-    if variant:
-        overrides = variant_overrides(data, variant) + list(overrides)
-    return validate(data, overrides)
+    if not variant:
+        return validate(data, overrides)
+    try:
+        return validate(data, variant_overrides(data, variant) + list(overrides))
+    except DeckError as e:
+        raise DeckError([(k, v, f"{a} (with --variant {variant}: the deck's [variants.{variant}] applied first)")
+                         for k, v, a in e.problems]) from None
+
+
+def check_variants(path):
+    """Validate the deck under each of its ``[variants]``; a DeckError names the variant of each problem."""
+    import copy
+
+    data = read_toml(path)
+    table = data.get("variants", {})
+    problems = []
+    for name in sorted(table) if isinstance(table, dict) else []:
+        try:
+            validate(copy.deepcopy(data), variant_overrides(data, name))
+        except DeckError as e:
+            problems += [(f"variants.{name}: {k}", v, a) for k, v, a in e.problems]
+    if problems:
+        raise DeckError(problems)
 
 
 def validate(data, overrides=()):
+    kinds = []  # tables whose kind an override switched: their other keys may belong to the former kind
     for item in overrides:
         if "=" not in item:
             raise DeckError((item, MISSING, "--set takes key.path=value"))
         key, text = item.split("=", 1)
-        apply_override(data, key.strip(), parse_value(text.strip()))
+        key = key.strip()
+        if key.split(".")[0] == "derived":
+            raise DeckError((key, text.strip(), "[derived] is what wcsph computes and writes into resolved.toml; "
+                             "it is ignored on load: set the deck key it comes from (c0: physics.eos.coef)"))
+        apply_override(data, key, parse_value(text.strip()))
+        if key.endswith(".kind"):
+            kinds.append((key[: -len(".kind")], text.strip()))
     try:
         return Deck.model_validate(data)
     except ValidationError as exc:
-        raise DeckError(_problems(exc)) from None
+        problems = _problems(exc)
+        for i, (path, value, msg) in enumerate(problems):
+            table, kind = next(((t, k) for t, k in kinds if path.startswith(t + ".")), (None, None))
+            if table is not None and msg.startswith("unknown key"):
+                problems[i] = (path, value, msg + f"; --set {table}.kind keeps the table's other keys: to switch "
+                               f"kind, set the whole table, e.g. --set '{table}={{kind = {literal(parse_value(kind))}}}'")
+        raise DeckError(problems) from None
 
 
 # --- error rendering ---------------------------------------------------------------------------
@@ -203,6 +236,9 @@ def _problems(exc):
             tags = ctx.get("expected_tags", "")
             tag = ctx.get("tag", value if not isinstance(value, dict) else value.get("kind", MISSING))
             out.append((path + ".kind", tag, f"kind must be one of {tags}"))
+        elif kind == "string_pattern_mismatch":
+            out.append((path, value, "must be a file name: letters, digits, '.', '_' and '-', starting with a letter "
+                        "or digit (it names the run's folder or a gauge's CSV)"))
         elif kind == "literal_error":
             out.append((path, value, f"must be one of {err.get('ctx', {}).get('expected', '')}"))
         else:

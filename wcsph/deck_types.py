@@ -23,6 +23,9 @@ def _ordered(v):
 
 Span = Annotated[Pair, AfterValidator(_ordered)]
 Text = Annotated[str, Strict()]
+#: a name that becomes a file or folder name (the run's runs/<name>/, a gauge's <name>.csv): no path
+FILE_NAME = r"^[A-Za-z0-9][A-Za-z0-9._-]*$"
+Name = Annotated[str, Strict(), Field(pattern=FILE_NAME, max_length=100)]
 Bool = Annotated[bool, Strict()]
 
 

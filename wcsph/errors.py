@@ -56,3 +56,20 @@ class Interrupted(Exception):
         self.signum = signum
         name = signal.Signals(signum).name
         super().__init__(f"stopped by {name} after finishing the step; checkpoint written, continue with --resume")
+
+
+class StepLimit(Exception):
+    """``time.max_steps`` was reached before ``time.t_end``: a frame and a checkpoint written.  Exit code 6."""
+
+    exit_code = 6
+
+    def __init__(self, step, time, max_steps):
+        self.step, self.time = step, time
+        super().__init__(f"time.max_steps = {max_steps} reached at step {step}, t = {time:.6g} s, before time.t_end; "
+                         f"checkpoint written, continue with --resume and a larger --set time.max_steps=...")
+
+
+class ScoreError(Exception):
+    """A run's data cannot be scored (too short, failed early).  Exit code 1, one line, no traceback."""
+
+    exit_code = 1

@@ -130,7 +130,7 @@ def segments_bbox(polylines):
     return pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()
 
 
-def _nearest_segment(x, y, polylines):
+def nearest_segment(x, y, polylines):
     """For each point: distance to the nearest wall segment, whether it lies left of it (the fluid
     side), and whether the nearest wall point is a free end of its polyline."""
     best = np.full(x.shape, np.inf)
@@ -154,7 +154,7 @@ def _nearest_segment(x, y, polylines):
 
 def signed_distance(x, y, polylines):
     """Distance from each point to the nearest wall segment, positive on the fluid (left) side."""
-    dist, left, _ = _nearest_segment(x, y, polylines)
+    dist, left, _ = nearest_segment(x, y, polylines)
     return np.where(left, dist, -dist)
 
 
@@ -166,7 +166,7 @@ def through_walls(x, y, polylines, depth):
     nearest segment is the first one found; inside the wedge outside a convex
     corner both agree.
     """
-    dist, left, free = _nearest_segment(x, y, polylines)
+    dist, left, free = nearest_segment(x, y, polylines)
     return ~left & (dist > depth) & ~free
 
 

@@ -208,6 +208,7 @@ def _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, time, pa
         walls[:] = False
 
     w, h = size
+    _quiet_vtk()
     plotter = pv.Plotter(off_screen=True, window_size=[w, h])
     try:
         plotter.set_background("white")
@@ -261,6 +262,15 @@ def _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, time, pa
         _write_png(plotter, path)
     finally:
         plotter.close()
+
+
+def _quiet_vtk():
+    """VTK's off-screen window without an X display prints a warning per picture although it draws them."""
+    try:
+        from vtkmodules.vtkCommonCore import vtkObject
+    except ImportError:  # an older VTK layout: keep its warnings
+        return
+    vtkObject.GlobalWarningDisplayOff()
 
 
 def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, clim=None,
@@ -322,11 +332,13 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
 
     cache = {}
     frames_data = []
+    span = []  # every frame's particles before the window cuts them, for the message if it holds none
     for c in choices:
         key = c.frame.path
         if key not in cache:
             pts, data = _read(key)
             values = _values(data, field, key)
+            span.append(pts[np.isfinite(pts).all(axis=1)])
             if window is not None:
                 inside = ((pts[:, 0] >= window[0]) & (pts[:, 0] <= window[1])
                           & (pts[:, 1] >= window[2]) & (pts[:, 1] <= window[3]))
@@ -334,6 +346,12 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
                 data = {k: v[inside] for k, v in data.items()}
             cache[key] = (pts, data, values)
         frames_data.append(cache[key])
+    if window is not None and not any(len(p) and (not fluid_only or np.any(d["kind"] == FLUID))
+                                      for p, d, _ in cache.values()):
+        a = np.concatenate(span)
+        raise DeckError(("--window", list(window), "no particle of the chosen frames lies inside it"
+                         + (f"; they span x {a[:, 0].min():.4g}..{a[:, 0].max():.4g}, y {a[:, 1].min():.4g}.."
+                            f"{a[:, 1].max():.4g} m" if len(a) else "")))
     if clim is None:
         clim = _colour_range(list(cache.values()), field)
 

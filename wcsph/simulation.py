@@ -15,7 +15,8 @@ On the frame schedule :class:`wcsph.health.Health` measures pressure noise and
 particles through walls; ``run.json["health"]`` classes the run stable, noisy,
 leaking or blown_up.
 SIGINT / SIGTERM finish the step, write a frame and a checkpoint, and raise
-:class:`Interrupted`.  ``resume=True`` continues from ``checkpoint.npz``.
+:class:`Interrupted`; reaching ``time.max_steps`` before ``t_end`` does the same and
+raises :class:`StepLimit`.  ``resume=True`` continues from ``checkpoint.npz``.
 """
 import signal
 import time
@@ -26,7 +27,7 @@ import tomli_w
 
 from wcsph import _jit
 from wcsph.checks import QUANTITY, first_bad
-from wcsph.errors import DeckError, InstabilityError, Interrupted
+from wcsph.errors import DeckError, InstabilityError, Interrupted, StepLimit
 from wcsph.gauges import make_gauges
 from wcsph.health import LEAK, Health
 from wcsph.io import atomic, checkpoint
@@ -107,6 +108,7 @@ class Run:
         meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame,
                     gauges={g.gauge.name: g.next_t for g in gauges}, pvd=self.pvd.entries,
                     step_wall=self.step_wall, resolved=resolved(self.deck, self.d),
+                    health=dict(noise=[float(v) for v in self.health.noise], leaked=list(self.health.leaked)),
                     outflow=self.outflow.counts() if self.outflow is not None else None)
         checkpoint.write(self.out / checkpoint.NAME, arrays, meta)
 
@@ -145,6 +147,11 @@ class Run:
                               f"time.max_steps may change on --resume") for k, a, b in diffs[:5]])
         solver.restore(arrays, meta["solver"])
         t_ck = solver.t
+        if self.deck.time.t_end <= t_ck * (1 + 1e-12):
+            raise DeckError(("time.t_end", self.deck.time.t_end, f"the run in {self.out} is already at t = {t_ck:.6g} s: "
+                             "pass a later --set time.t_end=... to continue it"))
+        past = meta.get("health") or {}  # the samples before the checkpoint (none in checkpoints before 2026-12-18)
+        self.health.noise, self.health.leaked = list(past.get("noise", [])), list(past.get("leaked", []))
         self.frames = meta["frames"]
         self.next_frame = meta["next_frame"]
         self.step_wall = meta["step_wall"]
@@ -218,8 +225,7 @@ class Run:
         try:
             while solver.t < t_end - 1e-12 * t_end:
                 if solver.step_no >= deck.time.max_steps:
-                    raise InstabilityError(solver.step_no, solver.t, -1, "step count", solver.step_no,
-                                           f"time.max_steps = {deck.time.max_steps} reached before t_end")
+                    raise StepLimit(solver.step_no, solver.t, deck.time.max_steps)
                 t_n = solver.t
                 t0 = time.perf_counter()
                 dt = solver.step()
@@ -275,12 +281,12 @@ class Run:
             self._info(solver, "failed", reason=str(exc), failed_step=exc.step, failed_particle=exc.particle,
                        failed_quantity=exc.quantity)
             raise
-        except Interrupted as exc:
+        except (Interrupted, StepLimit) as exc:
             rep.stop()
             if self.frames == 0 or self.pvd.entries[-1][0] != solver.t:
                 self._frame(solver)
             self._checkpoint(solver, gauges)
-            self._info(solver, "interrupted", reason=str(exc))
+            self._info(solver, "interrupted" if isinstance(exc, Interrupted) else "step_limit", reason=str(exc))
             raise
         rep.stop()
         self._checkpoint(solver, gauges)

@@ -14,6 +14,7 @@ r(t) is a cosine ramp over ``ramp_periods`` periods.  Every law is a pure
 function of time, so a resumed run places the paddle exactly as a straight one.
 """
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -110,7 +111,7 @@ class FromFile(Law):
         col = "x" if spec.motion == "piston" else "theta"
         path = Path(spec.path)
         if not path.is_absolute():
-            path = Path(deck_dir) / path
+            path = Path(os.path.abspath(Path(deck_dir) / path))  # absolute: resolved.toml runs from anywhere
         self.t, self.q = _read_motion(path, col)
         self.derived = dict(file=str(path), samples=int(self.t.size))
 
@@ -134,31 +135,31 @@ class FromFile(Law):
 def _read_motion(path, col):
     key = "wavemaker.path"
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
+        lines = path.read_text(encoding="utf-8-sig").splitlines()  # -sig: a spreadsheet's byte-order mark
     except FileNotFoundError:
         raise DeckError((key, str(path), "motion file not found")) from None
     except (OSError, UnicodeDecodeError) as e:
         raise DeckError((key, str(path), f"cannot read the motion file: {e}")) from None
-    rows = [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = [(n, ln.strip()) for n, ln in enumerate(lines, start=1) if ln.strip() and not ln.lstrip().startswith("#")]
     want = ["t", col]
-    if not rows or [c.strip() for c in rows[0].split(",")] != want:
+    if not rows or [c.strip() for c in rows[0][1].split(",")] != want:
         raise DeckError((key, str(path), f"the first non-comment row must be the header '{','.join(want)}'"))
     t, q = [], []
-    for n, row in enumerate(rows[1:], start=2):
+    for n, row in rows[1:]:
         parts = row.split(",")
         try:
             a, b = (float(p) for p in parts)
         except ValueError:
-            raise DeckError((key, str(path), f"data row {n} '{row}': two numbers expected")) from None
+            raise DeckError((key, str(path), f"line {n} '{row}': two numbers expected")) from None
         if not (math.isfinite(a) and math.isfinite(b)):
-            raise DeckError((key, str(path), f"data row {n} '{row}': values must be finite"))
+            raise DeckError((key, str(path), f"line {n} '{row}': values must be finite"))
         t.append(a), q.append(b)
     t, q = np.array(t), np.array(q)
     if t.size < 2:
         raise DeckError((key, str(path), "at least two data rows are needed"))
     if np.any(np.diff(t) <= 0):
-        i = int(np.argmax(np.diff(t) <= 0)) + 3
-        raise DeckError((key, str(path), f"time must increase strictly (data row {i})"))
+        n = rows[1 + int(np.argmax(np.diff(t) <= 0)) + 1][0]
+        raise DeckError((key, str(path), f"time must increase strictly (line {n})"))
     return t, q
 
 
