@@ -238,3 +238,18 @@ def test_compare_on_a_run_too_short_to_score_is_one_clear_line(tmp_path):
     r = wcsph("compare", str(out))
     assert r.returncode == 1 and "cannot be scored" in r.stderr and "t_end = 0.005" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr and "Warning" not in r.stderr and not (out / "metrics.json").exists()
+
+
+def test_a_missing_sweep_file_is_named_as_the_sweep(tmp_path):
+    r = wcsph("sweep", str(tmp_path / "nope.toml"))
+    assert r.returncode == 2 and "SWEEP" in r.stderr and "sweep file not found" in r.stderr, r.stderr
+
+
+def test_compare_names_a_missing_gauge_file(small_run, tmp_path):
+    import shutil
+
+    out = tmp_path / "copy"
+    shutil.copytree(small_run[0], out)
+    (out / "surge_front.csv").unlink()
+    r = wcsph("compare", str(out))
+    assert r.returncode == 1 and "surge_front.csv is missing" in r.stderr and "Traceback" not in r.stderr, r.stderr

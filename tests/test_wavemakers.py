@@ -71,6 +71,7 @@ def test_motion_that_does_not_start_at_zero_is_refused(tmp_path, motion, first, 
     msg = e.value.render()
     assert msg.startswith("wavemaker.path") and "must start at 0" in msg and f"{moved:.4g} m" in msg, msg
     build(_motion_deck(tmp_path, f"t,{col}\n0,0\n1,{first}\n", motion), tmp_path)  # from 0: accepted
+    build(_motion_deck(tmp_path, f"t,{col}\n0,1e-3\n1,{first}\n", motion), tmp_path)  # an offset of 0.05 dx too
 
 
 def test_motion_file_line_numbers_count_comments_and_a_byte_order_mark_is_read(tmp_path):
@@ -96,7 +97,21 @@ def test_paddle_whose_foot_leaves_the_bed_is_refused():
     data["fluid"][0]["x"][0] = -0.5
     with pytest.raises(DeckError) as e:
         build(validate(data, ["particles.dx=0.05"]))
-    assert e.value.render().startswith("wavemaker.x0 = -0.5") and "drain under it" in e.value.render()
+    assert e.value.render().startswith("wavemaker.x0 = -0.5") and "past the end of the wall" in e.value.render()
+    with pytest.raises(DeckError) as e:  # hovering above the bed: its height is the key to change
+        build(validate(read_toml(SOL), ["particles.dx=0.05", "wavemaker.y=[0.2, 0.45]"]))
+    assert e.value.render().startswith("wavemaker.y = [0.2, 0.45]") and "drain under it" in e.value.render()
+    build(validate(read_toml(SOL), ["particles.dx=0.04", "wavemaker.y=[-0.1, 0.45]"]))  # through the bed: sealed
+
+
+def test_a_checkpoint_with_the_motion_files_relative_path_still_resumes():
+    from wcsph.simulation import _differences
+
+    old = {"wavemaker": {"path": "motion.csv"}, "derived": {"wavemaker": {"file": "decks/motion.csv"}}}
+    now = {"wavemaker": {"path": "/home/u/decks/motion.csv"}, "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}}}
+    assert list(_differences(old, now)) == []
+    other = {"wavemaker": {"path": "/home/u/decks/other.csv"}, "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}}}
+    assert [k for k, _, _ in _differences(old, other)] == ["wavemaker.path"]
 
 
 def test_wave_beyond_what_exists_is_refused_and_inconsistent_depth_warns():
@@ -205,3 +220,13 @@ def test_coarse_solitary_wave(tmp_path, form):
     assert compare(tmp_path)["metrics"]["crest_ratio_10h"] == pytest.approx(r["crest_ratio_10h"])
     assert v_lo < r["celerity_ratio"] < v_hi
     assert r["profile_rms"] < prof
+
+
+def test_the_depth_at_the_paddle_is_the_bed_under_it_not_the_lowest_wall():
+    from wcsph.paddle_checks import _bed_under
+
+    walls = [np.array([[-0.2, 1.0], [-0.2, 0.0], [0.5, 0.0], [0.5, -0.1], [3.0, -0.1], [5.0, 0.5]])]
+    assert _bed_under(walls, 0.2, 0.3) == 0.0            # on the shelf
+    assert _bed_under(walls, 1.0, 0.3) == -0.1           # beyond the step
+    assert _bed_under(walls, 4.0, 0.3) == pytest.approx(0.2)  # on the slope
+    assert _bed_under(walls, 9.0, 0.3) is None

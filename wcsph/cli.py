@@ -149,12 +149,19 @@ def run(deck, sets, variant, out, force, resume, quiet, progress):
 @_guard
 def check(deck, sets, variant):
     """Validate DECK (and each of its [variants]) and print what a run would be, without running it."""
-    from wcsph.deck_load import check_variants
-    from wcsph.scene import build
+    from wcsph.deck_load import variant_decks
+    from wcsph.scene import build, cross_check, derive
 
     d = _load(deck, sets, variant)
-    check_variants(deck)
     scene = build(d, deck.parent)
+    problems = []
+    for name, other in variant_decks(deck, sets).items():  # each variant as `run --variant` would build it
+        try:
+            cross_check(other, derive(other, deck.parent), deck.parent)
+        except DeckError as e:
+            problems += [(f"variants.{name}: {k}", v, a) for k, v, a in e.problems]
+    if problems:
+        raise DeckError(problems)
     k = scene.derived
     rows = [
         ("deck", d.name),

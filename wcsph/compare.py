@@ -59,7 +59,10 @@ def compare(run_dir):
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # empty means of a short run: reported below
             metrics = _score(run_dir, deck, ref)
-    except (ValueError, IndexError, KeyError, ZeroDivisionError, TypeError, OSError) as e:
+    except FileNotFoundError as e:
+        raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: "
+                         f"{Path(e.filename).name if e.filename else e} is missing") from None
+    except (ValueError, IndexError, ZeroDivisionError) as e:  # empty or too short records
         try:
             info = json.loads((run_dir / "run.json").read_text())
             how = f"it ended ({info.get('status')}) at t = {info.get('t', float('nan')):.4g} s of time.t_end = {deck.time.t_end:g} s"

@@ -73,18 +73,20 @@ def apply_override(data, path, value):
         raise DeckError((path, value, f"'{last}' is not inside a table"))
 
 
-def read_toml(path):
+def read_toml(path, what="DECK"):
+    """The TOML file at ``path`` as a dict; errors name it as the command line's ``what`` (DECK, SWEEP)."""
     path = Path(path)
+    noun = what.lower()
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise DeckError(("DECK", str(path), "deck file not found")) from None
+        raise DeckError((what, str(path), f"{noun} file not found")) from None
     except (OSError, UnicodeDecodeError) as e:
-        raise DeckError(("DECK", str(path), f"cannot read the deck: {e}")) from None
+        raise DeckError((what, str(path), f"cannot read the {noun} file: {e}")) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise DeckError(("DECK", str(path), f"not valid TOML: {e}")) from None
+        raise DeckError((what, str(path), f"not valid TOML: {e}")) from None
 
 
 def literal(value):
@@ -112,27 +114,31 @@ def load_deck(path, overrides=(), variant=None):
     data = read_toml(path)
     if not variant:
         return validate(data, overrides)
+    sets = variant_overrides(data, variant)
     try:
-        return validate(data, variant_overrides(data, variant) + list(overrides))
-    except DeckError as e:
-        raise DeckError([(k, v, f"{a} (with --variant {variant}: the deck's [variants.{variant}] applied first)")
-                         for k, v, a in e.problems]) from None
+        return validate(data, sets + list(overrides))
+    except DeckError as e:  # name the variant where its own keys are the trouble
+        keys = tuple(item.split("=", 1)[0] for item in sets)
+        raise DeckError([(k, v, f"{a} (from --variant {variant}: the deck's [variants.{variant}])"
+                          if str(k).startswith(keys) else a) for k, v, a in e.problems]) from None
 
 
-def check_variants(path):
-    """Validate the deck under each of its ``[variants]``; a DeckError names the variant of each problem."""
+def variant_decks(path, overrides=()):
+    """{name: Deck} of every ``[variants]`` entry (then ``overrides``) of the deck at ``path``; a DeckError
+    names the variant of each problem."""
     import copy
 
     data = read_toml(path)
     table = data.get("variants", {})
-    problems = []
+    decks, problems = {}, []
     for name in sorted(table) if isinstance(table, dict) else []:
         try:
-            validate(copy.deepcopy(data), variant_overrides(data, name))
+            decks[name] = validate(copy.deepcopy(data), variant_overrides(data, name) + list(overrides))
         except DeckError as e:
             problems += [(f"variants.{name}: {k}", v, a) for k, v, a in e.problems]
     if problems:
         raise DeckError(problems)
+    return decks
 
 
 def validate(data, overrides=()):

@@ -15,7 +15,7 @@ class DeckError(Exception):
     def render(self):
         lines = []
         for path, value, allowed in self.problems:
-            shown = "(missing)" if value is _MISSING else repr(value)
+            shown = "(missing)" if value is _MISSING else str(value).lower() if isinstance(value, bool) else repr(value)
             if isinstance(shown, str) and len(shown) > 80:
                 shown = shown[:77] + "..."
             lines.append(f"{path or '<deck>'} = {shown}: {allowed}")

@@ -19,6 +19,7 @@ from wcsph.errors import DeckError
 from wcsph.gauge_setup import check_mass_gauges, place_probes
 from wcsph.kernels import KERNELS
 from wcsph.outflow import NAME as REMOVED
+from wcsph.paddle_checks import check_wavemaker
 from wcsph.physics.eos import density_from_pressure, tait_B
 from wcsph.state import State
 from wcsph.timestep import first_step_estimate
@@ -213,7 +214,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
             problems.append(("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
-    problems += _check_wavemaker(deck, d, warnings, deck_dir)
+    problems += check_wavemaker(deck, d, warnings, deck_dir, wall_lines(deck), [_fluid_rect(f, deck) for f in deck.fluid])
     if deck.domain is not None and deck.domain.periodic_x:
         period = deck.domain.x[1] - deck.domain.x[0]
         if abs(period / dx - round(period / dx)) > 1e-6:
@@ -265,70 +266,6 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     if problems:
         raise DeckError(problems)
     return warnings
-
-
-def _check_wavemaker(deck, d, warnings, deck_dir):
-    w = deck.wavemaker
-    if w is None:
-        return []
-    problems = []
-    xmin, xmax, ymin, ymax = d.domain
-    s = d.dx if deck.boundaries.layout == "lattice" else 0.5 * d.dx
-    back = deck.boundaries.layers * s + d.dx
-    law = make_law(w, d.g, deck_dir)
-    lo, hi = law.swept()
-    start = law.at(0.0)[0]  # the paddle is built at x0 (upright) and moves by the law from its first instant
-    shift = start if law.motion == "piston" else (w.y[1] - w.y[0]) * math.sin(start)
-    if abs(shift) > 0.01 * d.dx:
-        what = f"x = {start:g} m" if law.motion == "piston" else f"theta = {start:g} rad"
-        problems.append(("wavemaker.path" if w.kind == "file" else "wavemaker", getattr(w, "path", w.kind),
-                         f"the motion starts at {what}, moving the paddle {shift:.4g} m from wavemaker.x0 = {w.x0:g} m "
-                         f"at t = 0; it must start at 0 (the paddle is built at x0): subtract the first value from "
-                         f"the column (and add it to x0 for a piston)"))
-    if d.wavemaker.get("motion") == "flap":
-        if max(abs(lo), abs(hi)) > math.radians(60):
-            problems.append(("wavemaker", w.kind, f"the flap would swing to {math.degrees(max(abs(lo), abs(hi))):.0f} deg; "
-                             "at most 60 deg is allowed"))
-        reach = (w.y[1] - w.y[0]) * math.sin(max(abs(lo), abs(hi)))
-        lo, hi = -reach, reach
-    if w.x0 + lo - back < xmin or w.x0 + hi > xmax:
-        flap = d.wavemaker.get("motion") == "flap"  # its reach grows with its height y, a piston's with the stroke
-        problems.append(("wavemaker.y" if flap else "wavemaker.x0", w.y if flap else w.x0,
-                         f"the paddle {'(hinged at x0 = ' + format(w.x0, 'g') + ' m) ' if flap else ''}sweeps "
-                         f"x = {w.x0 + lo - back:.4g}..{w.x0 + hi:.4g} m, outside the domain x = {xmin:.4g}..{xmax:.4g} m"))
-    foot = np.linspace(w.x0 + lo, w.x0 + hi, 41) if law.motion == "piston" else np.array([w.x0])
-    gap = geometry.nearest_segment(foot, np.full(foot.shape, w.y[0]), wall_lines(deck))[0]
-    if gap.max() > d.dx + 1e-9:
-        k = int(np.argmax(gap))
-        problems.append(("wavemaker.x0", w.x0, f"the paddle's foot (y = {w.y[0]:g} m) comes {gap[k]:.4g} m from the "
-                         f"nearest wall at x = {foot[k]:.4g} m: water would drain under it; a wall (the bed) must run "
-                         f"within dx = {d.dx:g} m of the foot over its whole travel"))
-    for tank in [wall for wall in deck.boundaries.walls if isinstance(wall, Tank)]:
-        if tank.x[0] < w.x0 < tank.x[1] and w.x0 + lo - back < tank.x[0]:
-            problems.append(("wavemaker.x0", w.x0, f"the paddle (stroke {hi - lo:.4g} m, {back:.3g} m thick) would hit "
-                             f"the tank wall at x = {tank.x[0]:g} m"))
-    for i, f in enumerate(deck.fluid):
-        x_lo = _fluid_rect(f, deck)[0][0]
-        if x_lo < w.x0 - 1e-9:
-            problems.append((f"fluid[{i}].x", _fluid_rect(f, deck)[0], f"starts behind the paddle at x0 = {w.x0:g} m"))
-        top = _fluid_rect(f, deck)[1][1]
-        if w.y[1] < top + 0.0:
-            warnings.append(f"wavemaker.y: the paddle top {w.y[1]:g} m is below the water surface {top:g} m")
-    still = next((f for f in deck.fluid if isinstance(f, StillWater)), None)
-    if hasattr(w, "depth") and still is not None and abs(still.level - _bed(deck) - w.depth) > 0.01 * w.depth:
-        warnings.append(f"wavemaker.depth = {w.depth:g} m, but the still water is {still.level - _bed(deck):g} m deep "
-                        f"(fluid[{deck.fluid.index(still)}].level = {still.level:g} m over the bed at {_bed(deck):g} m): "
-                        "the stroke is designed for wavemaker.depth")
-    if w.kind == "piston_solitary" and w.height > 0.83 * w.depth:
-        problems.append(("wavemaker.height", w.height, f"H0/h0 = {w.height / w.depth:.3g}: a solitary wave exists only "
-                         f"up to H0/h0 = 0.83 (Longuet-Higgins & Fenton 1974); wavemaker.depth = {w.depth:g} m"))
-    elif w.kind in ("piston_regular", "flap_regular"):
-        k = law.derived["k"]
-        limit = 0.142 * 2 * math.pi / k * math.tanh(k * w.depth)  # Miche (1944): the steepest wave that holds
-        if w.height > limit:
-            warnings.append(f"wavemaker.height = {w.height:g} m is over Miche's breaking limit {limit:.3g} m for "
-                            f"T = {w.period:g} s in {w.depth:g} m: the waves will break near the paddle")
-    return problems
 
 
 @dataclass

@@ -43,6 +43,8 @@ from wcsph.warmup import warm_up
 OWN_FILES = ("resolved.toml", "particles.pvd", "run.json", checkpoint.NAME, REMOVED)
 #: deck keys a resumed run may change
 RESUMABLE = {("time", "t_end"), ("time", "max_steps"), ("derived", "steps_estimate")}
+#: where resolved.toml holds a wavemaker's motion file (absolute since 2026-12-18)
+MOTION_FILE = {("wavemaker", "path"), ("derived", "wavemaker", "file")}
 
 
 def resolved_text(scene):
@@ -71,6 +73,8 @@ def _differences(a, b, path=(), deck=None):
             yield from _differences(a.get(k), b.get(k), path + (k,), deck)
     elif a is None and deck is not None and b == _default(deck, path):
         return
+    elif path in MOTION_FILE and isinstance(a, str) and not Path(a).is_absolute() and Path(a).name == Path(b or "").name:
+        return  # a checkpoint from before 2026-12-18 kept the motion file's path as given, relative to where it ran
     elif a != b and path[-2:] not in RESUMABLE and path not in RESUMABLE:
         yield ".".join(map(str, path)), a, b
 

@@ -21,7 +21,7 @@ DOCS = Path("docs/validation")
 
 def _cls(row):
     c = row.get("class")
-    if row.get("status") in ("timeout", "error"):
+    if row.get("status") in ("timeout", "error", "step_limit"):  # unfinished: shown by its status
         return None
     return c if c in CLASSES else None
 

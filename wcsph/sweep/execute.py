@@ -31,7 +31,7 @@ from wcsph.io import atomic
 from wcsph.io.runinfo import code_sha
 
 #: statuses after which a point is not run again (unless rerun_failed)
-FINAL = ("done", "unstable", "bad_deck")
+FINAL = ("done", "unstable", "bad_deck", "step_limit")  # a rerun would end the same way
 EXIT_STATUS = {0: "done", 2: "bad_deck", 3: "unstable", 4: "interrupted", 5: "write_error", 6: "step_limit"}
 FIXED_COLUMNS = ["point", "status", "exit_code", "class", "wall_s", "step_wall_s", "compile_s", "steps",
                  "n_particles", "particle_steps_per_s", "pressure_noise", "leaked_max", "code_sha", "stale"]

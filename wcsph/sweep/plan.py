@@ -109,7 +109,7 @@ def label_of(overrides):
 
 def load_plan(path, out=None, workers=None, threads=None):
     path = Path(path)
-    data = read_toml(path)
+    data = read_toml(path, what="SWEEP")
     try:
         spec = SweepFile.model_validate(data)
     except ValidationError as exc:
