@@ -70,7 +70,7 @@ def summarise(rows, spec):
                        "wcsph_point": ok[0][2]["point"] if ok else None,
                        "wcsph_step_wall_s": ok[0][0] if ok else None,
                        "speedup": t_p / ok[0][0] if ok else None})
-    out["pysph_over_wcsph_at_equal_error"] = ratios
+    out["pysph_over_wcsph_at_equal_error"] = sorted(ratios, key=lambda q: q["pysph_step_wall_s"])  # coarse first
     return out
 
 

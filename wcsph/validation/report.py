@@ -30,9 +30,9 @@ def _fine_flap_words():
     """Whether case 3's d/40 rows were run with the gradient correction (their JSON's ``gradient_correction``)."""
     fine = _load("flap_waves.json") or {}
     if fine.get("gradient_correction") == "kgc":
-        return "its d/40 rows (`--variant fine`) too."
-    return ("its d/40 rows (`--variant fine`) are from before it, with the plain gradient and kernel-surface "
-            "gauges.")
+        return ("its d/40 rows (`--variant fine`) too (the run at CFL 0.2 on 2026-12-17, the two at 0.199 and "
+                "0.201 on 2026-12-18, each stopped once the scored waves had passed the gauge).")
+    return "its d/40 rows (`--variant fine`) are from before it, with the plain gradient and kernel-surface gauges."
 
 
 def _gauge_words(res):
