@@ -121,8 +121,15 @@ def test_kill_9_at_random_moments_leaves_valid_files_and_resumes(tmp_path):
         p.kill()
         p.wait()
         _assert_valid_folder(out)
-        checkpoint.read(out / "checkpoint.npz")
-        r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.3", "--resume", str(out), "--quiet")
+        _, meta = checkpoint.read(out / "checkpoint.npz")
+        t_end = 0.3
+        if meta["solver"]["t"] >= t_end:   # the run had finished before the kill: a resume to 0.3 has nothing to
+            before = (out / "run.json").read_bytes()                     # do, and says so without writing
+            r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.3", "--resume", str(out), "--quiet")
+            assert r.returncode == 2 and "time.t_end" in r.stderr and "already at t" in r.stderr, r.stderr
+            assert (out / "run.json").read_bytes() == before
+            t_end = 0.35                   # and a later t_end continues it
+        r = wcsph("run", DAM, *SMALL, "--set", f"time.t_end={t_end}", "--resume", str(out), "--quiet")
         assert r.returncode == 0, r.stderr
         assert json.loads((out / "run.json").read_text())["status"] == "done"
         assert not list(out.glob(".*.tmp"))

@@ -1,5 +1,6 @@
-"""Physics against data: a hydrostatic tank, the paper's dam break (coarse) against Martin & Moyce, and its
-flap wavemaker (coarse) against linear theory."""
+"""Physics against data, coarse versions of the paper's cases: a hydrostatic tank, the dam break and the square
+column against Martin & Moyce, the flap wavemaker against linear theory, the beach against the SGN equations
+(the solitary piston's is in test_wavemakers.py)."""
 import numpy as np
 import pytest
 
@@ -79,3 +80,57 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
     assert all(abs(1 - r) < 0.025 for r in res["T_ratio"]), res["T_ratio"]
     assert abs(1 - res["T_train_ratio"]) < 0.01, res["T_train_ratio"]
     assert res["first_harmonic_ratio"] > 0.85
+
+
+@pytest.mark.parametrize("variant, rms, shifted", [
+    # the shipped default, a/20 with alpha = 0.3: measured 3.2 % as run, 2.8 % after +0.025 (`make pareto`)
+    ("default", 0.05, 0.04),
+    # the paper's laminar + SPS at the same a/20: the front leads (8.1 % as run) but its shape is the
+    # experiment's (1.3 % after +0.12); at the paper's dx = 0.5 cm: 11.9 % and 1.4 % after +0.175
+    ("laminar_sps", None, 0.03),
+])
+def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shifted):
+    # case 2 (Issa's square column a = 30 cm in a 90 cm tank) at the deck's a/20, against Martin & Moyce's
+    # n = 1 data up to Z = 3, scored as `make validate` scores the paper's settings
+    sets = ["output.enabled=false"]
+    if variant == "laminar_sps":
+        sets.append('physics.viscosity={kind = "laminar_sps", nu0 = 1.0e-6, cs = 0.12, ci = 0.0066, delta = "dx"}')
+    deck = load_deck(DECKS / "dam_break_issa.toml", sets)
+    assert deck.physics.viscosity.kind == ("artificial" if variant == "default" else "laminar_sps")
+    info = run(build(deck), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    _, d = read_csv(tmp_path / "surge_front.csv")
+    a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
+    T, Z = nondimensional(d["t"], d["x_front"], a, deck.fluid[0].y[1])
+    assert np.all(Z <= 1 + 2 * T + 0.03)  # Ritter's dry-bed front bounds it
+    assert Z.max() > 2.9                  # past the last scored point (Z = 3) within t_end
+    s = score(T, Z, reference=deck.reference.file, z_max=deck.reference.z_max)
+    assert s.points >= 10
+    print(f"square column {variant}: rms {s.rms:.2%}, {s.rms_shifted:.2%} after {s.shift:+.3f}")
+    if rms is not None:
+        assert s.rms < rms, s
+    assert s.rms_shifted < shifted, s
+    assert 0.0 <= s.shift < 0.25, s       # the simulated front leads the gate-released experiment
+
+
+def test_coarse_beach_shoals_as_the_sgn_equations_and_breaks_on_the_slope(tmp_path):
+    # cases 5-7 at dx = 2 cm (h0/10; the paper's 0.5 cm is `make validate-beach-paper`), H0/h0 = 0.4, to just
+    # after the wave's highest crest (4.70 s at this dx), scored as the validation does. Measured (the same here
+    # as in `make pareto`, which runs to 6 s): crest at the toe 0.960 H0, within 5.5 % of the Serre-Green-Naghdi
+    # crest where h >= h0/2, highest crest 1.107 H_toe at x = 6.13 m (no vertical face or air gap: the breaker
+    # type needs 1 cm or finer), no leak
+    from wcsph.validation.beach import score as beach_score
+
+    deck = load_deck(DECKS / "solitary_beach.toml", ["particles.dx=0.02", "time.t_end=5.1"])
+    info = run(build(deck), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    assert info["health"]["leaked_max"] == 0
+    res = beach_score(tmp_path, deck)
+    H0, h0 = deck.wavemaker.height, deck.wavemaker.depth
+    shoreline = res["x_toe"] + h0 / res["slope"]
+    print("beach at 2 cm:", {k: res.get(k) for k in ("H_toe", "sgn_max_rel_dev_gradual", "x_b", "H_b", "breaker")})
+    assert 0.92 < res["H_toe"] / H0 < 1.05, res["H_toe"]
+    assert res["sgn_max_rel_dev_gradual"] < 0.08, res["sgn_max_rel_dev_gradual"]
+    # the crest grows up the slope: the highest crest is past the toe and above the toe's crest
+    assert res["x_toe"] + 1.0 < res["x_b"] < shoreline, res["x_b"]
+    assert res["H_b"] > 1.05 * res["H_toe"], (res["H_b"], res["H_toe"])
