@@ -68,17 +68,18 @@ validate-beach: $(STAMP)
 	$(PY) -m wcsph.validation.beach --heights
 	$(PY) -m wcsph.validation.report
 
-## case 5 at the paper's dx = 0.5 cm, on 2 threads, one height after the other, each to t = 5.9 s:
-## H0/h0 = 0.4 (breaks at ~4.9 s; 51k particles, ~81k steps, ~35-40 minutes) and 0.3 (the paper's figure 10;
-## breaks at ~5.3 s); docs/validation/beach_dx0.005/. One height: make validate-beach-paper PAPER_HEIGHTS=0.3
-PAPER_HEIGHTS ?= 0.4 0.3
-PAPER_T_END ?= 5.9
+## case 5 at the paper's dx = 0.5 cm, on 2 threads, one height after the other: H0/h0 = 0.4 (breaks at ~4.9 s;
+## 51k particles, ~81k steps to the deck's t_end = 6 s, ~35-40 minutes), 0.3 (the paper's figure 10; breaks at
+## ~5.3 s) and 0.2 (to 7 s, 45-60 minutes); docs/validation/beach_dx0.005/. One height: PAPER_HEIGHTS=0.3;
+## another end time for all: PAPER_T_END=5.9
+PAPER_HEIGHTS ?= 0.4 0.3 0.2
+PAPER_T_END ?=
 ## more deck overrides, e.g. PAPER_SETS="--set boundaries.layers=2" for the paper's two wall layers (with
 ## which H0/h0 = 0.3 leaks through the bed and stops at t = 2.98 s)
 PAPER_SETS ?=
 validate-beach-paper: $(STAMP)
 	mkdir -p runs/beach_dx0.005; for r in $(PAPER_HEIGHTS); do NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach \
-	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 --set time.t_end=$(PAPER_T_END) $(PAPER_SETS) \
+	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 $(if $(PAPER_T_END),--set time.t_end=$(PAPER_T_END)) $(PAPER_SETS) \
 	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
 	$(PY) -m wcsph.validation.report
 

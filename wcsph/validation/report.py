@@ -10,14 +10,16 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 VAL = DOCS / "validation"
-
-
 FINE_BEACH = "beach_dx0.005"
 
 
 def _load(name):
     path = VAL / name
     return json.loads(path.read_text()) if path.exists() else None
+
+
+def _shot_order(path):  # solitary_beach_<H0/h0>_t<time>.png by height, then by time (t6 before t6.15)
+    return path.stem.split("_t")[0], float(path.stem.split("_t")[1])
 
 
 def _threads(res):
@@ -76,8 +78,8 @@ def main():
            f"{_fine_flap_words()} "
            "Case 4 was last run after commit cebb2d8 (its h0/15 fills 15 rows, 0.199995 m, where 0.2 m had been "
            "taken for its surface; its scores moved by under 0.1 %). "
-           "Cases 1 and 2, the beach at dx = 1 cm and both heights at the paper's dx = 0.5 cm were "
-           "last run after commit abd3c7d, which put the wall particles on the fluid's lattice (still water used "
+           "Cases 1 and 2, the beach at dx = 1 cm and H0/h0 = 0.3 and 0.4 at the paper's dx = 0.5 cm were "
+           "last run after commit abd3c7d (0.2 at 0.5 cm after f498359, on 2026-12-21), which put the wall particles on the fluid's lattice (still water used "
            "to start with up to 1 g of net acceleration at lattice walls). The beach deck has three wall layers "
            "since this report's last beach runs, and every beach row ran with them: with the paper's two, "
            "H0/h0 = 0.3 at 0.5 cm stopped at t = 2.98 s, when a fluid particle that had sunk through the bed 0.3 m "
@@ -169,8 +171,7 @@ def main():
     sol = _load("solitary_piston.json")
     if sol:
         out += ["## Case 4: solitary wave from a Goring piston, H0/h0 = 0.285 (the paper's figure 8)", "",
-                "![solitary](validation/solitary_piston.png)", "",
-                *_solitary_table(sol), "",
+                "![solitary](validation/solitary_piston.png)", "", *_solitary_table(sol), "",
                 f"dx = {sol['dx']:g} m (h0/{sol['h0'] / sol['dx']:.0f}), {sol['n_particles']:,} particles, "
                 f"{sol['wall_s']:.0f} s." + _default_note("solitary_piston.toml", sol["dx"]), ""]
         if "ensemble" in sol:
@@ -216,11 +217,11 @@ def main():
                     f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
             if (VAL / FINE_BEACH / "solitary_beach_jet.png").exists():
                 out += ["", "Figure 10 at the paper's dx:", "", f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
-            fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.*_t*.png"))
+            fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.*_t*.png"), key=_shot_order)
             if fshots:
                 out += ["", "Figure 9 at the paper's dx:", ""]
                 out += [f"![{p.stem}](validation/{FINE_BEACH}/{p.name})" for p in fshots]
-        shots = sorted(VAL.glob("solitary_beach_0.4_t*.png"))
+        shots = sorted(VAL.glob("solitary_beach_0.4_t*.png"), key=_shot_order)
         if shots:
             out += ["", "Figure 9, H0/h0 = 0.4 before, at and after breaking (fluid coloured by speed):", ""]
             out += [f"![{p.stem}](validation/{p.name})" for p in shots]
@@ -230,8 +231,9 @@ def main():
                     "the paper's ISPH curve are in figures only):", "", "![jet](validation/solitary_beach_jet.png)"]
         sg = [r["sgn_green_max_rel_dev_gradual"] for r in beach + fine if "sgn_green_max_rel_dev_gradual" in r]
         out += ["", "Run by `make validate-beach` (dx = 1 cm, twice the paper's 0.5 cm; frames every 0.02 s) and "
-                "`make validate-beach-paper` (H0/h0 = 0.4 and 0.3 at 0.5 cm). Goal for Green's law: within 10 % "
-                "before breaking. Green's law is the linear, slowly-varying limit. The Serre-Green-Naghdi equations "
+                f"`make validate-beach-paper` (H0/h0 = {', '.join(format(r['H0'] / r['h0'], '.1f') for r in fine)} "
+                "at 0.5 cm). Goal for Green's law: within 10 % before breaking. Green's law is the linear, "
+                "slowly-varying limit. The Serre-Green-Naghdi equations "
                 "(`wcsph/validation/sgn.py`, a 1D finite-difference solver tested on their exact solitary wave) "
                 "give the crest that a fully nonlinear, weakly dispersive long-wave model expects on this slope "
                 "(the dotted curves)" + (f", and that crest itself strays {min(sg):.1%} to {max(sg):.1%} from Green's "
@@ -319,8 +321,7 @@ def _pareto_section():
         res = _load(f"{name}.json")
         if not res:
             continue
-        out += [f"## Speed against accuracy: {case} (`make pareto`)", "",
-                f"![pareto](validation/{name}.png)", "",
+        out += [f"## Speed against accuracy: {case} (`make pareto`)", "", f"![pareto](validation/{name}.png)", "",
                 "Each point is one run, on one thread, its solve time without compilation, beside another point "
                 "on the second core of a shared 2-core machine (single timings there vary by 30 % or more; the "
                 "head-to-head section below times wcsph and PySPH alone). The front joins the "
@@ -384,8 +385,7 @@ def _stability_section():
     md = VAL / "stability_dam_break.md"
     if not md.exists():
         return []
-    return ["## The stability map (`make stability`)", "",
-            "![stability](validation/stability_dam_break.png)", "",
+    return ["## The stability map (`make stability`)", "", "![stability](validation/stability_dam_break.png)", "",
             "The dam break at a/20, one grid at a time, every other setting as the shipped deck. Each point is "
             "classed by the solver (`run.json` \"health\"): *blown_up* = stopped by a check with exit code 3 "
             "(non-finite value, density out of band, particle out of the domain, pressure noise over "
