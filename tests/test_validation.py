@@ -92,9 +92,12 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
 def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shifted):
     # case 2 (Issa's square column a = 30 cm in a 90 cm tank) at the deck's a/20, against Martin & Moyce's
     # n = 1 data up to Z = 3, scored as `make validate` scores the paper's settings
+    from wcsph.deck_load import read_toml, variant_overrides
+
     sets = ["output.enabled=false"]
-    if variant == "laminar_sps":
-        sets.append('physics.viscosity={kind = "laminar_sps", nu0 = 1.0e-6, cs = 0.12, ci = 0.0066, delta = "dx"}')
+    if variant == "laminar_sps":   # the paper variant's viscosity, at the deck's a/20 rather than the variant's dx
+        paper = variant_overrides(read_toml(DECKS / "dam_break_issa.toml"), "paper")
+        sets += [s for s in paper if s.startswith("physics.viscosity=")]
     deck = load_deck(DECKS / "dam_break_issa.toml", sets)
     assert deck.physics.viscosity.kind == ("artificial" if variant == "default" else "laminar_sps")
     info = run(build(deck), tmp_path, Reporter("quiet"))
