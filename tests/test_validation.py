@@ -86,7 +86,7 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
     # the shipped default, a/20 with alpha = 0.3: measured 3.2 % as run, 2.8 % after +0.025 (`make pareto`)
     ("default", 0.05, 0.04),
     # the paper's laminar + SPS at the same a/20: the front leads (8.1 % as run) but its shape is the
-    # experiment's (1.3 % after +0.12); at the paper's dx = 0.5 cm: 11.9 % and 1.4 % after +0.175
+    # experiment's (1.3 % after +0.12); at the paper's dx = 0.5 cm: 11.8 % and 1.3 % after +0.175
     ("laminar_sps", None, 0.03),
 ])
 def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shifted):
