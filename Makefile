@@ -2,39 +2,70 @@
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 WCSPH  := $(VENV)/bin/wcsph
+CORE   := $(VENV)/.installed-core
 STAMP  := $(VENV)/.installed
+DOCS   := $(VENV)/.installed-docs
 PYTHON ?= python3
+## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (defined here, before any target names it)
+PYSPH_VENV ?= .pysph-venv
 
-.PHONY: venv run test bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
+.PHONY: venv run test docs docs-serve lint bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
 
-$(STAMP): pyproject.toml
+## the core install: what `wcsph run` needs (pyproject's [project] dependencies)
+$(CORE): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e .
+	touch $(CORE)
+
+## everything the tests, the validation and the charts import: the test extra pulls in render, charts and sweep
+$(STAMP): $(CORE) pyproject.toml
 	$(PY) -m pip install -q -e '.[test]'
 	touch $(STAMP)
+
+## the docs toolchain (MkDocs + Material + mkdocstrings) on top of the full install
+$(DOCS): $(STAMP) pyproject.toml
+	$(PY) -m pip install -q -e '.[docs]'
+	touch $(DOCS)
 
 venv: $(STAMP)
 
 ## run the default deck (the paper's dam break) into runs/dam_break_martin_moyce/
-run: $(STAMP)
+run: $(CORE)
 	$(WCSPH) run decks/dam_break_martin_moyce.toml --force
 
-## the test suite (about 4 minutes on 2 cores, numba compile included)
+## the test suite (about 9-10 minutes on 2 quiet cores, numba compile included; longer under load)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+## the docs site into site/: the generated pages (deck, CLI, outputs, performance, validation report, README's
+## table) are written first from the code and the committed JSON, then MkDocs builds with warnings as errors
+docs: $(DOCS)
+	$(PY) -m wcsph.docsgen
+	$(VENV)/bin/mkdocs build --strict --site-dir site
+
+docs-serve: $(DOCS)
+	$(PY) -m wcsph.docsgen
+	$(VENV)/bin/mkdocs serve
+
+## lint only (pyproject's [tool.ruff]); formatting is not enforced yet
+lint: $(CORE)
+	$(PY) -m pip install -q -e '.[lint]'
+	$(VENV)/bin/ruff check .
+
 ## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
+## (writes docs/performance/bench.json and bench.md, from which docs/performance.md is generated)
 bench: $(STAMP)
-	$(PY) -m wcsph.bench
+	$(PY) -m wcsph.bench --out docs/performance
 
 ## cost of laminar + SPS against artificial viscosity (20k particles, one process)
 bench-viscosity: $(STAMP)
-	$(PY) -m wcsph.bench --viscosity
+	$(PY) -m wcsph.bench --viscosity --out docs/performance
 
 ## cost of delta-SPH density diffusion (molteni, fourtakas, antuono), shifting and the kernel gradient correction
 ## against none (20k particles, one process)
 bench-diffusion: $(STAMP)
-	$(PY) -m wcsph.bench --diffusion
+	$(PY) -m wcsph.bench --diffusion --out docs/performance
 
 ## memory and file growth over 1e5 steps (a few minutes)
 bench-long: $(STAMP)
@@ -83,8 +114,7 @@ validate-beach-paper: $(STAMP)
 	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
 	$(PY) -m wcsph.validation.report
 
-## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (it compiles; ~10 minutes once)
-PYSPH_VENV ?= .pysph-venv
+## PySPH 1.0b2 (PYSPH_VENV, defined at the top), installed once (it compiles; ~10 minutes)
 $(PYSPH_VENV)/.installed:
 	$(PYTHON) -m venv $(PYSPH_VENV)
 	$(PYSPH_VENV)/bin/python -m pip install -q --upgrade pip
@@ -114,4 +144,4 @@ schema: $(STAMP)
 	$(WCSPH) schema --out wcsph/schema/deck.schema.json
 
 clean:
-	rm -rf runs validation bench .pytest_cache
+	rm -rf runs validation bench .pytest_cache site

@@ -14,15 +14,33 @@ from wcsph.scene import build
 from wcsph.solver import Solver
 
 
+#: modules that hold no solver kernels and pull in what a run does not need (click, pyvista, matplotlib, dask)
+_NOT_KERNELS = ("cli", "docsgen", "__main__")
+
+
+def solver_modules():
+    """Every module of the package that can make a run's results: all but ``NOT_SOLVER`` (the set that
+    ``code_sha`` leaves out too) and the command line.  Derived by walking the package, so a new physics
+    module is warmed (and counted in ``cache_misses``) without being listed here."""
+    import importlib
+    import pkgutil
+
+    import wcsph
+    from wcsph.io.runinfo import NOT_SOLVER
+
+    skip = set(NOT_SOLVER) | {f"{m}.py" for m in _NOT_KERNELS} | set(_NOT_KERNELS)
+    mods = []
+    for info in pkgutil.walk_packages(wcsph.__path__, "wcsph."):
+        parts = info.name.split(".")[1:]
+        if parts[0] in skip or f"{parts[0]}.py" in skip or parts[-1] in _NOT_KERNELS:
+            continue
+        mods.append(importlib.import_module(info.name))
+    return mods
+
+
 def _dispatchers():
-    import wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep  # noqa
-    import wcsph.physics.eos, wcsph.physics.filters, wcsph.physics.sps, wcsph.boundaries.wavemakers  # noqa
-    import wcsph.physics.diffusion, wcsph.physics.shifting  # noqa
-    mods = [wcsph.checks, wcsph.gauges, wcsph.integrators, wcsph.neighbors, wcsph.rhs, wcsph.timestep,
-            wcsph.physics.eos, wcsph.physics.filters, wcsph.physics.sps, wcsph.physics.diffusion,
-            wcsph.physics.shifting, wcsph.boundaries.wavemakers]
     out = []
-    for m in mods:
+    for m in solver_modules():
         for v in vars(m).values():
             if isinstance(v, numba.core.registry.CPUDispatcher) and v not in out:
                 out.append(v)

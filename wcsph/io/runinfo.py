@@ -16,7 +16,7 @@ def deck_hash(resolved_text):
 
 
 #: what does not change a run's results: scoring, charts, sweeps, pictures, benchmarks, progress display
-NOT_SOLVER = ("validation", "pareto", "sweep", "schema", "render.py", "render_options.py", "bench.py",
+NOT_SOLVER = ("validation", "pareto", "sweep", "schema", "docsgen", "render.py", "render_options.py", "bench.py",
               "stability.py", "progress.py")
 
 

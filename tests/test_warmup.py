@@ -1,0 +1,42 @@
+"""The warm-up's module list is derived from the package: every module with a numba kernel is in it."""
+import re
+from pathlib import Path
+
+import numba
+
+import wcsph
+from wcsph.io.runinfo import NOT_SOLVER
+from wcsph.warmup import _dispatchers, solver_modules
+
+PKG = Path(wcsph.__file__).resolve().parent
+
+
+def _modules_with_kernels():
+    """Read from the source, not imported: modules that call the project's njit, outside NOT_SOLVER."""
+    out = set()
+    for path in PKG.rglob("*.py"):
+        rel = path.relative_to(PKG)
+        if rel.parts[0] in NOT_SOLVER or rel.name == "_jit.py":
+            continue
+        if re.search(r"^@njit|^\s*@njit|= njit\(", path.read_text(), re.M):
+            out.add("wcsph." + ".".join(rel.with_suffix("").parts))
+    return out
+
+
+def test_every_module_with_a_kernel_is_warmed():
+    have = {m.__name__ for m in solver_modules()}
+    need = _modules_with_kernels()
+    assert {"wcsph.physics.correction", "wcsph.physics.damping", "wcsph.health", "wcsph.surface"} <= need
+    assert need <= have, f"not warmed: {sorted(need - have)}"
+
+
+def test_dispatchers_come_from_every_kernel_module():
+    owners = {d.py_func.__module__ for d in _dispatchers()}
+    assert all(isinstance(d, numba.core.registry.CPUDispatcher) for d in _dispatchers())
+    assert _modules_with_kernels() <= owners
+
+
+def test_no_tool_module_is_imported():
+    names = {m.__name__ for m in solver_modules()}
+    assert not any(n.split(".")[1] in ("cli", "validation", "pareto", "sweep", "docsgen", "render", "bench")
+                   for n in names)
