@@ -42,11 +42,11 @@ test: $(STAMP)
 ## table) are written first from the code and the committed JSON, then MkDocs builds with warnings as errors
 docs: $(DOCS)
 	$(PY) -m wcsph.docsgen
-	$(VENV)/bin/mkdocs build --strict --site-dir site
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir site
 
 docs-serve: $(DOCS)
 	$(PY) -m wcsph.docsgen
-	$(VENV)/bin/mkdocs serve
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs serve
 
 ## lint only (pyproject's [tool.ruff]); formatting is not enforced yet
 lint: $(CORE)

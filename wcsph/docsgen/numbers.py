@@ -1,0 +1,60 @@
+"""Numbers quoted in the docs, read from the committed data at build time.
+
+A hand-written page quotes a measured number as ``{{ n:FILE:KEY.PATH:FORMAT }}``: FILE is a JSON file under
+``docs/`` (``validation/pareto_dam_break.json``), KEY.PATH the keys and list indices down to the value
+(``cheapest_meeting_requirement.errors.m_rms``, ``ensemble.0.cfl``), FORMAT a Python format spec (``.1%``,
+``.2f``; ``%`` is written with a space before it, as the docs do). ``{{ headline_table }}`` is the table of
+headline results that the README carries too.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``) expands both on every page;
+a placeholder that does not resolve fails the build.
+"""
+import json
+import re
+
+from wcsph.docsgen import DOCS
+
+PLACEHOLDER = re.compile(r"\{\{\s*(n:[^}]+?|headline_table)\s*\}\}")
+
+
+class MissingNumber(LookupError):
+    pass
+
+
+def lookup(file, path):
+    target = DOCS / file
+    if not target.exists():
+        raise MissingNumber(f"{file}: no such data file under docs/")
+    value = json.loads(target.read_text())
+    for part in path.split("."):
+        try:
+            value = value[int(part)] if isinstance(value, list) else value[part]
+        except (KeyError, IndexError, ValueError, TypeError) as e:
+            raise MissingNumber(f"{file}: no {path!r} (stopped at {part!r})") from e
+    return value
+
+
+def fmt(value, spec):
+    if spec.endswith("%"):
+        return format(value, spec)[:-1] + " %"
+    return format(value, spec) if spec else str(value)
+
+
+def number(token):
+    """'n:FILE:PATH:SPEC' -> the formatted value."""
+    _, file, path, *spec = token.split(":")
+    return fmt(lookup(file.strip(), path.strip()), spec[0].strip() if spec else "")
+
+
+def expand(markdown):
+    def sub(m):
+        token = m.group(1)
+        if token == "headline_table":
+            from wcsph.docsgen.headline import table
+
+            return table(links=False)
+        return number(token)
+
+    return PLACEHOLDER.sub(sub, markdown)
+
+
+def placeholders(markdown):
+    return [m.group(1) for m in PLACEHOLDER.finditer(markdown)]
