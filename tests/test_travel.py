@@ -1,0 +1,71 @@
+"""The waves-that-travel measurements: the solitary wave imposed at t = 0 (wcsph/validation/travel.py), the
+volume profile it is measured by, and the SGN reference of the shoaling deck (wcsph/validation/shoaling.py)."""
+import math
+
+import numpy as np
+import pytest
+
+from tests.conftest import DECKS
+from wcsph.deck_load import load_deck
+from wcsph.scene import build, derive, still_water_level
+from wcsph.validation.travel import DECK, Profile, _w1, flume_deck, impose, rayleigh_k
+
+
+def _imposed(height=0.2, dx=0.04):
+    deck, h0, H, x0 = flume_deck(DECK, height, "initial", [f"particles.dx={dx}"])
+    scene = build(deck, DECK.parent)
+    bed = still_water_level(deck) - h0
+    k = rayleigh_k(H, h0)
+    impose(scene, H, h0, bed, x0 + 4.0 / k)
+    return scene, deck, h0, H, k, x0 + 4.0 / k
+
+
+def test_profile_is_the_brute_force_kernel_sum():
+    """Profile.of spreads each volume with the 1D cubic spline: against the plain double sum over particles."""
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0.2, 1.8, 400)
+    vol = rng.uniform(0.5, 1.5, 400) * 1e-4
+    prof = Profile(0.0, 2.0, 0.03)
+    brute = np.array([np.sum(vol * _w1(np.abs(xg - x) / 0.03) / 0.03) for xg in prof.x])
+    assert prof.of(x, vol) == pytest.approx(brute, rel=1e-12, abs=1e-15)
+    q = np.linspace(0.0, 2.0, 20001)
+    assert 2.0 * np.trapezoid(_w1(q), q) == pytest.approx(1.0, rel=1e-6)       # unit integral
+
+
+def test_imposed_solitary_wave_has_the_theorys_volume_crest_and_velocity():
+    """The still water's columns stretched to h0 + eta: the fluid's volume sum m/rho is h0 L plus the wave's
+    2 H0/k (to the midpoint rule's 0.1 %), the measured crest is the smoothed theory's within 1 %, and the
+    depth-mean velocity under the crest is c H0 / (h0 + H0)."""
+    scene, deck, h0, H, k, xc = _imposed()
+    s = scene.state
+    fl = s.kind == 0
+    length = deck.fluid[0].x[1] - deck.fluid[0].x[0]
+    assert np.sum(s.m[fl] / s.rho[fl]) == pytest.approx(h0 * length + 2.0 * H / k * math.tanh(k * xc), rel=1e-3)
+    prof = Profile(0.0, length, max(0.1 * h0, 2.0 * deck.particles.dx))
+    eta = prof.of(s.x[fl], s.m[fl] / s.rho[fl]) - h0
+    theory = prof.smooth(lambda xs: H / np.cosh(k * (xs - xc)) ** 2)
+    inside = (prof.x > 2 * prof.hs) & (prof.x < length - 2 * prof.hs)
+    assert eta[inside].max() == pytest.approx(theory[inside].max(), rel=0.01)
+    assert abs(prof.x[inside][np.argmax(eta[inside])] - xc) < deck.particles.dx
+    c = math.sqrt(9.81 * (h0 + H))
+    under = fl & (np.abs(s.x - xc) < 0.5 * deck.particles.dx)
+    assert s.u[under] == pytest.approx(c * H / (h0 + H), rel=0.01)
+    far = fl & (s.x > xc + 8.0 / k)
+    assert np.abs(s.u[far]).max() < 1e-3 * c                                   # still water ahead of it
+
+
+def test_shoaling_reference_starts_as_the_goring_wave_on_the_flat():
+    """The SGN reference is started from the wavemaker's theoretical wave: at the flat-bed gauge (10 h0) its
+    crest is H0 (to 0.5 %) and it arrives when the Goring law's crest x0 + c t - lam gets there (to 0.5 %);
+    on the slope it grows (shoaling)."""
+    from wcsph.validation.shoaling import DECK as SHOAL, sgn_reference
+
+    deck = load_deck(SHOAL)
+    d = derive(deck, SHOAL.parent)
+    xs = [g.x for g in deck.gauges if g.name in ("g0", "g1", "g5")]
+    crest, arrival, _, _ = sgn_reference(deck, d, xs, dx_sgn=0.02)
+    w, law = deck.wavemaker, d.wavemaker
+    assert crest[0] == pytest.approx(w.height, rel=5e-3)
+    assert arrival[0] == pytest.approx((xs[0] - w.x0 + law["lam"]) / law["celerity"], rel=5e-3)
+    assert crest[0] < crest[1] < crest[2]
+    assert DECKS / "solitary_shoaling_1to34.7.toml" == SHOAL
