@@ -3,10 +3,9 @@
 ``--check`` writes nothing and exits 1 when the README's headline table or ``docs/validation.md`` is not what the
 committed JSON gives (the two generated texts that are committed; the others are build outputs, git-ignored).
 """
-import shutil
 import sys
 
-from wcsph.docsgen import DOCS, ROOT, cliref, deckref, headline, performance
+from wcsph.docsgen import DOCS, ROOT, cliref, deckref, headline, layout, performance
 
 
 def main(argv=None):
@@ -23,10 +22,11 @@ def main(argv=None):
         for s in stale:
             print(f"stale: {s} (run python -m wcsph.docsgen)")
         return 1 if stale else 0
-    for path in (deckref.write(), cliref.write(), performance.write()):
+    for path in (deckref.write(), cliref.write(), layout.write(), performance.write()):
         print(f"wrote {path.relative_to(ROOT)}")
     report.main()
-    shutil.copyfile(ROOT / "CHANGELOG.md", DOCS / "changelog.md")
+    # the changelog lives at the repository's root; its links to docs/... are relative to docs/ on the site
+    (DOCS / "changelog.md").write_text((ROOT / "CHANGELOG.md").read_text().replace("](docs/", "]("))
     if headline.update_readme():
         print("wrote README.md's headline table")
     else:
