@@ -212,7 +212,9 @@ class Elevation(Model):
 
 
 class Probe(Model):
-    """Pressure and velocity at a point (Shepard interpolation); moved into the fluid if placed on a wall."""
+    """Pressure and velocity at a point, never moved: the Shepard (kernel-weighted) mean of the fluid within 2h
+    of it, NaN when dry, and the sample's support (kernel sum of fluid volume: 1 inside, ~1/2 on a wall face).
+    On a wall's face (its line) it is a wall-pressure sensor; outside the domain or behind a wall it is refused."""
 
     kind: Literal["probe"]
     name: Name

@@ -22,7 +22,9 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[\d+\])?$")
+_KEY = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_-]*(\[\d+\])?$")
+#: the names gauges get when the deck gives none (deck.py), for ``gauges.NAME.key``
+_DEFAULT_NAMES = {"surge_front": "surge_front", "crest": "crest", "runup": "runup"}
 
 
 def parse_value(text):
@@ -37,8 +39,9 @@ def _tokens(path):
     out = []
     for part in path.split("."):
         if not _KEY.match(part):
-            raise DeckError((path, MISSING, "an override key must look like table.key or list[0].key"))
-        m = re.match(r"^(\w+)\[(\d+)\]$", part)
+            raise DeckError((path, MISSING, "an override key must look like table.key, list[0].key or "
+                             "gauges.NAME.key"))
+        m = re.match(r"^([\w-]+)\[(\d+)\]$", part)
         if m:
             out += [m.group(1), int(m.group(2))]
         else:
@@ -46,12 +49,36 @@ def _tokens(path):
     return out
 
 
+def _by_name(items, name, path, value):
+    """The entry of a list of tables whose ``name`` is ``name`` (a gauge), or a DeckError listing the names."""
+    names = [(e.get("name") or _DEFAULT_NAMES.get(e.get("kind"))) if isinstance(e, dict) else None for e in items]
+    if name in names:
+        return names.index(name)
+    known = ", ".join(str(n) for n in names if n) or "none"
+    raise DeckError((path, value, f"no entry named '{name}' in this list (its names: {known}); entries are "
+                     "addressed by name (gauges.NAME.key) or index (list[0].key)"))
+
+
+def _merge(old, new):
+    """An inline table set over a table: the keys it names are set (tables within merged the same way), the
+    others kept; a table whose ``kind`` changes is replaced whole (its other keys belong to the old kind)."""
+    if not (isinstance(old, dict) and isinstance(new, dict)) or ("kind" in new and new["kind"] != old.get("kind")):
+        return new
+    out = dict(old)
+    for k, v in new.items():
+        out[k] = _merge(old[k], v) if k in old else v
+    return out
+
+
 def apply_override(data, path, value):
-    """Set ``data[a][b]...`` = value for the dotted ``path``, creating tables as needed."""
+    """Set ``data[a][b]...`` = value for the dotted ``path``, creating tables as needed; a table value is
+    merged into the table there (``_merge``)."""
     toks = _tokens(path)
     node = data
     for i, tok in enumerate(toks[:-1]):
         nxt = toks[i + 1]
+        if isinstance(node, list) and isinstance(tok, str):
+            tok = _by_name(node, tok, path, value)
         if isinstance(tok, int):
             if not isinstance(node, list) or tok >= len(node):
                 raise DeckError((path, value, f"index {tok} does not exist in the deck"))
@@ -63,12 +90,14 @@ def apply_override(data, path, value):
             node[tok] = [] if isinstance(nxt, int) else {}
         node = node[tok]
     last = toks[-1]
+    if isinstance(node, list) and isinstance(last, str):
+        last = _by_name(node, last, path, value)
     if isinstance(last, int):
         if not isinstance(node, list) or last >= len(node):
             raise DeckError((path, value, f"index {last} does not exist in the deck"))
-        node[last] = value
+        node[last] = _merge(node[last], value)
     elif isinstance(node, dict):
-        node[last] = value
+        node[last] = _merge(node[last], value) if last in node else value
     else:
         raise DeckError((path, value, f"'{last}' is not inside a table"))
 
@@ -83,6 +112,7 @@ def read_toml(path, what="DECK"):
         raise DeckError((what, str(path), f"{noun} file not found")) from None
     except (OSError, UnicodeDecodeError) as e:
         raise DeckError((what, str(path), f"cannot read the {noun} file: {e}")) from None
+    text = text[1:] if text.startswith("\ufeff") else text  # a UTF-8 byte-order mark (Windows editors): not TOML's
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -213,6 +243,24 @@ def _walk(loc):
     return "".join(parts), (models[0] if len(models) == 1 else parent)
 
 
+def _tags(loc):
+    """The kinds the schema allows at ``loc`` (a discriminated union), as pydantic lists them."""
+    node = Deck
+    for tok in loc:
+        members = _members(node)
+        if isinstance(tok, int):
+            node = next((typing.get_args(m)[0] for m in members if typing.get_origin(m) is list), None)
+            continue
+        model = next((m for m in members if isinstance(m, type) and issubclass(m, BaseModel)
+                      and tok in m.model_fields), None)
+        node = model.model_fields[tok].annotation if model is not None else None
+        if node is None:
+            return ""
+    kinds = [a for m in _members(node) if isinstance(m, type) and issubclass(m, BaseModel) and "kind" in m.model_fields
+             for a in typing.get_args(_unwrap(m.model_fields["kind"].annotation))]
+    return ", ".join(repr(k) for k in kinds)
+
+
 def _parent_model(loc):
     _, model = _walk(loc[:-1])
     return model
@@ -239,7 +287,7 @@ def _problems(exc):
             out.append((path, MISSING, "required key is missing"))
         elif kind in ("union_tag_invalid", "union_tag_not_found"):
             ctx = err.get("ctx", {})
-            tags = ctx.get("expected_tags", "")
+            tags = ctx.get("expected_tags", "") or _tags(loc)
             tag = ctx.get("tag", value if not isinstance(value, dict) else value.get("kind", MISSING))
             out.append((path + ".kind", tag, f"kind must be one of {tags}"))
         elif kind == "string_pattern_mismatch":

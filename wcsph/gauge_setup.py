@@ -1,6 +1,7 @@
-"""Gauges at set-up: mass elevation gauges checked against the start's water, probes moved off walls.
+"""Gauges at set-up: mass elevation gauges checked against the start's water.
 
-Called by ``scene.build`` once the particles exist; both read the initial state only."""
+Called by ``scene.build`` once the particles exist; it reads the initial state only.  (Probes are never
+moved: ``setup_checks.gauge_positions`` refuses one outside the domain or behind a wall.)"""
 import numpy as np
 
 from wcsph import geometry
@@ -43,23 +44,3 @@ def check_mass_gauges(deck, d, state):
             bad.append((f"gauges[{i}].x", g.x, 'surface = "mass": no kernel surface at x at the start to measure from'))
     if bad:
         raise DeckError(bad)
-
-
-def place_probes(deck, state, lines, dx, warnings):
-    """Probes closer than 2 dx to a wall (or outside the fluid) move to the nearest fluid particle clear of it."""
-    out = {}
-    fl = state.kind == 0
-    fx, fy = state.x[fl], state.y[fl]
-    clear = geometry.signed_distance(fx, fy, lines) >= 2 * dx
-    for i, g in enumerate(deck.gauges):
-        if g.kind != "probe":
-            continue
-        d = float(geometry.signed_distance(np.array([g.x]), np.array([g.y]), lines)[0])
-        if d >= 2 * dx or not clear.any():
-            out[g.name] = (g.x, g.y)
-            continue
-        j = int(np.argmin(np.where(clear, np.hypot(fx - g.x, fy - g.y), np.inf)))
-        out[g.name] = (float(fx[j]), float(fy[j]))
-        warnings.append(f"gauges[{i}] '{g.name}' at ({g.x:g}, {g.y:g}) is on or behind a wall; "
-                        f"moved into the fluid to ({fx[j]:.6g}, {fy[j]:.6g})")
-    return out

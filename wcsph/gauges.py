@@ -23,20 +23,54 @@ def _max_fluid_x(x, kind):
     return best
 
 
+@njit
+def _front_particle(x, y, kind):
+    """(x, y) of the fluid particle furthest in +x."""
+    best = -np.inf
+    by = np.nan
+    for i in range(x.shape[0]):
+        if kind[i] == 0 and x[i] > best:
+            best = x[i]
+            by = y[i]
+    return best, by
+
+
+def _wall_ahead(x, y, walls):
+    """Distance from (x, y) along +x to the first wall line the ray meets (inf: none)."""
+    best = np.inf
+    for line in walls:
+        for (ax, ay), (bx, by) in zip(line[:-1], line[1:]):
+            if ay == by or not min(ay, by) <= y <= max(ay, by):
+                continue
+            xc = ax + (y - ay) * (bx - ax) / (by - ay)
+            if xc >= x - 1e-12:
+                best = min(best, xc - x)
+    return best
+
+
 class SurgeFront:
-    """Leading edge of the fluid: max x over fluid particles + dx/2 (a particle spans dx)."""
+    """Leading edge of the fluid: max x over fluid particles + dx/2 (a particle spans dx); where that particle
+    is within dx of a wall line ahead of it (touching it: fluid stops about dx/2 short of a wall's line), the
+    wall's line."""
 
     columns = ("t", "x_front")
     units = ("s", "m")
 
-    def __init__(self, spec, derived, deck=None, level=None):
+    def __init__(self, spec, derived, deck=None, level=None, walls=None):
         self.name = spec.name
         self.every = spec.every
+        self.dx = derived.dx
         self.half_dx = 0.5 * derived.dx
-        self.describe = "surge front: max x of fluid particles + dx/2 (x from the deck origin)"
+        self.walls = [np.asarray(w, float) for w in (walls or [])]
+        self.describe = ("surge front: max x of fluid particles + dx/2, or the line of a wall the front particle "
+                         "touches (within dx of it) (x from the deck origin)")
 
     def sample(self, t, state):
-        return (t, _max_fluid_x(state.x, state.kind) + self.half_dx)
+        if not self.walls:
+            return (t, _max_fluid_x(state.x, state.kind) + self.half_dx)
+        x, y = _front_particle(state.x, state.y, state.kind)
+        gap = _wall_ahead(x, y, self.walls) if np.isfinite(x) else np.inf
+        return (t, x + gap if gap <= self.dx * (1 + 1e-9) else x + self.half_dx)
 
 
 @njit
@@ -71,6 +105,32 @@ def _shepard_at(x, y, kind, p, u, v, xp, yp, h, kernel):
     if sw == 0.0:
         return np.nan, np.nan, np.nan
     return sp / sw, su / sw, sv / sw
+
+
+@njit
+def _probe_at(x, y, kind, p, u, v, m, rho, xp, yp, h, kernel):
+    """Shepard-interpolated (p, u, v) of the fluid at (xp, yp), NaN where no fluid is within 2h, and the
+    sample's support: the kernel sum of the fluid's volume m/rho (1 inside the fluid, about 1/2 on a wall
+    face or the free surface, 0 dry)."""
+    sw = 0.0
+    sp = 0.0
+    su = 0.0
+    sv = 0.0
+    vol = 0.0
+    for i in range(x.shape[0]):
+        if kind[i] != 0:
+            continue
+        r = np.hypot(x[i] - xp, y[i] - yp) / h
+        if r < 2.0:
+            w = kernel_w(kernel, r, h)
+            sw += w
+            sp += w * p[i]
+            su += w * u[i]
+            sv += w * v[i]
+            vol += w * m[i] / rho[i]
+    if sw == 0.0:
+        return np.nan, np.nan, np.nan, 0.0
+    return sp / sw, su / sw, sv / sw, vol
 
 
 def _theory(derived, deck):
@@ -146,21 +206,25 @@ class Elevation:
 
 
 class Probe:
-    """Pressure and velocity at a point, Shepard-interpolated over the fluid within 2h."""
+    """Pressure and velocity where the deck puts the probe (never moved), Shepard-interpolated over the fluid
+    within 2h; ``support`` is the kernel sum of the fluid volume there (1 inside, ~1/2 on a wall face)."""
 
-    columns = ("t", "p", "u", "v")
-    units = ("s", "Pa", "m/s", "m/s")
+    columns = ("t", "p", "u", "v", "support")
+    units = ("s", "Pa", "m/s", "m/s", "1")
+    fill = ("nan",)  # the support of rows written before it was a column (a resumed older run)
 
-    def __init__(self, spec, derived, deck=None, level=None, where=None):
+    def __init__(self, spec, derived, deck=None, level=None):
         self.name, self.every = spec.name, spec.every
-        self.x, self.y = where if where is not None else (spec.x, spec.y)
+        self.x, self.y = spec.x, spec.y
         self.h, self.kernel = derived.h, KERNELS[deck.physics.kernel.kind] if deck is not None else 0
-        self.describe = f"pressure and velocity at ({self.x:.6g}, {self.y:.6g}) m"
+        self.describe = (f"pressure and velocity at ({self.x:.6g}, {self.y:.6g}) m, where the deck puts the probe: "
+                         f"Shepard-interpolated over the fluid within the kernel's support 2h = {2 * self.h:.6g} m "
+                         "(NaN when no fluid is within it); support = kernel sum of the fluid volume m/rho there "
+                         "(1 inside the fluid, about 1/2 on a wall face or the free surface, 0 dry)")
 
     def sample(self, t, state):
-        p, u, v = _shepard_at(state.x, state.y, state.kind, state.p, state.u, state.v, self.x, self.y,
-                              self.h, self.kernel)
-        return (t, p, u, v)
+        return (t,) + tuple(_probe_at(state.x, state.y, state.kind, state.p, state.u, state.v, state.m, state.rho,
+                                        self.x, self.y, self.h, self.kernel))
 
 
 class Crest:
@@ -234,7 +298,7 @@ class GaugeFile:
         self.path = path
         self.next_t = next_t
         self.f = open_rows(path, f"wcsph gauge '{gauge.name}': {gauge.describe}", gauge.columns, gauge.units,
-                           resume_t)
+                           resume_t, fill=getattr(gauge, "fill", None))
 
     def due(self, t):
         return t >= self.next_t - 1e-12
@@ -250,16 +314,18 @@ class GaugeFile:
         self.f.close()
 
 
-def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, probes=None, initial=None):
-    """One GaugeFile per deck gauge; ``probes`` maps probe names to their (moved) positions; ``initial``: the
-    scene's state at t = 0 (what mass elevation gauges measure from, on a resume too)."""
+def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, initial=None, walls=None):
+    """One GaugeFile per deck gauge; ``initial``: the scene's state at t = 0 (what mass elevation gauges measure
+    from, on a resume too); ``walls``: the static wall lines (a surge front stops at them)."""
     next_t = next_t or {}
     level = still_level(deck)
     out = []
     for spec in deck.gauges:
-        kw = {"where": probes[spec.name]} if probes and spec.name in probes else {}
+        kw = {}
         if spec.kind == "elevation":
             kw["initial"] = initial
+        if spec.kind == "surge_front":
+            kw["walls"] = walls
         gauge = GAUGES[spec.kind](spec, derived, deck, level, **kw)
         out.append(GaugeFile(gauge, out_dir / f"{spec.name}.csv", resume_t, next_t.get(spec.name, 0.0)))
     return out

@@ -12,11 +12,12 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from wcsph import geometry
+from wcsph import geometry, setup_checks
 from wcsph.boundaries.wavemakers import make_law
 from wcsph.deck import Block, Deck, Polyline, StillWater, Tank
 from wcsph.errors import DeckError
-from wcsph.gauge_setup import check_mass_gauges, place_probes
+from wcsph.gauge_setup import check_mass_gauges
+from wcsph.geometry_checks import check_particles, overlap_problems
 from wcsph.kernels import KERNELS
 from wcsph.outflow import NAME as REMOVED
 from wcsph.paddle_checks import check_wavemaker
@@ -102,6 +103,26 @@ def _paddle_lines(deck):
     return [] if w is None else [geometry.paddle_polyline(w.x0, w.y)]
 
 
+def _labelled_lines(deck):
+    """Static walls and the paddle at rest as polylines, and the deck key naming each."""
+    paddle = _paddle_lines(deck)
+    labels = [f"boundaries.walls[{i}]" for i in range(len(deck.boundaries.walls))]
+    labels += ["wavemaker (its paddle)"] * len(paddle)
+    return wall_lines(deck) + paddle, labels
+
+
+def _column_top(x, top, rects, dx):
+    """The free surface over points at x whose own region's top is ``top``: regions standing on it (their
+    bottom within 1e-3 dx of it, x inside their span) add their height, so still water under a column
+    starts with the column's weight."""
+    top = np.broadcast_to(np.asarray(top, float), np.shape(x)).copy()
+    for _ in range(len(rects)):
+        for rx, ry in rects:
+            on = (x >= rx[0]) & (x <= rx[1]) & (np.abs(top - ry[0]) <= 1e-3 * dx)
+            top = np.where(on, ry[1], top)
+    return top
+
+
 def _wall_count_estimate(deck, dx):
     s = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
     n = 0
@@ -123,7 +144,12 @@ def derive(deck: Deck, deck_dir=".") -> Derived:
     y_top = max(r[1][1] for r in rects)
     h_ref = y_top - y_low
     w = deck.wavemaker
-    law = make_law(w, g, deck_dir) if w is not None else None
+    _, _, wy0, wy1 = geometry.segments_bbox(wall_lines(deck) + _paddle_lines(deck))
+    bad = setup_checks.wave_ranges(deck, g, wy1 - wy0)
+    if bad:
+        raise DeckError(bad)
+    with setup_checks.stage("wavemaker", getattr(w, "kind", None), "the wavemaker's law (stroke, wavelength)"):
+        law = make_law(w, g, deck_dir) if w is not None else None
     if law is not None and hasattr(w, "height"):
         h_ref = w.height + w.depth  # waves: v_max = sqrt(g (H + d)) (the paper)
     if eos.v_max is not None:
@@ -132,18 +158,21 @@ def derive(deck: Deck, deck_dir=".") -> Derived:
         if g == 0.0:
             raise DeckError(("physics.eos.v_max", None, "needed when gravity is zero (v_max = sqrt(g H) is then 0)"))
         v_max = math.sqrt(g * h_ref)
-    c0 = eos.coef * v_max
-    B = tait_B(c0, rho0, eos.gamma)
+    key = ("physics.eos.v_max", eos.v_max) if eos.v_max is not None else ("physics.eos.coef", eos.coef)
+    with setup_checks.stage(*key, "c0 = coef v_max, B = c0^2 rho0 / gamma and the first time step"):
+        c0 = eos.coef * v_max
+        B = tait_B(c0, rho0, eos.gamma)
+        dt0 = first_step_estimate(h, c0, g, deck.time.cfl, deck.time.dt_criterion)
+        steps = int(math.ceil(min(deck.time.t_end / dt0, _COUNT_CAP)))
     visc = deck.physics.viscosity
     eta2 = getattr(visc, "eta2", 0.01) * h * h
     skin = SKIN * h
-    dt0 = first_step_estimate(h, c0, g, deck.time.cfl, deck.time.dt_criterion)
     n_fluid = sum(_block_count(b, dx, deck) for b in deck.fluid)
     n_wall, _ = _wall_count_estimate(deck, dx)
     return Derived(
         dx=dx, h=h, rho0=rho0, gamma=eos.gamma, gx=gx, gy=gy, h_ref=h_ref, v_max=v_max, c0=c0, B=B,
         eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
-        steps_estimate=int(math.ceil(min(deck.time.t_end / dt0, _COUNT_CAP))), n_fluid=n_fluid, n_boundary=n_wall,
+        steps_estimate=steps, n_fluid=n_fluid, n_boundary=n_wall,
         n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
         wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {},
     )
@@ -208,13 +237,16 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
                 problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside a tank ({spans})"))
         elif not (xmin <= b.x[0] and b.x[1] <= xmax and ymin <= b.y[0] and b.y[1] <= ymax):
             problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside the domain {d.domain}"))
+    problems += overlap_problems([(f"fluid[{i}]", *_fluid_rect(f, deck)) for i, f in enumerate(deck.fluid)])
     if deck.domain is not None:
         x0, x1, y0, y1 = geometry.segments_bbox(wall_lines(deck))
         if xmin >= xmax or ymin >= ymax:
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
             problems.append(("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
-    problems += check_wavemaker(deck, d, warnings, deck_dir, wall_lines(deck), [_fluid_rect(f, deck) for f in deck.fluid])
+    with setup_checks.stage("wavemaker", getattr(deck.wavemaker, "kind", None), "checking the paddle's motion"):
+        problems += check_wavemaker(deck, d, warnings, deck_dir, wall_lines(deck),
+                                    [_fluid_rect(f, deck) for f in deck.fluid])
     if deck.domain is not None and deck.domain.periodic_x:
         period = deck.domain.x[1] - deck.domain.x[0]
         if abs(period / dx - round(period / dx)) > 1e-6:
@@ -222,6 +254,11 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         if period < 3 * d.cell:
             problems.append(("domain.x", deck.domain.x, f"a periodic domain must be at least 3 cells = "
                              f"{3 * d.cell:.4g} m wide"))
+    for more, said in (setup_checks.physical(deck, d), setup_checks.schedules(deck, d)):
+        problems += more
+        warnings += said
+    lines, labels = _labelled_lines(deck)
+    problems += setup_checks.gauge_positions(deck, d, lines, labels)
     if deck.output.every > deck.time.t_end:
         problems.append(("output.every", deck.output.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     for i, gauge in enumerate(deck.gauges):
@@ -275,7 +312,6 @@ class Scene:
     state: State
     warnings: list
     deck_dir: str = "."
-    probes: dict = field(default_factory=dict)
 
 
 def build(deck: Deck, deck_dir=".") -> Scene:
@@ -284,29 +320,35 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     dx, rho0, g = d.dx, d.rho0, d.g
     walls = wall_lines(deck)
     xs, ys, rhos, vols, kinds = [], [], [], [], []
-    for b in deck.fluid:
+    rects = [_fluid_rect(b, deck) for b in deck.fluid]
+    regions = []
+    for i, b in enumerate(deck.fluid):
         if isinstance(b, StillWater):
             x, y = geometry.still_water_points(b.x, b.level, dx, _bed(deck), walls + _paddle_lines(deck))
         else:
             x, y = geometry.block_points(b.x, b.y, dx)
-        top = _fluid_rect(b, deck)[1][1]
+        regions.append((f"fluid[{i}]", x, y))
+        top = _column_top(x, rects[i][1][1], rects, dx)
         p = rho0 * g * (top - y) if b.hydrostatic else np.zeros_like(y)
         xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
         vols.append(np.full(x.shape, dx * dx)), kinds.append(np.zeros(x.shape, np.int8))
     origin = [_fluid_rect(deck.fluid[0], deck)[i][0] for i in (0, 1)] if deck.fluid else None  # the fluid's lattice
-    for lines, code in ((walls, 1), (_paddle_lines(deck), 2)):
-        for line in lines:
-            x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout, origin)
-            if deck.domain is not None and deck.domain.periodic_x:
-                x, y, area = geometry.wrap_periodic(x, y, area, deck.domain.x, dx)
-            p = np.zeros_like(y)
-            for b in deck.fluid:  # hydrostatic pressure of the fluid the wall holds
-                bx, by = _fluid_rect(b, deck)
-                near = geometry.distance_to_rect(x, y, bx, by) < 4 * d.h
-                if b.hydrostatic:
-                    p = np.where(near, np.maximum(p, rho0 * g * (by[1] - y)), p)
-            xs.append(x), ys.append(y), rhos.append(density_from_pressure(np.maximum(p, 0.0), rho0, d.B, d.gamma))
-            vols.append(area), kinds.append(np.full(x.shape, code, np.int8))
+    lines, labels = _labelled_lines(deck)
+    placed = []
+    for line, label, code in zip(lines, labels, [1] * len(walls) + [2] * len(_paddle_lines(deck))):
+        x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout, origin)
+        if deck.domain is not None and deck.domain.periodic_x:
+            x, y, area = geometry.wrap_periodic(x, y, area, deck.domain.x, dx)
+        placed.append((label, line, x, y))
+        p = np.zeros_like(y)
+        for b, (bx, by) in zip(deck.fluid, rects):  # hydrostatic pressure of the fluid the wall holds
+            near = geometry.distance_to_rect(x, y, bx, by) < 4 * d.h
+            if b.hydrostatic:
+                top = _column_top(np.clip(x, *bx), by[1], rects, dx)
+                p = np.where(near, np.maximum(p, rho0 * g * (top - y)), p)
+        xs.append(x), ys.append(y), rhos.append(density_from_pressure(np.maximum(p, 0.0), rho0, d.B, d.gamma))
+        vols.append(area), kinds.append(np.full(x.shape, code, np.int8))
+    check_particles(regions, placed, dx)
     x, y, rho, vol = (np.concatenate(a) for a in (xs, ys, rhos, vols))
     kind = np.concatenate(kinds)
     n = x.shape[0]
@@ -314,9 +356,8 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     d.n_fluid = int(np.count_nonzero(kind == 0))
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
-    probes = place_probes(deck, state, walls + _paddle_lines(deck), dx, warnings)
     check_mass_gauges(deck, d, state)
-    return Scene(deck, d, state, warnings, str(deck_dir), probes)
+    return Scene(deck, d, state, warnings, str(deck_dir))
 
 
 def resolved(deck: Deck, d: Derived) -> dict:

@@ -20,6 +20,7 @@ raises :class:`StepLimit`.  ``resume=True`` continues from ``checkpoint.npz``.
 """
 import signal
 import time
+import zipfile
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -35,7 +36,7 @@ from wcsph.io.runinfo import base_info
 from wcsph.io.vtu import PVDWriter, frame_name, write_frame
 from wcsph.outflow import NAME as REMOVED, Outflow, out_of_band
 from wcsph.physics.eos import tait
-from wcsph.scene import resolved
+from wcsph.scene import resolved, wall_lines
 from wcsph.solver import Solver
 from wcsph.warmup import warm_up
 
@@ -132,7 +133,7 @@ class Run:
     # --- start: fresh or from a checkpoint ----------------------------------------------------------
     def _start_fresh(self, solver):
         self.pvd = PVDWriter(self.out / "particles.pvd")
-        gauges = make_gauges(self.deck, self.d, self.out, probes=self.scene.probes, initial=self.initial)
+        gauges = make_gauges(self.deck, self.d, self.out, initial=self.initial, walls=wall_lines(self.deck))
         self._start_outflow()
         solver.prepare()
         self._frame(solver)
@@ -144,7 +145,13 @@ class Run:
         path = self.out / checkpoint.NAME
         if not path.exists():
             raise DeckError(("--resume", str(self.out), f"no {checkpoint.NAME} there to resume from"))
-        arrays, meta = checkpoint.read(path)
+        try:
+            arrays, meta = checkpoint.read(path)
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
+            if isinstance(e, OSError) and not isinstance(e, zipfile.BadZipFile) and e.errno is not None:
+                raise
+            raise DeckError(("--resume", str(path), f"the checkpoint cannot be read, it is damaged or truncated "
+                             f"({type(e).__name__}: {e}); the run cannot continue from it")) from None
         diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
         if diffs:
             raise DeckError([(k, b, f"differs from the checkpointed run ({a!r}); only time.t_end and "
@@ -165,7 +172,7 @@ class Run:
             if f.name not in {e[1] for e in self.pvd.entries}:
                 f.unlink()
         gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"],
-                             probes=self.scene.probes, initial=self.initial)
+                             initial=self.initial, walls=wall_lines(self.deck))
         self._start_outflow(resume_t=t_ck, counts=meta.get("outflow"))
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
@@ -197,7 +204,7 @@ class Run:
         self.compile_s, compiled = warm_up(deck)
         rep.say(f"kernels {'compiled' if compiled else 'loaded from cache'} in {self.compile_s:.1f} s")
         layer, threads = _jit.threading_info()
-        self.info = base_info(deck, d, text, threads, layer)
+        self.info = dict(base_info(deck, d, text, threads, layer), warnings=list(self.scene.warnings))
         # the state at t = 0, before the solver sorts it or a checkpoint overwrites it: mass gauges measure from it
         self.initial = SimpleNamespace(**{k: getattr(self.scene.state, k).copy() for k in ("x", "y", "kind", "m", "rho")})
         solver = Solver(self.scene)
@@ -246,7 +253,7 @@ class Run:
                     if code == 5 and s.kind[i] == 0:
                         detail += '; checks.out_of_domain = "remove" would take such fluid out and go on'
                     if code == 4:
-                        detail += '; checks.out_of_band = "remove" would take such fluid out and go on'
+                        detail += _band_advice(s, d, deck)
                     if code == 5 and s.kind[i] == 0 and self.health.through(s.x[i], s.y[i]):
                         detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
                                    "particles were through walls at the last health sample): a wall of more layers "
@@ -278,8 +285,8 @@ class Run:
                     raise Interrupted(self.stop_signal)
         except InstabilityError as exc:
             rep.stop()
-            if exc.t_last_good is not None:
-                self._frame(solver, level_n=True, t=exc.t_last_good)
+            if exc.t_last_good is not None and not (self.frames and self.pvd.entries[-1][0] == exc.t_last_good):
+                self._frame(solver, level_n=True, t=exc.t_last_good)  # (at step 1 that state is frame 0 already)
             elif exc.quantity in ("pressure noise", LEAK):
                 self._frame(solver)  # the state that was judged, for a look in ParaView
             self._info(solver, "failed", reason=str(exc), failed_step=exc.step, failed_particle=exc.particle,
@@ -313,6 +320,20 @@ class Run:
                 f"(stepping {self.step_wall:.1f} s, {info['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s, "
                 f"compile {self.compile_s:.1f} s); dt limited by: {limits}; {self.frames} frames in {self.out}")
         return info
+
+
+def _band_advice(s, d, deck):
+    """What to change when a fluid density leaves the band: where the fluid outruns v_max = c0 / coef the
+    sound speed is too low for the flow (removing particles would hide that), else removal is an option."""
+    import numpy as np
+
+    fl = s.kind == 0
+    speed = float(np.sqrt(np.max(s.u[fl] ** 2 + s.v[fl] ** 2))) if fl.any() else 0.0
+    if speed > d.v_max:
+        return (f"; the fluid moves at up to {speed:.4g} m/s, above v_max = c0 / coef = {d.v_max:.4g} m/s: c0 = "
+                f"{d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now {deck.physics.eos.coef:g}) or "
+                "physics.eos.v_max")
+    return '; checks.out_of_band = "remove" would take such fluid out and go on'
 
 
 def _band_detail(code, lo, hi, domain):
