@@ -56,8 +56,10 @@ validation:
   unrecognized_links: warn
   anchors: warn
 
+# pages that other pages include or that tools write beside their data (make stability, make bench)
 not_in_nav: |
-  /validation/stability_dam_break.md
+  /validation/
+  /performance/
 
 nav:
   - Home: index.md
