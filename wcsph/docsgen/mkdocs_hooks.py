@@ -1,4 +1,6 @@
-"""MkDocs hook: expand the numbers a page quotes from the committed data (``wcsph.docsgen.numbers``); mkdocs.yml names this file under ``hooks``.
+"""MkDocs hook: expand the numbers a page quotes from the committed data (``wcsph.docsgen.numbers``).
+
+``mkdocs.yml`` names this file under ``hooks``.
 
 A placeholder that does not resolve raises, so ``mkdocs build --strict`` fails instead of printing a stale or
 missing number.

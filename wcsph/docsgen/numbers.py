@@ -4,8 +4,8 @@ A hand-written page quotes a measured number as ``{{ n:FILE:KEY.PATH:FORMAT }}``
 ``docs/`` (``validation/pareto_dam_break.json``), KEY.PATH the keys and list indices down to the value
 (``cheapest_meeting_requirement.errors.m_rms``, ``ensemble.0.cfl``), FORMAT a Python format spec (``.1%``,
 ``.2f``; ``%`` is written with a space before it, as the docs do). ``{{ headline_table }}`` is the table of
-headline results that the README carries too.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``) expands both on every page;
-a placeholder that does not resolve fails the build.
+headline results that the README carries too.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
+expands both on every page; a placeholder that does not resolve fails the build.
 """
 import json
 import re

@@ -68,8 +68,8 @@ def render():
                 "| a/dx | particles | RMS, no shift | max, no shift | best shift in T | RMS, shifted | wall time |",
                 "|---|---|---|---|---|---|---|"]
         for k, r in mm.items():
-            out.append(f"| {k}{' (paper)' if k == '50' else ''} | {r['n_particles']:,} | {r['rms']:.1%} | {r['max']:.1%} | "
-                       f"{r['shift']:+.3f} | {r['rms_shifted']:.1%} | {r['wall_s']:.0f} s |")
+            out.append(f"| {k}{' (paper)' if k == '50' else ''} | {r['n_particles']:,} | {r['rms']:.1%} | "
+                       f"{r['max']:.1%} | {r['shift']:+.3f} | {r['rms_shifted']:.1%} | {r['wall_s']:.0f} s |")
         out += ["", "Goal: RMS at most 3 % without a shift. Particle snapshots:", "",
                 "![snapshots](validation/dam_break_snapshots.png)", ""]
     issa = _load("dam_break_issa.json")
@@ -95,9 +95,10 @@ def render():
         how = f"`--variant {variant}`" if variant != "none" else "the deck as shipped"
         out += ["## Case 3: flap wavemaker against linear theory (the paper's figure 6 and table 3)", "",
                 "![flap](validation/flap_waves.png)", "",
-                f"d = 4 m, T = 4.7 s, target H = 1.02 m. The derived wavelength is {flap['wavelength']:.2f} m, from the "
-                f"dispersion relation (the paper's 27.3 m does not satisfy it). The derived stroke at the still-water "
-                f"level is {flap['stroke']:.3f} m (the paper has 2.11 m). `decks/flap_waves.toml` with {how}: "
+                f"d = 4 m, T = 4.7 s, target H = 1.02 m. The derived wavelength is {flap['wavelength']:.2f} m, "
+                f"from the dispersion relation (the paper's 27.3 m does not satisfy it). The derived stroke at the "
+                f"still-water level is {flap['stroke']:.3f} m (the paper has 2.11 m). `decks/flap_waves.toml` "
+                f"with {how}: "
                 f"dx = {flap['dx']:g} m (d/{4.0 / flap['dx']:.0f}), {flap['n_particles']:,} particles, "
                 f"{flap['wall_s']:.0f} s{_threads(flap)}.", "",
                 "| wave at the gauge one wavelength out | H / H_target | T / T_target | linear theory's H / H_target "
@@ -114,7 +115,8 @@ def render():
         coarse = _load("flap_waves_default.json")
         if coarse and coarse.get("ensemble"):
             out += [f"The deck as shipped, d/{4.0 / coarse['dx']:.0f} ({coarse['n_particles']:,} particles, "
-                    f"{coarse['wall_s']:.0f} s{_threads(coarse)}; `python -m wcsph.validation.flap --variant none`):", ""]
+                    f"{coarse['wall_s']:.0f} s{_threads(coarse)}; "
+                    "`python -m wcsph.validation.flap --variant none`):", ""]
             out += _flap_ensemble(coarse)
         if "first_harmonic_ratio" in flap:
             out += [f"The first harmonic over those two periods (a least-squares fit of the mean and harmonics 1-3) is "
@@ -147,8 +149,9 @@ def render():
     if beach:
         out += ["## Cases 5 to 7: solitary waves on a 1:15 beach (the paper's figures 9, 10 and 11)", "",
                 "![beach](validation/solitary_beach.png)", "",
-                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | Green's law, max dev.: "
-                "toe to x_b / where h >= h0/2 | against the SGN crest, where h >= h0/2 (SGN against Green's law) "
+                "| H0/h0 | dx | x_b [m] | h_b [m] | Hb/hb (Grilli: S0, Hb/hb) | breaker (Grilli) | "
+                "Green's law, max dev.: toe to x_b / where h >= h0/2 | against the SGN crest, where h >= h0/2 "
+                "(SGN against Green's law) "
                 "| jet tip, max u / sqrt(g h_b) |", "|---|---|---|---|---|---|---|---|---|"]
         for r in beach + fine:
             jet = r.get("jet") or []
@@ -176,7 +179,8 @@ def render():
                     f"{mins} on 2 threads), the crest "
                     f"against Green's law: ![fine](validation/{FINE_BEACH}/solitary_beach.png)"]
             if (VAL / FINE_BEACH / "solitary_beach_jet.png").exists():
-                out += ["", "Figure 10 at the paper's dx:", "", f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
+                out += ["", "Figure 10 at the paper's dx:", "",
+                        f"![jet fine](validation/{FINE_BEACH}/solitary_beach_jet.png)"]
             fshots = sorted((VAL / FINE_BEACH).glob("solitary_beach_0.*_t*.png"), key=_shot_order)
             if fshots:
                 out += ["", "Figure 9 at the paper's dx:", ""]

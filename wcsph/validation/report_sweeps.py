@@ -73,13 +73,14 @@ def _pareto_section():
                    if req else "none."), ""]
         same = res.get("same_resolution", [])
         if same:
-            out += ["Like for like, PySPH and wcsph at the same dx (same physics; PySPH picks its own adaptive time step):",
+            out += ["Like for like, PySPH and wcsph at the same dx (same physics; PySPH picks its own adaptive "
+                    "time step):",
                     "", "| dx | wcsph point | PySPH time | wcsph time | PySPH / wcsph | steps, PySPH / wcsph | "
                     "per particle-step, wcsph / PySPH |", "|---|---|---|---|---|---|---|"]
             for q in same:
                 out.append(f"| {q['dx']:g} | `{q['wcsph_point'].split('_')[0]}` | {q['pysph_step_wall_s']:.2f} s | "
-                           f"{q['wcsph_step_wall_s']:.2f} s | {q['ratio']:.2f} | {q['pysph_steps']} / {q['wcsph_steps']} | "
-                           f"{q['per_particle_step_ratio']:.2f} |")
+                           f"{q['wcsph_step_wall_s']:.2f} s | {q['ratio']:.2f} | "
+                           f"{q['pysph_steps']} / {q['wcsph_steps']} | {q['per_particle_step_ratio']:.2f} |")
             out.append("")
         for panel in res["panels"]:
             c = panel["cheapest_within_goal"]
@@ -111,8 +112,8 @@ def _head_to_head():
             f"The dam break at dx = {h['dx']:g} m, each code on one thread, {h['repeats']} alternating runs, "
             "median solve time:", "",
             "| code | solve time | steps | surge front RMS | PySPH / this |", "|---|---|---|---|---|",
-            f"| wcsph, CFL 0.2 (the paper's) | {m['wcsph_cfl0.2']:.2f} s | {n['wcsph_cfl0.2']} | {_pct(e['wcsph_cfl0.2'])} | "
-            f"{h['pysph_over_wcsph']['wcsph_cfl0.2']:.2f} |",
+            f"| wcsph, CFL 0.2 (the paper's) | {m['wcsph_cfl0.2']:.2f} s | {n['wcsph_cfl0.2']} | "
+            f"{_pct(e['wcsph_cfl0.2'])} | {h['pysph_over_wcsph']['wcsph_cfl0.2']:.2f} |",
             f"| wcsph, CFL 0.4 | {m['wcsph_cfl0.4']:.2f} s | {n['wcsph_cfl0.4']} | {_pct(e['wcsph_cfl0.4'])} | "
             f"{h['pysph_over_wcsph']['wcsph_cfl0.4']:.2f} |",
             f"| PySPH 1.0b2 WCSPH | {m['pysph']:.2f} s | {n['pysph']} | {_pct(e['pysph'])} | 1 |", "",
