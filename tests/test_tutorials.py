@@ -63,6 +63,21 @@ def test_tutorial_runs_as_written(name, tmp_path):
             _run(args, tmp_path, env)
             ran += 1
     assert ran >= 3
+    if name == "dam-break.md":
+        _outputs_are_documented(tmp_path / "runs" / "tutorial_dam_break")
+
+
+def _outputs_are_documented(run):
+    """Every file a run wrote and every key of its run.json is on the output-files reference page."""
+    import json
+
+    page = (ROOT / "docs" / "reference" / "outputs.md").read_text()
+    files = {re.sub(r"_\d{6}\.vtu$", "_000000.vtu", p.name) for p in run.iterdir()
+             if not p.name.startswith("render_") and p.suffix != ".png"}
+    assert {"particles.pvd", "run.json", "resolved.toml", "checkpoint.npz", "metrics.json"} <= files
+    missing = [f for f in sorted(files) if f not in page]
+    keys = [k for k in json.loads((run / "run.json").read_text()) if f"`{k}`" not in page]
+    assert missing == [] and keys == [], f"not on docs/reference/outputs.md: {missing + keys}"
 
 
 def test_every_tutorial_is_tested():
