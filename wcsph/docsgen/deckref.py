@@ -141,9 +141,12 @@ def _bounds(node):
 
 
 def _cell(text):
-    """Text for a table cell: pipes, brackets (not links) and angle brackets (not HTML) escaped."""
-    return (" ".join(str(text).split()).replace("|", "\\|").replace("[", "\\[").replace("]", "\\]")
-            .replace("<", "&lt;"))
+    """Text for a table cell: pipes escaped everywhere; outside `code`, brackets (not links) and angle brackets
+    (not HTML) too."""
+    parts = " ".join(str(text).split()).split("`")
+    for i in range(0, len(parts), 2):
+        parts[i] = parts[i].replace("[", "\\[").replace("]", "\\]").replace("<", "&lt;")
+    return "`".join(parts).replace("|", "\\|")
 
 
 def sections(sch=None):
