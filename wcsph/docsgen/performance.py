@@ -7,10 +7,15 @@ from wcsph.docsgen import DOCS
 
 OUT = DOCS / "performance.md"
 DATA = DOCS / "performance"
+GOAL_MPS = 3e6  # the speed goal of the project's issues, particle-steps/s at 20k particles
 
 
 def _j(path):
     return json.loads(path.read_text()) if path.exists() else None
+
+
+def _pc(v):
+    return f"{v:.1%}".replace("%", " %")
 
 
 def _m(v):
@@ -40,7 +45,7 @@ def _sizes(b):
 def _costs(d, title, command):
     if not d:
         return []
-    out = [f"### {title} (`{command}`)", "", d.get("_source", ""), "", "| model | cost of a step, x the first |",
+    out = [f"### {title} (`{command}`)", "", f"Source: {d['_source']}" if d.get("_source") else "", "", "| model | cost of a step, x the first |",
            "|---|---|"]
     for label, r in d.items():
         if label.startswith("_"):
@@ -63,8 +68,8 @@ def _head_to_head():
             f"but PySPH's adaptive step takes {h['steps']['pysph']:,} steps against wcsph's "
             f"{h['steps']['wcsph_cfl0.2']:,} at CFL 0.2, so PySPH's run is {1 / ratio['wcsph_cfl0.2']:.2f} times "
             f"as fast as wcsph's there; at CFL 0.4 ({h['steps']['wcsph_cfl0.4']:,} steps, surge-front RMS "
-            f"{h['surge_front_rms']['wcsph_cfl0.4']:.1%} against {h['surge_front_rms']['wcsph_cfl0.2']:.1%} at "
-            f"0.2 and PySPH's {h['surge_front_rms']['pysph']:.1%}) wcsph's run is {ratio['wcsph_cfl0.4']:.2f} "
+            f"{_pc(h['surge_front_rms']['wcsph_cfl0.4'])} against {_pc(h['surge_front_rms']['wcsph_cfl0.2'])} at "
+            f"0.2 and PySPH's {_pc(h['surge_front_rms']['pysph'])}) wcsph's run is {ratio['wcsph_cfl0.4']:.2f} "
             "times as fast as PySPH's. The project's goal of 5 times PySPH's speed at equal resolution is "
             + ("met." if min(ratio.values()) >= 5 else "not met.")
             + " [The validation report](validation.md#wcsph-and-pysph-alone-on-the-machine-make-bench-pysph) "
@@ -82,7 +87,12 @@ def render():
            "flows. Measured on a shared 2-core x86-64 machine, where single runs vary a lot: compare numbers from "
            "one run only." + (f" This run: {b['date']}." if b and b.get("date") else ""), ""]
     if b:
-        out += [b.get("_source", ""), "", *_sizes(b)]
+        out += [f"Source: {b['_source']}" if b.get("_source") else "", "", *_sizes(b)]
+        r20 = b["sizes"].get("20k")
+        if r20:
+            out += [f"The project's goal is {GOAL_MPS / 1e6:g} M particle-steps/s at 20k particles on this machine: "
+                    + ("met" if r20["median"] >= GOAL_MPS else "not met") + f" ({_m(r20['median'])} M in this run).",
+                    ""]
     out += ["## What the options cost", "",
             "Each model runs in the same process as the first, in alternating blocks of steps, so a change of load "
             "hits every model alike; the ratio of median block times is reported.", ""]
