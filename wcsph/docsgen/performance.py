@@ -45,7 +45,8 @@ def _sizes(b):
 def _costs(d, title, command):
     if not d:
         return []
-    out = [f"### {title} (`{command}`)", "", f"Source: {d['_source']}" if d.get("_source") else "", "", "| model | cost of a step, x the first |",
+    source = f"Source: {d['_source']}" if d.get("_source") else ""
+    out = [f"### {title} (`{command}`)", "", source, "", "| model | cost of a step, x the first |",
            "|---|---|"]
     for label, r in d.items():
         if label.startswith("_"):
