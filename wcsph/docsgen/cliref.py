@@ -1,4 +1,6 @@
 """``docs/reference/cli.md``: every command and option of ``wcsph``, read from the click group itself."""
+import re
+
 import click
 
 from wcsph.docsgen import DOCS
@@ -42,10 +44,11 @@ def render():
            "Generated from the click commands in `wcsph/cli.py` by `python -m wcsph.docsgen`; `wcsph COMMAND --help` "
            "prints the same. After `make run` the command is `.venv/bin/wcsph` (or `wcsph` once "
            "`source .venv/bin/activate` has run).", "",
-           "Exit codes: 0 done; 1 anything else (e.g. `compare` on a run too short to score); 2 bad deck or "
-           "command line; 3 the run became unstable; 4 stopped by SIGINT or SIGTERM, with a checkpoint written; "
-           "5 a file could not be written, with the last checkpoint intact; 6 stopped at `time.max_steps` before "
-           "`t_end`, with a frame and a checkpoint written. Set `WCSPH_DEBUG=1` to see a traceback.", ""]
+           "## Exit codes", "",
+           "Read from the command line's error handler (`wcsph/cli.py`, `_guard`) and the exceptions' docstrings "
+           "(`wcsph/errors.py`). 0 is a run that finished. Set `WCSPH_DEBUG=1` to see a traceback instead of the "
+           "one-line message.", "", "| code | when |", "|---|---|",
+           *(f"| {code} | {_cell(what)} |" for code, what in exit_codes()), ""]
     ctx = click.Context(main, info_name="wcsph")
     for name in main.list_commands(ctx):
         cmd = main.get_command(ctx, name)
@@ -59,6 +62,36 @@ def render():
         if rows:
             out += ["| option | value | default | description |", "|---|---|---|---|", *rows, ""]
     return "\n".join(out)
+
+
+def exit_codes():
+    """[(code, what)] from ``_guard`` in ``wcsph/cli.py``: each ``except`` clause and the code it exits with."""
+    import ast
+    import inspect
+
+    import wcsph.cli
+    import wcsph.errors
+
+    tree = ast.parse(inspect.getsource(wcsph.cli._guard))
+    out = []
+    for handler in (n for n in ast.walk(tree) if isinstance(n, ast.ExceptHandler)):
+        codes = [c.args[1].value for c in ast.walk(handler) if isinstance(c, ast.Call)
+                 and getattr(c.func, "id", None) == "_fail" and isinstance(c.args[1], ast.Constant)]
+        codes += [c.args[0].value for c in ast.walk(handler) if isinstance(c, ast.Call)
+                  and getattr(c.func, "attr", None) == "exit" and c.args and isinstance(c.args[0], ast.Constant)]
+        if not codes or handler.type is None:
+            continue
+        name = ast.unparse(handler.type)
+        cls = getattr(wcsph.errors, name, None)
+        doc = re.split(r"(?<=[\w)])\.\s", " ".join((cls.__doc__ or "").split()))[0] if cls is not None else ""
+        doc = re.sub(r"[;,]?\s*[Ee]xit code \d+\.?", "", doc).strip()
+        what = {"KeyboardInterrupt": "Ctrl-C before the run could stop cleanly",
+                "BrokenPipeError": "stdout closed by a pager or `head`",
+                "OSError": "a file could not be written (disk full, no permission); a run's last checkpoint is "
+                           "intact",
+                "Exception": "anything else, with a one-line message"}.get(name, doc)
+        out.append((codes[0], f"{what} (`{name}`)"))
+    return sorted(out)
 
 
 def commands():
