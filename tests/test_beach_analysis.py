@@ -112,6 +112,7 @@ def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):
         pvd.add(float(t), frame_name(k))
         rows.append(f"{t},{xc},{0.05 + 0.05 * t}")
     (tmp_path / "crest.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "run.json").write_text('{"status": "done", "t": 1.0}')  # compare scores finished runs only
     want = score(tmp_path, deck)
     got = compare(tmp_path)["metrics"]
     assert got["x_b"] == pytest.approx(want["x_b"]) and got["breaker"] == want["breaker"]

@@ -96,9 +96,9 @@ def test_no_viscosity_no_filter_ends_with_exit_3_on_pressure_noise(tmp_path):
 
 
 def test_a_lower_noise_limit_classes_the_default_deck_noisy(tmp_path):
-    r = wcsph("run", DAM, *COARSE, "--set", "checks.noisy=0.01", "--out", str(tmp_path), "--quiet")
+    r = wcsph("run", DAM, *COARSE, "--set", "checks.noisy=0.01", "--out", str(tmp_path), "--progress", "plain")
     assert r.returncode == 0
-    assert "noisy" in r.stderr
+    assert "noisy" in r.stderr  # a warning (--quiet prints none)
     assert json.loads((tmp_path / "run.json").read_text())["health"]["class"] == "noisy"
 
 

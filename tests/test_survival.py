@@ -85,6 +85,9 @@ def test_resume_refuses_a_changed_deck(tmp_path):
               "--resume", str(out))
     assert r.returncode == 2 and "physics.viscosity.alpha" in r.stderr and "Traceback" not in r.stderr
     r = wcsph("run", DAM, "--resume", str(tmp_path / "nothing"))
+    assert r.returncode == 2 and "no such folder" in r.stderr and not (tmp_path / "nothing").exists()
+    (tmp_path / "empty").mkdir()
+    r = wcsph("run", DAM, "--resume", str(tmp_path / "empty"))
     assert r.returncode == 2 and "no checkpoint.npz" in r.stderr
 
 

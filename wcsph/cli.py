@@ -5,7 +5,7 @@
     wcsph check DECK [--set ...]
     wcsph schema [--out FILE]
     wcsph render RUN_DIR --time T [--time T ...] [--field F] [--window X0 X1 Y0 Y1] [--out PATH]
-    wcsph compare RUN
+    wcsph compare RUN [--partial]
     wcsph sweep SWEEP [--out DIR] [--scheduler ADDRESS] [--workers N] [--threads N] [--rerun-failed] [--rerun-stale]
 
 Exit codes: 0 done, 2 bad deck (or bad command line), 3 the run became
@@ -23,7 +23,9 @@ import click
 
 from wcsph.errors import DeckError, InstabilityError, Interrupted, ScoreError, StepLimit
 
-SET_HELP = "override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal)"
+SET_HELP = ("override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal); a gauge by name: "
+            "--set gauges.NAME.x=1.5; an inline table sets the keys it names and keeps the others (a new kind "
+            "replaces the table)")
 
 
 def _fail(message, code):
@@ -86,12 +88,19 @@ VARIANT_HELP = "apply the deck's [variants.NAME] overrides (before any --set), e
 
 
 def _prepare_out(out, deck, force, resume):
+    from wcsph import runlock
     from wcsph.simulation import OWN_FILES
 
+    if resume and not out.is_dir():
+        _fail(f"error: --resume {out}: no such folder (nothing to resume; a new run takes --out)", 2)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         _fail(f"error: cannot create {out}: {e.strerror}", 5)
+    try:
+        runlock.acquire(out, "--resume" if resume else "--out")  # before anything is deleted or compiled
+    except OSError as e:
+        _fail(f"error: cannot write into {out}: {e.strerror}", 5)
     # every file this run would write, where one is there already (a gauge's CSV may be a user's own file)
     ours = [p for p in [out / f for f in OWN_FILES] + sorted(out.glob("particles_*.vtu"))
             + [out / f"{g.name}.csv" for g in deck.gauges] if p.exists()]
@@ -118,9 +127,9 @@ def _prepare_out(out, deck, force, resume):
 @click.argument("deck", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE", help=SET_HELP)
 @click.option("--variant", default=None, metavar="NAME", help=VARIANT_HELP)
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), help="output folder [runs/<deck name>/]")
+@click.option("--out", type=click.Path(file_okay=False), help="output folder [runs/<deck name>/]")
 @click.option("--force", is_flag=True, help="replace an earlier run in the output folder")
-@click.option("--resume", type=click.Path(file_okay=False, path_type=Path), default=None, metavar="DIR",
+@click.option("--resume", type=click.Path(file_okay=False), default=None, metavar="DIR",
               help="continue the run in DIR from its checkpoint (time.t_end may be extended with --set)")
 @click.option("--quiet", is_flag=True, help="print nothing but errors")
 @click.option("--progress", type=click.Choice(["auto", "bar", "plain"]), default="auto",
@@ -128,18 +137,25 @@ def _prepare_out(out, deck, force, resume):
 @_guard
 def run(deck, sets, variant, out, force, resume, quiet, progress):
     """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
+    from wcsph import runlock
     from wcsph.progress import Reporter
     from wcsph.scene import build
     from wcsph.simulation import run as run_scene
 
+    for option, folder in (("--out", out), ("--resume", resume)):
+        if folder is not None and not str(folder).strip():
+            _fail(f"error: {option} '': an empty folder name (the run would go into the current folder); name one", 2)
+    out, resume = (Path(f) if f is not None else None for f in (out, resume))
     d = _load(deck, sets, variant)
     scene = build(d, deck.parent)
     if resume and out and Path(out) != Path(resume):
         _fail("error: --resume DIR writes into DIR; leave out --out", 2)
     out = resume or out or Path("runs") / d.name
-    _prepare_out(out, d, force, resume is not None)
-    reporter = Reporter("quiet" if quiet else progress)
-    run_scene(scene, out, reporter, resume=resume is not None)
+    try:
+        _prepare_out(out, d, force, resume is not None)
+        run_scene(scene, out, Reporter("quiet" if quiet else progress), resume=resume is not None)
+    finally:  # (only a lock this process holds)
+        runlock.release(out)
 
 
 @main.command()
@@ -150,14 +166,14 @@ def run(deck, sets, variant, out, force, resume, quiet, progress):
 def check(deck, sets, variant):
     """Validate DECK (and each of its [variants]) and print what a run would be, without running it."""
     from wcsph.deck_load import variant_decks
-    from wcsph.scene import build, cross_check, derive
+    from wcsph.scene import build
 
     d = _load(deck, sets, variant)
     scene = build(d, deck.parent)
     problems = []
     for name, other in variant_decks(deck, sets).items():  # each variant as `run --variant` would build it
         try:
-            cross_check(other, derive(other, deck.parent), deck.parent)
+            build(other, deck.parent)
         except DeckError as e:
             problems += [(f"variants.{name}: {k}", v, a) for k, v, a in e.problems]
     if problems:
@@ -224,12 +240,17 @@ def render(run_dir, times, field, fluid_only, out, clim, size, window):
 
 @main.command()
 @click.argument("run_dir", metavar="RUN", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--partial", is_flag=True, help="score a run that did not finish (metrics.json says complete: false "
+              "and the time reached)")
 @_guard
-def compare(run_dir):
-    """Score the run in RUN against the reference its deck names; writes RUN/metrics.json."""
+def compare(run_dir, partial):
+    """Score the finished run in RUN against the reference its deck names; writes RUN/metrics.json."""
     from wcsph.compare import compare as score_run
 
-    out = score_run(run_dir)
+    out = score_run(run_dir, partial=partial)
+    if not out["complete"]:
+        click.echo(f"warning: {run_dir} is not done ({out['status']}, t = {out['t_reached']:.6g} of "
+                   f"{out['t_end']:g} s): these scores are of a partial run", err=True)
     click.echo(f"{run_dir}: against {out['reference']['kind']}" +
                (f" ({out['reference'].get('file')})" if out["reference"].get("file") else ""))
     for key, value in out["metrics"].items():

@@ -16,6 +16,7 @@ import numpy as np
 from wcsph.deck_load import load_deck
 from wcsph.errors import MISSING, DeckError, ScoreError
 from wcsph.io import atomic
+from wcsph.reference import MalformedCSV
 
 
 def _surge(run_dir, deck, ref):
@@ -46,7 +47,18 @@ def _wave_height(run_dir, deck, ref):
     return res
 
 
-def compare(run_dir):
+def _status(run_dir, deck):
+    """(status, t reached) from run.json; ("unknown", nan) where it is missing or unreadable."""
+    try:
+        info = json.loads((run_dir / "run.json").read_text())
+        return str(info.get("status", "unknown")), float(info.get("t", float("nan")))
+    except (OSError, ValueError, TypeError):
+        return "unknown", float("nan")
+
+
+def compare(run_dir, partial=False):
+    """Score the run in ``run_dir``; one that is not ``done`` only with ``partial`` (then metrics.json says
+    ``"complete": false`` and the time reached)."""
     run_dir = Path(run_dir)
     deck_file = run_dir / "resolved.toml"
     if not deck_file.exists():
@@ -55,6 +67,13 @@ def compare(run_dir):
     ref = deck.reference
     if ref is None:
         raise DeckError(("reference", MISSING, "the run's deck names no [reference] to compare with"))
+    status, t_reached = _status(run_dir, deck)
+    complete = status == "done"
+    if not complete and not partial:
+        where = "it has no readable run.json" if status == "unknown" else \
+            f"it ended {status} at t = {t_reached:.6g} s of time.t_end = {deck.time.t_end:g} s"
+        raise ScoreError(f"{run_dir} is not a finished run ({where}): its scores would be of part of the run; "
+                         "pass --partial to score it anyway (metrics.json then says \"complete\": false)")
     try:
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # empty means of a short run: reported below
@@ -62,15 +81,15 @@ def compare(run_dir):
     except FileNotFoundError as e:
         raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: "
                          f"{Path(e.filename).name if e.filename else e} is missing") from None
+    except MalformedCSV as e:
+        raise ScoreError(f"{run_dir} cannot be scored: {e}") from None
     except (ValueError, IndexError, ZeroDivisionError) as e:  # empty or too short records
-        try:
-            info = json.loads((run_dir / "run.json").read_text())
-            how = f"it ended ({info.get('status')}) at t = {info.get('t', float('nan')):.4g} s of time.t_end = {deck.time.t_end:g} s"
-        except (OSError, ValueError):
-            how = "it has no readable run.json"
+        how = "it has no readable run.json" if status == "unknown" else \
+            f"it ended ({status}) at t = {t_reached:.4g} s of time.t_end = {deck.time.t_end:g} s"
         raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: {how}, too "
                          f"few data for it ({type(e).__name__}: {e})") from None
-    out = dict(reference=ref.model_dump(), metrics=metrics)
+    out = dict(reference=ref.model_dump(), complete=complete, status=status, t_reached=t_reached,
+               t_end=deck.time.t_end, metrics=metrics)
     atomic.write_json(run_dir / "metrics.json", out)
     return out
 

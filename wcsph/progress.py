@@ -2,7 +2,7 @@
 
 On a terminal: a rich progress bar with simulated time, steps/s and ETA.  In a
 batch script (no TTY): one plain line per frame.  ``--quiet``: nothing but
-errors.  All of it goes to stderr, so stdout stays clean for scripts.
+errors (no warnings either: run.json lists the deck's).  All of it goes to stderr, so stdout stays clean for scripts.
 """
 import sys
 import time
@@ -31,7 +31,9 @@ class Reporter:
                 print(text, file=self.stream, flush=True)
 
     def warn(self, text):
-        print(f"warning: {text}", file=self.stream, flush=True)
+        """A warning (not in --quiet, which prints nothing but errors; run.json keeps the deck's warnings)."""
+        if self.mode != "quiet":
+            print(f"warning: {text}", file=self.stream, flush=True)
 
     def start(self, t_end):
         self._t0 = time.perf_counter()

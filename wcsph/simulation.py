@@ -150,8 +150,8 @@ class Run:
         except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
             if isinstance(e, OSError) and not isinstance(e, zipfile.BadZipFile) and e.errno is not None:
                 raise
-            raise DeckError(("--resume", str(path), f"the checkpoint cannot be read, it is damaged or truncated "
-                             f"({type(e).__name__}: {e}); the run cannot continue from it")) from None
+            raise DeckError(("--resume", str(self.out), f"its {checkpoint.NAME} cannot be read, it is damaged or "
+                             f"truncated ({type(e).__name__}: {e}); the run cannot continue from it")) from None
         diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
         if diffs:
             raise DeckError([(k, b, f"differs from the checkpointed run ({a!r}); only time.t_end and "
@@ -268,7 +268,8 @@ class Run:
                 if solver.t >= self.next_frame - 1e-12 or last:
                     sick = self.health.sample(solver)
                     if sick:
-                        raise InstabilityError(solver.step_no, solver.t, *sick)
+                        raise InstabilityError(solver.step_no, solver.t, *sick[:3],
+                                               sick[3] + _sound_advice(solver.state, d, deck))
                     self._frame(solver)
                     while self.next_frame <= solver.t + 1e-12:
                         self.next_frame += every
@@ -322,18 +323,23 @@ class Run:
         return info
 
 
-def _band_advice(s, d, deck):
-    """What to change when a fluid density leaves the band: where the fluid outruns v_max = c0 / coef the
-    sound speed is too low for the flow (removing particles would hide that), else removal is an option."""
+def _sound_advice(s, d, deck):
+    """Where the fluid outruns v_max = c0 / coef the sound speed is too low for the flow: say so ("" if not)."""
     import numpy as np
 
     fl = s.kind == 0
     speed = float(np.sqrt(np.max(s.u[fl] ** 2 + s.v[fl] ** 2))) if fl.any() else 0.0
-    if speed > d.v_max:
-        return (f"; the fluid moves at up to {speed:.4g} m/s, above v_max = c0 / coef = {d.v_max:.4g} m/s: c0 = "
-                f"{d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now {deck.physics.eos.coef:g}) or "
-                "physics.eos.v_max")
-    return '; checks.out_of_band = "remove" would take such fluid out and go on'
+    if not speed > d.v_max:
+        return ""
+    return (f"; the fluid moves at up to {speed:.4g} m/s, above v_max = c0 / coef = {d.v_max:.4g} m/s: c0 = "
+            f"{d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now {deck.physics.eos.coef:g}) or "
+            "physics.eos.v_max")
+
+
+def _band_advice(s, d, deck):
+    """What to change when a fluid density leaves the band: a sound speed too low for the flow (removing the
+    particles would hide that), else removal is an option."""
+    return _sound_advice(s, d, deck) or '; checks.out_of_band = "remove" would take such fluid out and go on'
 
 
 def _band_detail(code, lo, hi, domain):

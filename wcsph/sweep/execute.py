@@ -27,6 +27,7 @@ import sys
 import time
 from pathlib import Path
 
+from wcsph.errors import DeckError
 from wcsph.io import atomic
 from wcsph.io.runinfo import code_sha
 
@@ -127,6 +128,26 @@ def write_table(path, rows, keys):
     atomic.write_text(path, buf.getvalue())
 
 
+#: seconds to wait for a --scheduler to answer
+CONNECT_S = 10
+
+
+def _connect(Client, scheduler):
+    """A client of the scheduler at ``scheduler``; a DeckError naming --scheduler where it is malformed or
+    does not answer (not "cannot write", not a ValueError)."""
+    from dask.distributed.comm import parse_address
+
+    try:
+        parse_address(scheduler, strict=True)
+    except (ValueError, TypeError) as e:
+        raise DeckError(("--scheduler", scheduler, f"not a scheduler address ({e}); e.g. tcp://host:8786")) from None
+    try:
+        return Client(scheduler, timeout=f"{CONNECT_S}s")
+    except Exception as e:  # noqa: BLE001 - whatever answers (or not) at that address, it is no scheduler
+        raise DeckError(("--scheduler", scheduler, f"cannot connect to a Dask scheduler there (waited up to "
+                         f"{CONNECT_S} s: {type(e).__name__}: {e})")) from None
+
+
 def make_client(scheduler=None, workers=1):
     """A Dask client: on ``scheduler`` if given, else on a new local cluster of single-threaded workers."""
     import logging
@@ -134,7 +155,7 @@ def make_client(scheduler=None, workers=1):
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler), None
+        return _connect(Client, scheduler), None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster
