@@ -74,7 +74,10 @@ class _Walker:
                              prop.get("description", "") or inner[1].get("description", ""), _anchor(p)))
                 self.table(p, inner[1])
             else:
-                text = prop.get("description", "") or ("which form of the table this is" if key == "kind" else "")
+                text = prop.get("description", "")
+                if not text and key == "kind":
+                    text = ("selects this form of the table" if "const" in inner
+                            else "which model; [Theory](../theory.md) has its equations")
                 rows.append((full, _type(inner) + (", optional" if nullable else ""),
                              _default(prop, key in required), _bounds(inner), text, None))
 
