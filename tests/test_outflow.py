@@ -48,7 +48,7 @@ def _frames(out):
 
 def test_fluid_leaving_the_domain_is_removed_listed_and_accounted_for(tmp_path):
     out = tmp_path / "run"
-    r = wcsph("run", str(_deck(tmp_path)), "--out", str(out), "--quiet")
+    r = wcsph("run", str(_deck(tmp_path)), "--out", str(out), "--progress", "plain")  # (--quiet: no warnings)
     assert r.returncode == 0, r.stderr
     health = json.loads((out / "run.json").read_text())["health"]
     notes, rows = read_csv(out / "removed.csv")
@@ -155,7 +155,8 @@ def test_removed_particles_that_went_through_a_wall_still_count_against_leak_sto
 
 def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(tmp_path):
     """c0 = 3 v_max: the dam break's foot sinks into the bed below 0.8 rho0 at t ~ 0.1 s.  By default that stops
-    the run, naming the option; with checks.out_of_band = "remove" those particles go to removed.csv
+    the run, naming the cause (the fluid outruns c0 / 3.3: raise physics.eos.coef), not removal, which would hide
+    it; with checks.out_of_band = "remove" those particles go to removed.csv
     (out_of_band = 1, their density outside the band), the run reaches t_end, and the fluid mass left plus the
     mass removed is the mass at the start."""
     from tests.conftest import DECKS
@@ -165,7 +166,8 @@ def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(t
     stop = tmp_path / "stop"
     r = wcsph("run", deck, *sets, "--out", str(stop), "--quiet")
     assert r.returncode == 3 and "density outside checks.rho_band" in r.stderr, r.stderr
-    assert 'checks.out_of_band = "remove"' in r.stderr and "Traceback" not in r.stderr
+    assert "raise physics.eos.coef (now 3)" in r.stderr and '"remove"' not in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr
     out = tmp_path / "remove"
     r = wcsph("run", deck, *sets, "--set", "checks.out_of_band=remove", "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr

@@ -212,6 +212,7 @@ def test_a_run_failing_at_step_1_writes_one_frame_at_t_0(tmp_path):
     assert r.returncode == 3 and "at step 1," in r.stderr, r.stderr
     times = [float(e.get("timestep")) for e in ET.parse(tmp_path / "f" / "particles.pvd").iter("DataSet")]
     assert times == [0.0] and len(list((tmp_path / "f").glob("particles_*.vtu"))) == 1
+    assert 'checks.out_of_band = "remove"' in r.stderr     # fluid at rest: c0 is not the cause
 
 
 def test_too_low_a_sound_speed_is_named_as_the_cause(tmp_path):

@@ -323,17 +323,29 @@ class Run:
         return info
 
 
+#: a Mach number speed / c0 above this (density varying by its square, 9 %) names c0 as a failure's cause
+MACH_TOO_HIGH = 0.3
+
+
 def _sound_advice(s, d, deck):
-    """Where the fluid outruns v_max = c0 / coef the sound speed is too low for the flow: say so ("" if not)."""
+    """Where c0 is under 10 sqrt(g H) (the set-up's warning) or the fluid moves faster than MACH_TOO_HIGH c0, the
+    sound speed is too low for the flow: say so ("" if not; a dam break's front at 2 sqrt(g H) is Mach 0.2 on the
+    shipped coef = 10)."""
+    import math
+
     import numpy as np
 
     fl = s.kind == 0
     speed = float(np.sqrt(np.max(s.u[fl] ** 2 + s.v[fl] ** 2))) if fl.any() else 0.0
-    if not speed > d.v_max:
+    static = 10.0 * math.sqrt(abs(d.gy) * d.h_ref)
+    if speed > MACH_TOO_HIGH * d.c0:
+        why = f"the fluid moves at up to {speed:.4g} m/s, Mach {speed / d.c0:.2g} (over {MACH_TOO_HIGH:g})"
+    elif d.c0 < static * (1 - 1e-9):
+        why = f"c0 is under 10 sqrt(g H) = {static:.4g} m/s"
+    else:
         return ""
-    return (f"; the fluid moves at up to {speed:.4g} m/s, above v_max = c0 / coef = {d.v_max:.4g} m/s: c0 = "
-            f"{d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now {deck.physics.eos.coef:g}) or "
-            "physics.eos.v_max")
+    return (f"; {why}: c0 = {d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now "
+            f"{deck.physics.eos.coef:g}) or physics.eos.v_max (now {d.v_max:.4g} m/s)")
 
 
 def _band_advice(s, d, deck):
