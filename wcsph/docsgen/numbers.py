@@ -4,7 +4,8 @@ A hand-written page quotes a measured number as ``{{ n:FILE:KEY.PATH:FORMAT }}``
 ``docs/`` (``validation/pareto_dam_break.json``), KEY.PATH the keys and list indices down to the value
 (``cheapest_meeting_requirement.errors.m_rms``, ``ensemble.0.cfl``), FORMAT a Python format spec (``.1%``,
 ``.2f``; ``%`` is written with a space before it, as the docs do). ``{{ headline_table }}`` is the table of
-headline results that the README carries too.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
+headline results that the README carries too, ``{{ decks_table }}`` every deck in ``decks/`` with its own
+description.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
 expands both on every page; a placeholder that does not resolve fails the build.
 """
 import json
@@ -12,7 +13,7 @@ import re
 
 from wcsph.docsgen import DOCS
 
-PLACEHOLDER = re.compile(r"\{\{\s*(n:[^}]+?|headline_table)\s*\}\}")
+PLACEHOLDER = re.compile(r"\{\{\s*(n:[^}]+?|headline_table|decks_table)\s*\}\}")
 
 
 class MissingNumber(LookupError):
@@ -51,9 +52,26 @@ def expand(markdown):
             from wcsph.docsgen.headline import table
 
             return table(links=False)
+        if token == "decks_table":
+            return decks_table()
         return number(token)
 
     return PLACEHOLDER.sub(sub, markdown)
+
+
+def decks_table():
+    """Every deck in ``decks/`` with its own ``description`` and variants: the list cannot miss a new deck."""
+    try:
+        import tomllib
+    except ImportError:  # Python 3.10
+        import tomli as tomllib
+
+    rows = ["| deck | what | variants |", "|---|---|---|"]
+    for path in sorted((DOCS.parent / "decks").glob("*.toml")):
+        d = tomllib.loads(path.read_text())
+        variants = ", ".join(f"`--variant {v}`" for v in d.get("variants", {})) or "-"
+        rows.append(f"| `decks/{path.name}` | {d.get('description', '').replace('|', '/')} | {variants} |")
+    return "\n".join(rows)
 
 
 def placeholders(markdown):
