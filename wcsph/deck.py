@@ -45,6 +45,12 @@ class StillWater(Model):
     level: Float = Field(description="still-water level y [m]; filled with the whole number of dx rows nearest to it "
                                      "above the bed (a warning where those miss it by over 1 % of dx)")
     hydrostatic: Bool = True
+    fill: Literal["bed", "lattice"] = Field(
+        "bed", description='"bed": each lattice column holds the whole number of particles nearest its depth, evenly '
+        'spread from dx/2 off the bed (dx/2 over a sloping one) to the surface, so it holds its depth exactly; '
+        '"lattice": the points of the dx lattice at least dx/2 from every wall (over a slope this leaves voids '
+        'of up to dx under the water: 10 % of the water over a 1:34.7 slope at dx = h0/10). The same over a '
+        'flat bed')
 
 
 Fluid = Annotated[Union[Block, StillWater], Field(discriminator="kind")]

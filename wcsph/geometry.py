@@ -195,6 +195,98 @@ def still_water_points(x_span, level, dx, y_base, polylines):
     return gx[keep], gy[keep]
 
 
+def _crossings(xs, polylines):
+    """For vertical lines at ``xs``: every wall segment they cross, as (column index, y, faces_up, cos) where
+    faces_up means the fluid (on the segment's left) lies above it: a bed; else below it: a ceiling."""
+    cols, ys, up, cos = [], [], [], []
+    for line in polylines:
+        p = np.asarray(line, float)
+        for a, b in zip(p[:-1], p[1:]):
+            d = b - a
+            if d[0] == 0.0:
+                continue                                      # vertical: no crossing, only the dx/2 rule
+            lo, hi = min(a[0], b[0]), max(a[0], b[0])
+            i = np.flatnonzero((xs >= lo) & (xs < hi))
+            if i.size:
+                cols.append(i)
+                ys.append(a[1] + (xs[i] - a[0]) * d[1] / d[0])
+                up.append(np.full(i.size, d[0] > 0.0))
+                cos.append(np.full(i.size, abs(d[0]) / float(np.hypot(*d))))
+    if not cols:
+        return (np.zeros(0, np.int64),) + (np.zeros(0),) * 3
+    return np.concatenate(cols), np.concatenate(ys), np.concatenate(up), np.concatenate(cos)
+
+
+def _fill(lo, hi, g_lo, g_hi, dx):
+    """Heights and volumes per unit width of the particles of one column interval [lo, hi]: ``g_lo`` above the
+    bed to the lowest particle, ``g_hi`` below a ceiling to the highest (None: a free surface, the top
+    particle half a spacing below it), evenly spaced, each taking the interval up to the midpoints."""
+    if g_hi is None:
+        n = int(round((hi - lo - g_lo) / dx + 0.5))
+        if n < 1:                                             # shallower than about dx: dry, as the lattice
+            return np.zeros(0), np.zeros(0)
+        s = (hi - lo - g_lo) / (n - 0.5)
+        y = lo + g_lo + np.arange(n) * s
+        vol = np.full(n, s)
+        vol[0] = g_lo + 0.5 * s
+        return y, vol
+    n = int(round((hi - lo - g_lo - g_hi) / dx)) + 1
+    if n < 1 or hi - lo < 0.5 * dx:
+        return np.zeros(0), np.zeros(0)
+    if n == 1:
+        return np.array([0.5 * (lo + hi)]), np.array([hi - lo])
+    s = (hi - lo - g_lo - g_hi) / (n - 1)
+    y = lo + g_lo + np.arange(n) * s
+    vol = np.full(n, s)
+    vol[0], vol[-1] = g_lo + 0.5 * s, g_hi + 0.5 * s
+    return y, vol
+
+
+def still_water_columns(x_span, level, dx, y_base, polylines):
+    """Still water that follows its bed: (x, y, area) of particles in the lattice's columns x0 + (i + 1/2) dx.
+
+    Each column is cut by the walls into intervals of water between a bed below and a ceiling (or the free
+    surface ``lattice_top(y_base, level, dx)``) above. An interval holds the whole number of particles nearest
+    its depth, evenly spaced: the lowest dx / (2 cos theta) above the bed (dx/2 from a bed of slope theta), the
+    highest half a spacing below the surface, or that far below a ceiling; each particle's area is dx times
+    its share of the depth, so the column holds its depth exactly and no void is left over a sloping bed.
+    Where the bed is flat and the depth a whole number of dx this is the lattice, to the last bit. Points
+    within dx/2 of a wall (side walls, corners) are dropped, as ``still_water_points`` does."""
+    nx = int(round((x_span[1] - x_span[0]) / dx))
+    xs = x_span[0] + (np.arange(nx) + 0.5) * dx
+    top = lattice_top(y_base, level, dx)
+    col, yc, up, cos = _crossings(xs, polylines)
+    out_x, out_y, out_a = [], [], []
+    for i in range(nx):
+        here = col == i
+        order = np.argsort(yc[here], kind="stable")
+        cy, cu, cc = yc[here][order], up[here][order], cos[here][order]
+        for j in range(cy.size):
+            if not cu[j] or cy[j] >= top - 1e-9 * dx:
+                continue
+            lo = cy[j]
+            ceil = cy[j + 1] if j + 1 < cy.size and not cu[j + 1] and cy[j + 1] < top else None
+            if j + 1 < cy.size and cu[j + 1] and cy[j + 1] < top:
+                continue                                      # another bed above: inside a wall's solid
+            g_lo = min(0.5 * dx / max(cc[j], 1e-12), 2.0 * dx)
+            if abs(cc[j] - 1.0) < 1e-12:
+                g_lo = 0.5 * dx
+            if ceil is None:
+                y, vol = _fill(lo, top, g_lo, None, dx)
+                if abs(lo - y_base) <= 1e-9 * dx and abs(g_lo - 0.5 * dx) <= 1e-12 * dx:
+                    n = lattice_rows(y_base, level, dx)       # the flat base: the lattice itself
+                    y, vol = y_base + (np.arange(n) + 0.5) * dx, np.full(n, dx)
+            else:
+                g_hi = min(0.5 * dx / max(cc[j + 1], 1e-12), 2.0 * dx)
+                y, vol = _fill(lo, ceil, g_lo, g_hi, dx)
+            out_x.append(np.full(y.size, xs[i])), out_y.append(y), out_a.append(vol * dx)
+    if not out_x:
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    x, y, area = np.concatenate(out_x), np.concatenate(out_y), np.concatenate(out_a)
+    keep = signed_distance(x, y, polylines) >= 0.5 * dx * (1 - 1e-6)
+    return x[keep], y[keep], area[keep]
+
+
 def paddle_polyline(x0, y):
     """The paddle face at x0 from top to bottom: the fluid (at x > x0) is on its left."""
     return np.array([[x0, y[1]], [x0, y[0]]], dtype=float)

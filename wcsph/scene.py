@@ -323,7 +323,10 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     rects = [_fluid_rect(b, deck) for b in deck.fluid]
     regions = []
     for i, b in enumerate(deck.fluid):
-        if isinstance(b, StillWater):
+        area = None
+        if isinstance(b, StillWater) and b.fill == "bed":
+            x, y, area = geometry.still_water_columns(b.x, b.level, dx, _bed(deck), walls + _paddle_lines(deck))
+        elif isinstance(b, StillWater):
             x, y = geometry.still_water_points(b.x, b.level, dx, _bed(deck), walls + _paddle_lines(deck))
         else:
             x, y = geometry.block_points(b.x, b.y, dx)
@@ -331,7 +334,7 @@ def build(deck: Deck, deck_dir=".") -> Scene:
         top = _column_top(x, rects[i][1][1], rects, dx)
         p = rho0 * g * (top - y) if b.hydrostatic else np.zeros_like(y)
         xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
-        vols.append(np.full(x.shape, dx * dx)), kinds.append(np.zeros(x.shape, np.int8))
+        vols.append(np.full(x.shape, dx * dx) if area is None else area), kinds.append(np.zeros(x.shape, np.int8))
     origin = [_fluid_rect(deck.fluid[0], deck)[i][0] for i in (0, 1)] if deck.fluid else None  # the fluid's lattice
     lines, labels = _labelled_lines(deck)
     placed = []

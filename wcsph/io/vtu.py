@@ -2,8 +2,8 @@
 
 Each frame ``particles_NNNNNN.vtu`` holds one vertex cell per particle and the
 point data ``velocity`` (3 components, so ParaView treats it as a vector),
-``pressure`` [Pa], ``density`` [kg/m^3], ``kind`` (0 fluid, 1 wall, 2 paddle)
-and ``id``, in id order.  ``particles.pvd`` lists every frame with its
+``pressure`` [Pa], ``density`` [kg/m^3], ``mass`` [kg per m of span: volume
+m / rho], ``kind`` (0 fluid, 1 wall, 2 paddle) and ``id``, in id order.  ``particles.pvd`` lists every frame with its
 physical time and is rewritten atomically after each frame, so it is valid
 XML at any moment.
 """
@@ -36,6 +36,7 @@ def write_frame(path, fields, pressure):
             "velocity": vel,
             "pressure": np.asarray(pressure, np.float64),
             "density": fields["rho"].astype(np.float64),
+            "mass": fields["m"].astype(np.float64),
             "kind": fields["kind"].astype(np.int32),
             "id": fields["id"].astype(np.int64),
         },

@@ -1,6 +1,6 @@
 """Solitary-wave shoaling on a gentle slope (Grilli et al. 1994's 1:34.7) against the SGN equations.
 
-    python -m wcsph.validation.shoaling [--set KEY=VALUE ...] [--variant d15|d20] [--out DIR] [--runs DIR]
+    python -m wcsph.validation.shoaling [--set KEY=VALUE ...] [--variant d10|d15] [--out DIR] [--runs DIR]
                                         [--score-only]
 
 Runs ``decks/solitary_shoaling_1to34.7.toml`` (or scores a run already there) and compares each elevation
@@ -136,7 +136,7 @@ def main(argv=None):
     from wcsph.validation.common import case_args, existing_run, fresh_run
 
     def extra(ap):
-        ap.add_argument("--variant", default=None, help="the deck's variant (d15, d20)")
+        ap.add_argument("--variant", default=None, help="the deck's variant (d10, d15; default h0/20)")
         ap.add_argument("--score-only", action="store_true", help="score the run already in --runs")
 
     args = case_args(__doc__, argv, extra=extra)
@@ -145,7 +145,7 @@ def main(argv=None):
     if args.variant:
         from wcsph.deck_load import read_toml
         sets = [f"{k}={v!r}" for k, v in read_toml(DECK)["variants"][args.variant].items()] + sets
-    tag = args.variant or "d10"
+    tag = args.variant or "d20"
     out = args.runs / f"solitary_shoaling_{tag}"
     deck, scene, info = runner(DECK, sets, out)
     res = score(out, deck, scene.derived)

@@ -2,14 +2,15 @@
 
     python -m wcsph.validation.travel [--deck decks/solitary_flat.toml] [--height 0.2] [--dx 0.02]
         [--start paddle|initial] [--set KEY=VALUE ...] [--tag NAME] [--out docs/validation/travel]
-    python -m wcsph.validation.travel --chart [--out DIR]      # crest against distance, every JSON in DIR
+    python -m wcsph.validation.travel --chart [--out DIR]      # every JSON in DIR: chart, docs/waves.md tables
 
 Over a flat bed the Rayleigh / Serre solitary wave, eta = H0 sech^2(k (x - c t)), k = sqrt(3 H0 / (4 h0^2
 (h0 + H0))), c = sqrt(g (h0 + H0)), is a steady solution of the equations SPH approximates, so whatever it
 loses is numerical. Two starts tell generation from propagation:
 
 - ``paddle``: the deck as it is, a Goring piston making the wave from still water;
-- ``initial``: no paddle (a wall at x = 0); the still water's columns stretched to h0 + eta at t = 0, with the
+- ``initial``: no paddle (a wall at x = 0); the still water's columns filled to h0 + eta at t = 0 (as many
+  particles as the depth holds whole dx, evenly spread: ``impose``), with the
   SGN velocity (u = c eta / (h0 + eta) uniform over the depth, w = -z u_x) and pressure (hydrostatic plus
   rho A (zeta^2 - z^2) / 2, A = u_x^2 + (c - u) u_xx the vertical acceleration over z), the crest at 4/k.
 
@@ -82,24 +83,46 @@ def _sgn_fields(x, H, h0, x_c, g):
     return eta, u, u_x, u_x ** 2 + (c - u) * u_xx
 
 
-def impose(scene, H, h0, bed, x_c):
-    """Reshape the still water into the Rayleigh wave (module docstring); walls get the pressure beneath it."""
+def impose(scene, H, h0, bed, x_c, fill="rows"):
+    """Reshape the still water into the Rayleigh wave (module docstring); walls get the pressure beneath it.
+
+    ``fill = "rows"``: each of the still water's columns holds round((h0 + eta) / dx) particles, spread evenly
+    to the surface (the spacing within 1/(2 n) of dx: a near-isotropic start); ``"stretch"``: the columns'
+    particles stretched by (h0 + eta) / h0 (40 % taller spacing under an H0/h0 = 0.4 crest)."""
     s, d = scene.state, scene.derived
     f = {name: getattr(s, name).copy() for name in FIELD_NAMES}
     fluid = f["kind"] == 0
+    if fill == "rows":
+        cols = np.unique(np.round(f["x"][fluid] / (1e-6 * d.dx))) * (1e-6 * d.dx)
+        depth = h0 + H / np.cosh(rayleigh_k(H, h0) * (cols - x_c)) ** 2
+        n = np.maximum(np.rint(depth / d.dx).astype(np.int64), 1)
+        xc_ = np.repeat(cols, n)
+        j = np.concatenate([np.arange(m) for m in n])
+        dz = np.repeat(depth / n, n)
+        new = dict(x=xc_, y=bed + (j + 0.5) * dz, kind=np.zeros(xc_.size, np.int8))
+        f = {name: np.concatenate([new.get(name, np.zeros(xc_.size, f[name].dtype)), f[name][~fluid]])
+             for name in FIELD_NAMES}
+        f["id"] = np.arange(f["x"].size)
+        fluid = f["kind"] == 0
+        vol_fluid = np.concatenate([dz * d.dx, np.zeros((~fluid).sum())])
+    else:
+        stretch = np.where(fluid, 1.0 + H / np.cosh(rayleigh_k(H, h0) * (f["x"] - x_c)) ** 2 / h0, 1.0)
+        f["y"] = np.where(fluid, bed + (f["y"] - bed) * stretch, f["y"])
+        vol_fluid = d.dx ** 2 * stretch
     eta, u, u_x, A = _sgn_fields(f["x"], H, h0, x_c, d.g)
-    stretch = np.where(fluid, 1.0 + eta / h0, 1.0)
-    z = np.where(fluid, (f["y"] - bed) * stretch, f["y"] - bed)
+    z = f["y"] - bed
     zeta = h0 + eta
     p = d.rho0 * d.g * (zeta - z) + d.rho0 * A * (zeta ** 2 - np.maximum(z, 0.0) ** 2) / 2.0
     rho = density_from_pressure(np.maximum(p, 0.0), d.rho0, d.B, d.gamma)
-    f["y"] = np.where(fluid, bed + z, f["y"])
     f["y_ref"] = f["y"].copy()
-    f["m"] = np.where(fluid, rho * d.dx ** 2 * stretch, f["m"] * rho / f["rho"])
+    f["x_ref"] = f["x"].copy()
+    f["m"] = np.where(fluid, rho * vol_fluid, f["m"] * rho / np.where(fluid, rho, f["rho"]))
     f["rho"] = rho
     f["u"] = np.where(fluid, u, 0.0)
     f["v"] = np.where(fluid, -z * u_x, 0.0)
     scene.state = State(**f)
+    d.n_fluid = int(fluid.sum())
+    d.n_particles = int(fluid.size)
 
 
 def _w1(q):
@@ -143,7 +166,7 @@ def _crest(x, e):
     return x[i], e[i]
 
 
-def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS):
+def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS, fill="rows"):
     sets = list(sets) + ([f"particles.dx={dx}"] if dx is not None else [])
     deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets)
     k = rayleigh_k(H, h0)
@@ -155,7 +178,7 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
     x_far = max(f.x[1] for f in deck.fluid)
     x_c0 = x_paddle + 4.0 / k if start == "initial" else None
     if start == "initial":
-        impose(scene, H, h0, bed, x_c0)
+        impose(scene, H, h0, bed, x_c0, fill)
         t_end = (x_paddle + (stations[-1] + 1.0) * h0 - x_c0) / c_th * 1.05
     else:
         law = d.wavemaker
@@ -213,7 +236,7 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
                          crest=float(at[2] / H_seen), celerity=cel / c_th,
                          celerity_own=cel / math.sqrt(d.g * (h0 + at[2])), volume=float(at[3] * k / (2.0 * H)),
                          shelf_over_h0=float(at[4] / h0)))
-    return dict(deck=str(Path(deck_path).name), start=start, height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
+    return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None, height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
                 sets=[s for s in sets if not s.startswith("particles.dx=")], k=k, celerity_theory=c_th,
                 crest_theory_smoothed=H_seen / H, smoothing_hs=prof.hs, n_particles=int(solver.state.n),
                 steps=int(solver.step_no), t_end=float(solver.t), wall_s=wall, stopped=stop, stations=rows,
@@ -233,31 +256,6 @@ def summary(res):
     return "\n".join(lines)
 
 
-def chart(out_dir, path=None):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    files = sorted(Path(out_dir).glob("*.json"))
-    results = [(f.stem, json.loads(f.read_text())) for f in files]
-    heights = sorted({r["height"] for _, r in results})
-    fig, axes = plt.subplots(len(heights), 1, figsize=(9, 4.2 * len(heights)), squeeze=False)
-    for ax, hh in zip(axes[:, 0], heights):
-        for name, r in results:
-            if r["height"] != hh or not r["stations"]:
-                continue
-            xs = [s["travelled_over_h0"] if r["start"] == "initial" else s["x_over_h0"] for s in r["stations"]]
-            ax.plot(xs, [s["crest"] for s in r["stations"]], "o-" if r["start"] == "initial" else "s--",
-                    ms=3, label=name)
-        ax.axhspan(0.98, 1.02, color="0.9", zorder=0)
-        ax.set(xlabel="distance travelled / h0 (paddle runs: x / h0)", ylabel="crest / H0 (smoothed theory)",
-               title=f"H0/h0 = {hh:g}")
-        ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    path = path or Path(out_dir) / "crest_against_distance.png"
-    fig.savefig(path, dpi=110)
-    return path
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--deck", default=str(DECK))
@@ -266,15 +264,18 @@ def main(argv=None):
     ap.add_argument("--start", choices=("paddle", "initial"), default="paddle")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--sample", type=float, default=0.02, help="sampling interval [s]")
+    ap.add_argument("--fill", choices=("rows", "stretch"), default="rows", help="how --start initial fills the wave")
     ap.add_argument("--tag", default=None, help="the JSON's name (default from the options)")
     ap.add_argument("--out", default=str(OUT))
-    ap.add_argument("--chart", action="store_true", help="only chart the JSON already in --out")
+    ap.add_argument("--chart", action="store_true", help="only chart and tabulate the JSON already in --out "
+                    "(docs/waves.md's tables)")
     args = ap.parse_args(argv)
     if args.chart:
-        print(chart(args.out))
+        from wcsph.validation.travel_report import chart, render
+        print(chart(args.out), render(args.out))
         return
     try:
-        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample)
+        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill)
     except DeckError as e:
         sys.exit(f"deck error: {e}")
     print(summary(res))

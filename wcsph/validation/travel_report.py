@@ -1,0 +1,88 @@
+"""Charts and tables of the waves-that-travel runs (``python -m wcsph.validation.travel --chart``).
+
+Every JSON that ``wcsph.validation.travel`` wrote into a folder is one line of a chart of crest height against
+distance, per wave height, and one row of a table; ``render`` writes the tables into ``docs/waves.md``
+between its ``<!-- travel:NAME -->`` and ``<!-- /travel:NAME -->`` markers, so the page quotes the data.
+"""
+import json
+import re
+from pathlib import Path
+
+WAVES_MD = Path(__file__).resolve().parents[2] / "docs" / "waves.md"
+
+
+def load(out_dir):
+    return [(f.stem, json.loads(f.read_text())) for f in sorted(Path(out_dir).glob("*.json"))]
+
+
+def _x(r, s):
+    return s["travelled_over_h0"] if r["start"] == "initial" else s["x_over_h0"]
+
+
+def chart(out_dir, path=None, only=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    results = [(n, r) for n, r in load(out_dir) if only is None or only(n)]
+    heights = sorted({r["height"] for _, r in results})
+    fig, axes = plt.subplots(len(heights), 1, figsize=(9, 4.4 * len(heights)), squeeze=False)
+    for ax, hh in zip(axes[:, 0], heights):
+        for name, r in results:
+            if r["height"] != hh or not r["stations"]:
+                continue
+            ax.plot([_x(r, s) for s in r["stations"]], [s["crest"] for s in r["stations"]],
+                    "o-" if r["start"] == "initial" else "s--", ms=3, lw=1, label=name)
+        ax.axhspan(0.98, 1.02, color="0.9", zorder=0)
+        ax.set(xlabel="distance travelled / h0 (paddle runs: from the paddle)", ylabel="crest / H0",
+               title=f"Solitary wave H0/h0 = {hh:g} over a flat bed")
+        ax.legend(fontsize=6, ncol=3)
+    fig.tight_layout()
+    path = Path(path) if path else Path(out_dir) / "crest_against_distance.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _at(r, d, key):
+    """The station value of ``key`` nearest ``d`` h0 of travel (within 2.5 h0), or None."""
+    best = min(r["stations"], key=lambda s: abs(_x(r, s) - d), default=None)
+    return None if best is None or abs(_x(r, best) - d) > 2.5 else best[key]
+
+
+def _f(v, fmt="{:.3f}"):
+    return "" if v is None or v != v else fmt.format(v)
+
+
+def table(results, distances=(10, 20, 30, 40)):
+    head = ("| run | start | H0/h0 | h0/dx | options | " + " | ".join(f"crest at {d} h0" for d in distances)
+            + " | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |")
+    rows = [head, "|" + "---|" * (head.count("|") - 1)]
+    for name, r in results:
+        cel = sorted(s["celerity"] for s in r["stations"] if s["celerity"] == s["celerity"])
+        rows.append(f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
+                    f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
+                    + " | ".join(_f(_at(r, d, "crest")) for d in distances)
+                    + f" | {_f(_at(r, 40, 'volume'))} | {_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
+                    f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
+                    + (" (stopped)" if r.get("stopped") else "") + " |")
+    return "\n".join(rows)
+
+
+def render(out_dir, page=WAVES_MD):
+    """Replace each ``<!-- travel:GROUP -->`` block of the page with the table of the runs whose name starts
+    with GROUP (``all``: every run)."""
+    page = Path(page)
+    if not page.exists():
+        return None
+    text = page.read_text()
+    results = load(out_dir)
+
+    def fill(m):
+        group = m.group(1)
+        sel = [(n, r) for n, r in results if group == "all" or n.startswith(group)]
+        return f"<!-- travel:{group} -->\n{table(sel)}\n<!-- /travel:{group} -->"
+
+    new = re.sub(r"<!-- travel:([\w.-]+) -->.*?<!-- /travel:\1 -->", fill, text, flags=re.S)
+    page.write_text(new)
+    return page
