@@ -2,7 +2,8 @@
 overrides; each named, with its exit code and message.  Beside the first corpus (test_hostile_decks.py).
 
 Hypothesis then moves blocks, walls and gauges at random: every deck either builds with no two fluid
-particles closer than dx/2 and none within dx/2 of a wall particle, or raises a DeckError naming a key.
+particles closer than dx/2 and none within dx/2 of a wall particle, and runs its first steps, or raises a
+DeckError naming a key.
 """
 import copy
 import os
@@ -72,6 +73,8 @@ CORPUS = [
     ("water inside a solid obstacle", "mm", wall(BOX), 2, "fluid[0]", "solid side of boundaries.walls[1]"),
     ("wall within dx/2 of the water", "mm", wall([[0.057 - 0.3 * 0.00285, 0.02], [0.057 - 0.3 * 0.00285, 0.1]]), 2,
      "fluid[0]", "from a particle of boundaries.walls[1]"),
+    ("wall that turns back on itself", "mm", wall([[0.15, 0.0], [0.15, 0.05], [0.15, 0.01]]), 2,
+     "boundaries.walls[1].points", "turns back by 180.0 deg at point 1"),
     ("block below the tank floor", "mm", at("fluid.0.y", [-0.05, 0.05]), 2, "fluid[0]", "must lie inside a tank"),
     ("water behind the paddle", "piston", at("fluid.1", _block([-0.2, -0.1], [0.05, 0.15])), 2, "fluid[1].x",
      "starts behind the paddle"),
@@ -212,20 +215,41 @@ POINT = st.tuples(SPAN, SPAN).map(list)
 
 
 @st.composite
+def interval(draw, wide=0.006):
+    """[lo, hi]: mostly at least a dx wide (so most decks get as far as the geometry), sometimes anything."""
+    if draw(st.integers(0, 4)) == 4:
+        return sorted([draw(SPAN), draw(SPAN)])
+    lo = draw(st.floats(min_value=-0.06, max_value=0.25))
+    return [lo, lo + draw(st.floats(min_value=wide, max_value=0.25))]
+
+
+@st.composite
+def polyline(draw):
+    """2 to 4 points, mostly with segments of at least dx, at any angle (spikes and crossings included)."""
+    if draw(st.integers(0, 4)) == 4:
+        return draw(st.lists(POINT, min_size=2, max_size=4))
+    pts = [draw(POINT)]
+    for _ in range(draw(st.integers(1, 3))):
+        a = draw(st.floats(min_value=0.0, max_value=2 * np.pi))
+        r = draw(st.floats(min_value=0.006, max_value=0.2))
+        pts.append([pts[-1][0] + r * np.cos(a), pts[-1][1] + r * np.sin(a)])
+    return pts
+
+
+@st.composite
 def geometry_mutation(draw):
     data = copy.deepcopy(COARSE)
     what = draw(st.sets(st.sampled_from(["block", "second", "wall", "tank", "probe", "elevation"]), min_size=1))
     if "block" in what:
-        data["fluid"][0]["x"] = sorted([draw(SPAN), draw(SPAN)])
-        data["fluid"][0]["y"] = sorted([draw(SPAN), draw(SPAN)])
+        data["fluid"][0]["x"] = draw(interval())
+        data["fluid"][0]["y"] = draw(interval())
     if "second" in what:
-        data["fluid"].append(_block(sorted([draw(SPAN), draw(SPAN)]), sorted([draw(SPAN), draw(SPAN)])))
+        data["fluid"].append(_block(draw(interval()), draw(interval())))
     if "wall" in what:
-        data["boundaries"]["walls"].append({"kind": "polyline", "points": draw(st.lists(POINT, min_size=2,
-                                                                                        max_size=4))})
+        data["boundaries"]["walls"].append({"kind": "polyline", "points": draw(polyline())})
     if "tank" in what:
-        data["boundaries"]["walls"][0]["x"] = sorted([draw(SPAN), draw(SPAN)])
-        data["boundaries"]["walls"][0]["y"] = sorted([draw(SPAN), draw(SPAN)])
+        data["boundaries"]["walls"][0]["x"] = draw(interval(0.012))
+        data["boundaries"]["walls"][0]["y"] = draw(interval(0.012))
     if "probe" in what:
         data["gauges"].append({"kind": "probe", "name": "p", "every": 0.01, "x": draw(SPAN), "y": draw(SPAN)})
     if "elevation" in what:
@@ -255,3 +279,12 @@ def test_moved_geometry_builds_clean_or_names_a_key(data):
     f = s.kind == 0
     tank = scene.deck.boundaries.walls[0]
     assert np.all((s.x[f] > tank.x[0]) & (s.x[f] < tank.x[1]) & (s.y[f] > tank.y[0]))   # inside the tank
+    from wcsph.checks import first_bad
+    from wcsph.solver import Solver
+
+    solver = Solver(scene)           # and its first steps run: nothing out of the domain or the density band
+    for _ in range(2):
+        solver.step()
+    s, d = solver.state, scene.derived
+    lo, hi = (r * d.rho0 for r in scene.deck.checks.rho_band)
+    assert first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, *d.domain, lo, hi)[0] == 0

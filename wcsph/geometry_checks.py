@@ -127,6 +127,8 @@ def solid_side(x, y, lines, tol):
         last = len(p) - 2
         for k, (a, b) in enumerate(zip(p[:-1], p[1:])):
             d = b - a
+            if not d @ d > 0.0:
+                continue  # a zero-length segment (refused by cross_check on its own key)
             t_raw = ((x - a[0]) * d[0] + (y - a[1]) * d[1]) / (d @ d)
             t = np.clip(t_raw, 0.0, 1.0)
             dist = np.hypot(x - a[0] - t * d[0], y - a[1] - t * d[1])

@@ -221,6 +221,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
             seg = np.linalg.norm(np.diff(np.asarray(w.points, float), axis=0), axis=1)
             if np.any(seg < dx):
                 problems.append((f"boundaries.walls[{i}].points", w.points, f"segments must be at least dx = {dx:g} m long"))
+    problems += setup_checks.wall_shapes(deck)
     tanks = [w for w in deck.boundaries.walls if isinstance(w, Tank)]
     xmin, xmax, ymin, ymax = d.domain
     tol = 1e-9 + 1e-6 * dx

@@ -42,6 +42,33 @@ def stage(key, value, what):
                          "quantities are finite")) from None
 
 
+#: a polyline may turn by at most this many degrees at a vertex (its layers' miter grows as 1/cos(turn/2))
+MAX_TURN_DEG = 175.0
+
+
+def wall_shapes(deck):
+    """Polylines that do not turn back on themselves (a spike's offset layers have no miter: a thin plate
+    needs two faces)."""
+    problems = []
+    for i, w in enumerate(deck.boundaries.walls):
+        if w.kind != "polyline":
+            continue
+        d = np.diff(np.asarray(w.points, float), axis=0)
+        n = np.linalg.norm(d, axis=1)
+        if len(d) < 2 or not np.all(n > 0):
+            continue  # (zero-length segments: their own error)
+        e = d / n[:, None]
+        cos = np.sum(e[:-1] * e[1:], axis=1)
+        bad = np.flatnonzero(cos < math.cos(math.radians(MAX_TURN_DEG)))
+        if bad.size:
+            k = int(bad[0]) + 1
+            turn = math.degrees(math.acos(max(-1.0, float(cos[bad[0]]))))
+            problems.append((f"boundaries.walls[{i}].points", w.points, f"turns back by {turn:.1f} deg at point {k} "
+                             f"{w.points[k]}: at most {MAX_TURN_DEG:g} deg (a thin plate needs two faces, dx apart "
+                             "or more)"))
+    return problems
+
+
 def wave_ranges(deck, g, wall_height):
     """A wavemaker's height, depth and period in ranges where its law is defined, before it is computed."""
     w, problems = deck.wavemaker, []
