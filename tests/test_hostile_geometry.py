@@ -110,6 +110,7 @@ CORPUS = [
     ("rho0 1e300", "mm", sets("particles.rho0=1e300"), 2, "particles.rho0", "must lie in [1, 100000]"),
     ("rho0 a gas's", "mm", sets("particles.rho0=0.001"), 2, "particles.rho0", "must lie in [1, 100000]"),
     ("gravity a million g", "mm", sets("physics.gravity=[0.0, -1e7]"), 2, "physics.gravity", "at most 10000"),
+    ("gravity 1e-300", "mm", sets("physics.gravity=[0.0, -1e-300]"), 2, "physics.gravity", "at least 0.001 or zero"),
     ("gravity 1e300 both ways", "mm", sets("physics.gravity=[1e300, -1e300]"), 2, "physics.gravity", "at most"),
     ("flap period 1e300", "flap", sets("wavemaker.period=1e300"), 2, "wavemaker.period", "must lie in"),
     ("flap period 1e-300", "flap", sets("wavemaker.period=1e-300"), 2, "wavemaker.period", "must lie in"),

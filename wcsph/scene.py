@@ -316,8 +316,9 @@ class Scene:
 
 
 def build(deck: Deck, deck_dir=".") -> Scene:
-    d = derive(deck, deck_dir)
-    warnings = cross_check(deck, d, deck_dir)
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd sizes are named by the checks, not warned by NumPy
+        d = derive(deck, deck_dir)
+        warnings = cross_check(deck, d, deck_dir)
     dx, rho0, g = d.dx, d.rho0, d.g
     walls = wall_lines(deck)
     xs, ys, rhos, vols, kinds = [], [], [], [], []

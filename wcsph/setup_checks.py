@@ -26,6 +26,7 @@ RHO0_RANGE = (1.0, 1e5)
 LIQUID = (500.0, 2e4)
 #: |g| [m/s^2]: an error above G_MAX, a warning outside G_USUAL (and not zero)
 G_MAX = 1e4
+G_MIN = 1e-3
 G_USUAL = (0.1, 100.0)
 
 
@@ -105,6 +106,9 @@ def physical(deck, d):
     if not g <= G_MAX:
         problems.append(("physics.gravity", list(deck.physics.gravity), f"|g| = {g:.4g} m/s^2 must be at most "
                          f"{G_MAX:g} (Earth: 9.81; SI units)"))
+    elif 0 < g < G_MIN:
+        problems.append(("physics.gravity", list(deck.physics.gravity), f"|g| = {g:.4g} m/s^2: at least {G_MIN:g} "
+                         "or zero (then physics.eos.v_max is needed)"))
     elif g > 0 and not G_USUAL[0] <= g <= G_USUAL[1]:
         warnings.append(f"physics.gravity: |g| = {g:.4g} m/s^2 is far from Earth's 9.81 (the deck's units are SI)")
     eos = deck.physics.eos
