@@ -105,6 +105,20 @@ def test_a_run_resume_or_sweep_point_into_a_held_folder_exits_2_at_once_naming_t
     assert after == before                                       # --force deleted nothing, nothing written
 
 
+def test_a_second_sweep_into_a_held_sweep_folder_exits_2(tmp_path):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(f'name = "s"\ndeck = "{DAM}"\n[grid]\n"particles.dx" = [0.0057]\n')
+    (tmp_path / "o").mkdir()
+    holder = _hold(tmp_path / "o")
+    try:
+        r = wcsph("sweep", str(sweep), "--out", str(tmp_path / "o"))
+        assert r.returncode == 2 and f"pid {holder.pid}" in r.stderr, r.stderr
+    finally:
+        holder.kill()
+        holder.wait()
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".wcsph.lock"]   # no table, no points
+
+
 def test_a_stale_lock_of_a_dead_process_is_taken_over(tmp_path):
     out = tmp_path / "run"
     out.mkdir()

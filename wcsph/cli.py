@@ -285,7 +285,12 @@ def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, rerun_stal
         for p in plan.points:
             click.echo(f"{p.label}: " + " ".join(f"--set {s}" for s in p.sets))
         return
-    rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo, rerun_stale=rerun_stale)
+    from wcsph import runlock
+
+    try:
+        rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo, rerun_stale=rerun_stale)
+    finally:
+        runlock.release(plan.out)
     counts = {}
     for r in rows:
         counts[r.get("status")] = counts.get(r.get("status"), 0) + 1

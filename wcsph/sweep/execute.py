@@ -171,7 +171,10 @@ def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None, rer
 
     from wcsph.sweep.plan import default_workers
 
+    from wcsph import runlock
+
     plan.out.mkdir(parents=True, exist_ok=True)
+    runlock.acquire(plan.out, "--out")  # one sweep per folder (each point's run locks its own folder too)
     rows, todo = [], []
     for p in plan.points:
         old = previous(p, rerun_failed, rerun_stale)
