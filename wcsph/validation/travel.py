@@ -271,8 +271,8 @@ def main(argv=None):
                     "(docs/waves.md's tables)")
     args = ap.parse_args(argv)
     if args.chart:
-        from wcsph.validation.travel_report import chart, render
-        print(chart(args.out), render(args.out))
+        from wcsph.validation.travel_report import charts, render
+        print(*charts(args.out), render(args.out))
         return
     try:
         res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill)

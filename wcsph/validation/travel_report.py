@@ -12,7 +12,13 @@ WAVES_MD = Path(__file__).resolve().parents[2] / "docs" / "waves.md"
 
 
 def load(out_dir):
-    return [(f.stem, json.loads(f.read_text())) for f in sorted(Path(out_dir).glob("*.json"))]
+    """(name, result) of every run in the folder (a file that is no result, such as a placeholder, is skipped)."""
+    out = []
+    for f in sorted(Path(out_dir).glob("*.json")):
+        r = json.loads(f.read_text())
+        if isinstance(r, dict) and "stations" in r:
+            out.append((f.stem, r))
+    return out
 
 
 def _x(r, s):
@@ -42,6 +48,14 @@ def chart(out_dir, path=None, only=None):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def charts(out_dir):
+    """The two charts docs/waves.md shows: generation and resolution (runs init_*, paddle_*), and the options
+    at h0/10 beside the shipped physics (opt_*, init_H0.2_d10)."""
+    out = Path(out_dir)
+    return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
+            chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10")]
 
 
 def _at(r, d, key):
