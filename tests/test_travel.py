@@ -69,3 +69,20 @@ def test_shoaling_reference_starts_as_the_goring_wave_on_the_flat():
     assert arrival[0] == pytest.approx((xs[0] - w.x0 + law["lam"]) / law["celerity"], rel=5e-3)
     assert crest[0] < crest[1] < crest[2]
     assert DECKS / "solitary_shoaling_1to34.7.toml" == SHOAL
+
+
+def test_elevation_gauges_state_the_goring_time_origin_beside_the_theory_column():
+    """The eta_theory column's unit line says where the Goring wave's crest is (x0 + c (t - start) - lam, with
+    the run's lam and c), and the column's wave has its crest H0 there."""
+    from wcsph.gauges import Elevation
+
+    deck = load_deck(DECKS / "solitary_piston.toml")
+    scene = build(deck, DECKS)
+    w = scene.derived.wavemaker
+    gauge = Elevation(deck.gauges[0], scene.derived, deck, level=0.2, initial=scene.state)
+    assert gauge.columns[-1] == "eta_theory"
+    assert f"lam = {w['lam']:.6g} m" in gauge.units[-1] and f"c = {w['celerity']:.6g} m/s" in gauge.units[-1]
+    t = 1.3
+    x_crest = deck.wavemaker.x0 + w["celerity"] * t - w["lam"]
+    assert gauge.theory(x_crest, t) == pytest.approx(deck.wavemaker.height, rel=1e-12)
+    assert gauge.theory(x_crest + 1.0, t) < 0.5 * deck.wavemaker.height

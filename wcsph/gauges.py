@@ -179,6 +179,12 @@ class Elevation:
         self.theory = _theory(derived, deck)
         self.columns = ("t", "eta") + (("eta_theory",) if self.theory else ())
         self.units = self.units[: len(self.columns)]
+        w = derived.wavemaker
+        if self.theory and w.get("kind") == "piston_solitary":  # the time origin, beside the column (docs/waves.md)
+            sp = deck.wavemaker
+            self.units = self.units[:2] + (f"m; the Goring wave, crest at x0 + c (t - start) - lam with x0 = {sp.x0:g} m, "
+                                           f"start = {sp.start:g} s, c = {w['celerity']:.6g} m/s, "
+                                           f"lam = {w['lam']:.6g} m",)
         how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2"}
         if self.method == "mass":
             self.width, self.rho0 = getattr(spec, "width", None) or 4.0 * derived.h, derived.rho0
