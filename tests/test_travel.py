@@ -86,3 +86,47 @@ def test_elevation_gauges_state_the_goring_time_origin_beside_the_theory_column(
     x_crest = deck.wavemaker.x0 + w["celerity"] * t - w["lam"]
     assert gauge.theory(x_crest, t) == pytest.approx(deck.wavemaker.height, rel=1e-12)
     assert gauge.theory(x_crest + 1.0, t) < 0.5 * deck.wavemaker.height
+
+
+def test_connected_gauge_reads_the_water_on_the_bed_not_the_spray_above_it():
+    """A still tank with a blob of spray 3h above its surface: the kernel surface is the spray's top, the
+    connected one the water's (within dx/4 of the level), and both agree with no spray."""
+    from tests.conftest import tank_deck
+    from wcsph.gauges import _bed_under
+    from wcsph.kernels import KERNELS
+    from wcsph.surface import column_surface, connected_surface
+
+    deck = tank_deck(dx=0.01, width=0.2, depth=0.1)
+    s = build(deck).state
+    d = build(deck).derived
+    x, y, vol, kind = s.x, s.y, s.m / s.rho, s.kind
+    xp, k = 0.1, KERNELS[deck.physics.kernel.kind]
+    bed = _bed_under(s, xp, d.dx)
+    assert bed < 0.0
+    for args in ((x, y, vol, kind),):
+        assert connected_surface(*args, xp, d.h, k, bed) == pytest.approx(0.1, abs=0.25 * d.dx)
+        assert column_surface(*args, xp, d.h, k) == pytest.approx(0.1, abs=0.25 * d.dx)
+    gx, gy = np.meshgrid(xp + (np.arange(4) - 1.5) * d.dx, 0.1 + 3 * d.h + np.arange(3) * d.dx)
+    xs, ys = np.r_[x, gx.ravel()], np.r_[y, gy.ravel()]
+    vs, ks = np.r_[vol, np.full(gx.size, d.dx ** 2)], np.r_[kind, np.zeros(gx.size, np.int8)]
+    assert column_surface(xs, ys, vs, ks, xp, d.h, k) > 0.1 + 3 * d.h
+    assert connected_surface(xs, ys, vs, ks, xp, d.h, k, bed) == pytest.approx(0.1, abs=0.25 * d.dx)
+
+
+def test_connected_gauge_runs_in_a_deck_and_reads_still_water_as_level(tmp_path):
+    from wcsph.deck_load import validate
+    from wcsph.progress import Reporter
+    from wcsph.reference import read_csv
+    from wcsph.simulation import run
+
+    data = {"name": "tank", "particles": {"dx": 0.01},
+            "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
+            "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
+            "time": {"t_end": 0.03}, "output": {"every": 0.03, "enabled": False},
+            "gauges": [{"kind": "elevation", "name": "c", "x": 0.1, "every": 0.01, "surface": "connected",
+                        "level": 0.1}]}
+    info = run(build(validate(data)), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    notes, rows = read_csv(tmp_path / "c.csv")
+    assert "surface = connected" in notes[0]
+    assert np.all(np.abs(rows["eta"]) < 0.0025)

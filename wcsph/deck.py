@@ -209,11 +209,12 @@ class Elevation(Model):
     every: Pos
     x: Float = Field(description="gauge position [m]")
     level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
-    surface: Annotated[Literal["kernel", "top", "mass"], Field(
+    surface: Annotated[Literal["kernel", "top", "mass", "connected"], Field(
         description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
                     'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
                     'particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at the start, '
-                    'clear of walls and the paddle\'s travel')] = "kernel"
+                    'clear of walls and the paddle\'s travel; "connected": the kernel surface of the water standing on '
+                    'the bed, stepping up from it (walls counted), not spray or a jet above an air gap')] = "kernel"
     width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 

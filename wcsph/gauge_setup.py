@@ -21,6 +21,11 @@ def check_mass_gauges(deck, d, state):
     stroke = (d.wavemaker or {}).get("stroke")
     bad = []
     for i, g in enumerate(deck.gauges):
+        if g.kind == "elevation" and g.surface == "connected":
+            from wcsph.gauges import _bed_under
+            if not np.isfinite(_bed_under(state, g.x, d.dx)):
+                bad.append((f"gauges[{i}].x", g.x, 'surface = "connected" steps up from the wall under x, and there '
+                            'is none under the water there; use "kernel"'))
         if g.kind != "elevation" or g.surface != "mass":
             continue
         w = g.width or 4.0 * d.h

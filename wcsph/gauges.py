@@ -11,7 +11,7 @@ from wcsph.io.rows import open_rows
 
 from wcsph._jit import njit
 from wcsph.kernels import KERNELS, kernel_w
-from wcsph.surface import column_surface, crest_near, mass_depth
+from wcsph.surface import column_surface, connected_surface, crest_near, mass_depth
 
 
 @njit
@@ -133,6 +133,15 @@ def _probe_at(x, y, kind, p, u, v, m, rho, xp, yp, h, kernel):
     return sp / sw, su / sw, sv / sw, vol
 
 
+def _bed_under(state, xp, dx):
+    """The top of the wall particles under xp (within dx of it, below the lowest fluid particle there): where a
+    connected gauge starts stepping up."""
+    near = np.abs(state.x - xp) < dx
+    fluid_low = state.y[near & (state.kind == 0)].min() if np.any(near & (state.kind == 0)) else np.inf
+    below = near & (state.kind != 0) & (state.y < fluid_low)
+    return float(state.y[below].max()) if below.any() else np.nan
+
+
 def _theory(derived, deck):
     """eta(x, t) of the wave the wavemaker aims at, or None: the solitary wave, or for regular waves linear
     theory with the dispersive start-up of the ramped motion (``Regular.linear_wave``; computed once per x)."""
@@ -185,7 +194,12 @@ class Elevation:
             self.units = self.units[:2] + (f"m; the Goring wave, crest at x0 + c (t - start) - lam with x0 = {sp.x0:g} m, "
                                            f"start = {sp.start:g} s, c = {w['celerity']:.6g} m/s, "
                                            f"lam = {w['lam']:.6g} m",)
-        how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2"}
+        how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2",
+               "connected": "the first volume fraction 1/2 (fluid and walls) stepping up from the bed"}
+        if self.method == "connected":
+            if initial is None:
+                raise ValueError("a connected elevation gauge needs the scene's initial state")
+            self.bed = _bed_under(initial, self.x, derived.dx)
         if self.method == "mass":
             self.width, self.rho0 = getattr(spec, "width", None) or 4.0 * derived.h, derived.rho0
             if initial is None:
@@ -205,6 +219,9 @@ class Elevation:
             eta = self._kernel(state)
         elif self.method == "mass":
             eta = self.eta0 + mass_depth(state.x, state.kind, state.m, self.x, self.width, self.rho0) - self.d0
+        elif self.method == "connected":
+            eta = connected_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel,
+                                    self.bed) - self.level
         else:
             _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
             eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan

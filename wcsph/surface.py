@@ -14,7 +14,9 @@ the cost of a few hundred kernel evaluations per column.  Free-surface gauges
 that threshold a kernel-summed mass (DualSPHysics' water-level gauges) rest on
 the same idea.
 
-``column_surface`` is the kernel; ``surface_along`` maps it over many x.
+``column_surface`` is the kernel; ``surface_along`` maps it over many x. ``connected_surface`` reads the
+surface of the water standing on the bed instead of the highest one: stepping up from the bed with walls
+counted in phi, the first crossing of 1/2 (spray over an air gap is ignored).
 
 ``mass_depth`` reads the water column another way, for mean levels: the fluid's
 mass per unit length over rho0 at x, smoothed in x with a 1D Wendland C2 weight
@@ -98,6 +100,47 @@ def column_surface(x, y, vol, kind, xp, h, kernel):
         hi = lo
         f_hi = f_lo
         lo = hi - step
+    return np.nan
+
+
+@njit
+def connected_surface(x, y, vol, kind, xp, h, kernel, bed):
+    """The surface of the water standing on the bed at xp, not of spray above it: stepping up from ``bed`` (the
+    wall's y under xp) in steps of h/8, the first y where phi, summed over fluid and wall particles alike,
+    falls below 1/2 (refined by bisection); NaN where no fluid lies within 2h of the column's bottom.
+
+    Counting the walls makes phi about 1 from inside the bed up to the free surface, so the first crossing is
+    the surface of the water connected to the bed; drops or a jet above an air gap are further crossings."""
+    n = 0
+    for i in range(x.shape[0]):
+        if abs(x[i] - xp) < 2.0 * h:
+            n += 1
+    cx, cy, cv = np.empty(n), np.empty(n), np.empty(n)
+    k, wet = 0, False
+    for i in range(x.shape[0]):
+        if abs(x[i] - xp) < 2.0 * h:
+            cx[k], cy[k], cv[k] = x[i], y[i], vol[i]
+            k += 1
+            if kind[i] == 0 and y[i] < bed + 2.0 * h:
+                wet = True
+    if not wet:
+        return np.nan
+    step = h / STEPS_PER_H
+    lo = bed
+    top = cy.max() + 2.0 * h
+    if _phi(cx, cy, cv, n, xp, lo, h, kernel) < HALF:
+        return np.nan
+    while lo < top:
+        hi = lo + step
+        if _phi(cx, cy, cv, n, xp, hi, h, kernel) < HALF:
+            for _ in range(BISECTIONS):
+                mid = 0.5 * (lo + hi)
+                if _phi(cx, cy, cv, n, xp, mid, h, kernel) >= HALF:
+                    lo = mid
+                else:
+                    hi = mid
+            return 0.5 * (lo + hi)
+        lo = hi
     return np.nan
 
 
