@@ -130,3 +130,32 @@ def test_connected_gauge_runs_in_a_deck_and_reads_still_water_as_level(tmp_path)
     notes, rows = read_csv(tmp_path / "c.csv")
     assert "surface = connected" in notes[0]
     assert np.all(np.abs(rows["eta"]) < 0.0025)
+
+
+def test_profile_gauge_writes_the_surface_along_a_range_without_frames(tmp_path):
+    """A profile row per sample, a column per position (named by its x); still water reads its level at every
+    position, and the rows come every `every` s."""
+    from wcsph.deck_load import validate
+    from wcsph.progress import Reporter
+    from wcsph.reference import read_csv
+    from wcsph.simulation import run
+
+    data = {"name": "tank", "particles": {"dx": 0.01},
+            "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
+            "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
+            "time": {"t_end": 0.03}, "output": {"every": 0.03, "enabled": False},
+            "gauges": [{"kind": "profile", "name": "p", "x": [0.04, 0.16], "spacing": 0.02, "every": 0.01,
+                        "level": 0.1},
+                       {"kind": "profile", "name": "pc", "x": [0.04, 0.16], "every": 0.01, "level": 0.1,
+                        "surface": "connected"}]}
+    info = run(build(validate(data)), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    _, rows = read_csv(tmp_path / "p.csv")
+    xs = [float(c) for c in rows if c != "t"]
+    assert xs == pytest.approx([0.04, 0.06, 0.08, 0.1, 0.12, 0.14, 0.16])
+    assert rows["t"] == pytest.approx([0.0, 0.01, 0.02, 0.03], abs=2e-3)
+    for name in ("p", "pc"):
+        _, rows = read_csv(tmp_path / f"{name}.csv")
+        eta = np.array([rows[c] for c in rows if c != "t"])
+        assert np.all(np.abs(eta) < 0.0025)
+    assert not list(tmp_path.glob("*.vtu"))

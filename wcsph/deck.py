@@ -218,6 +218,19 @@ class Elevation(Model):
     width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
+class Profile(Model):
+    """The free surface eta(x) along x = [x0, x1] every ``spacing``, sampled every ``every`` s without frames: one
+    CSV row per sample, a column per position (named by its x [m])."""
+
+    kind: Literal["profile"]
+    name: Name
+    every: Pos
+    x: Span = Field(description="[x0, x1] [m]")
+    spacing: Optional[Pos] = Field(None, description="between positions [m]; default dx")
+    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
+    surface: Literal["kernel", "connected"] = Field("kernel", description='as for elevation gauges')
+
+
 class Probe(Model):
     """Pressure and velocity at a point, never moved: the Shepard (kernel-weighted) mean of the fluid within 2h
     of it, NaN when dry, and the sample's support (kernel sum of fluid volume: 1 inside, ~1/2 on a wall face).
@@ -251,7 +264,7 @@ class Runup(Model):
     level: Optional[Float] = None
 
 
-Gauge = Annotated[Union[SurgeFront, Elevation, Probe, Crest, Runup], Field(discriminator="kind")]
+Gauge = Annotated[Union[SurgeFront, Elevation, Profile, Probe, Crest, Runup], Field(discriminator="kind")]
 
 
 # --- reference data a run is scored against (wcsph compare) --------------------------------------

@@ -11,7 +11,7 @@ from wcsph.io.rows import open_rows
 
 from wcsph._jit import njit
 from wcsph.kernels import KERNELS, kernel_w
-from wcsph.surface import column_surface, connected_surface, crest_near, mass_depth
+from wcsph.surface import column_surface, connected_surface, crest_near, mass_depth, surface_along
 
 
 @njit
@@ -299,7 +299,37 @@ class Runup:
         return (t, xr, top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan)
 
 
-GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "probe": Probe, "crest": Crest, "runup": Runup}
+class Profile:
+    """eta(x) above still water along a range, one row per sample (NaN where dry): the kernel surface, or the
+    connected one (``Elevation``), at every ``spacing`` from x0 to x1."""
+
+    def __init__(self, spec, derived, deck=None, level=None, initial=None):
+        self.name, self.every = spec.name, spec.every
+        step = spec.spacing or derived.dx
+        n = int(np.floor((spec.x[1] - spec.x[0]) / step + 1e-9)) + 1
+        self.xs = spec.x[0] + step * np.arange(n)
+        self.level = spec.level if spec.level is not None else level
+        self.method, self.h = spec.surface, derived.h
+        self.kernel = KERNELS[deck.physics.kernel.kind] if deck is not None else 0
+        self.columns = ("t",) + tuple(f"{x:.9g}" for x in self.xs)
+        self.units = ("s",) + ("m",) * n
+        if self.method == "connected":
+            self.beds = np.array([_bed_under(initial, x, derived.dx) for x in self.xs])
+        self.describe = (f"free-surface profile above y = {self.level:g} m at {n} positions x = {spec.x[0]:g} .. "
+                         f"{self.xs[-1]:g} m every {step:g} m (the column names), NaN where dry; surface = {self.method}")
+
+    def sample(self, t, state):
+        vol = state.m / state.rho
+        if self.method == "connected":
+            eta = [connected_surface(state.x, state.y, vol, state.kind, x, self.h, self.kernel, b) if np.isfinite(b)
+                   else np.nan for x, b in zip(self.xs, self.beds)]
+        else:
+            eta = surface_along(state.x, state.y, vol, state.kind, self.xs, self.h, self.kernel)
+        return (t,) + tuple(np.asarray(eta, float) - self.level)
+
+
+GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "profile": Profile, "probe": Probe, "crest": Crest,
+          "runup": Runup}
 
 
 def still_level(deck):
@@ -345,7 +375,7 @@ def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, initial=None
     out = []
     for spec in deck.gauges:
         kw = {}
-        if spec.kind == "elevation":
+        if spec.kind in ("elevation", "profile"):
             kw["initial"] = initial
         if spec.kind == "surge_front":
             kw["walls"] = walls

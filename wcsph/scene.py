@@ -267,7 +267,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
             problems.append((f"gauges[{i}].every", gauge.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     has_level = any(isinstance(f, StillWater) for f in deck.fluid)
     for i, gauge in enumerate(deck.gauges):
-        if gauge.kind in ("elevation", "crest", "runup") and gauge.level is None and not has_level:
+        if gauge.kind in ("elevation", "profile", "crest", "runup") and gauge.level is None and not has_level:
             problems.append((f"gauges[{i}].level", None, "needed: the deck has no still_water region to take it from"))
         if getattr(gauge, "width", None) is not None and gauge.surface != "mass":
             problems.append((f"gauges[{i}].width", gauge.width, 'only used with surface = "mass"'))

@@ -199,6 +199,8 @@ def gauge_positions(deck, d, lines, labels):
             problems.append((f"gauges[{i}].x", g.x, f"an elevation gauge must lie {inside_x}"))
         elif g.kind == "runup" and not x0 <= g.x_from <= x1:
             problems.append((f"gauges[{i}].x_from", g.x_from, f"must lie {inside_x}"))
+        elif g.kind == "profile" and not (x0 <= g.x[0] and g.x[1] <= x1):
+            problems.append((f"gauges[{i}].x", list(g.x), f"a profile must lie {inside_x}"))
         elif g.kind == "crest" and g.x is not None and (g.x[1] < x0 or g.x[0] > x1):
             problems.append((f"gauges[{i}].x", list(g.x), f"the crest window must overlap the domain x "
                              f"{x0:.4g}..{x1:.4g} m"))
