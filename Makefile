@@ -9,7 +9,7 @@ PYTHON ?= python3
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (defined here, before any target names it)
 PYSPH_VENV ?= .pysph-venv
 
-.PHONY: venv run test docs docs-serve lint bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper pareto stability schema clean
+.PHONY: venv run test docs docs-serve lint bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper validate-waves pareto stability schema clean
 
 ## the core install: what `wcsph run` needs (pyproject's [project] dependencies)
 $(CORE): pyproject.toml
@@ -87,7 +87,17 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
 	$(PY) -m wcsph.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
+	$(MAKE) validate-waves
 	$(PY) -m wcsph.validation.report
+
+## waves that travel (docs/waves.md): the solitary wave over a flat bed 60 h0 long, made by the paddle and put in
+## from theory (H0/h0 = 0.2, h0/10), and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's
+## theoretical wave; then the charts and docs/waves.md's tables (~1 hour on 2 cores)
+validate-waves: $(STAMP)
+	$(PY) -m wcsph.validation.travel --start paddle --tag paddle_H0.2_d10
+	$(PY) -m wcsph.validation.travel --start initial --tag init_H0.2_d10
+	$(PY) -m wcsph.validation.shoaling
+	$(PY) -m wcsph.validation.travel --chart
 
 ## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip,
 ## the three at once on one thread each, logs in runs/beach_*.log (~25 minutes on 2 cores;
