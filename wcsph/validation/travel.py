@@ -245,6 +245,21 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
                            noise_ahead=(tr[:, 6] / c_th).tolist()))
 
 
+#: the flat-bed goals (issue 22): crest within 2 % of H0 and celerity within 1 % of sqrt(g (h0 + H0)) at every
+#: station to 50 h0, the trailing shelf below 0.005 h0
+GOALS = dict(crest=0.02, celerity=0.01, shelf=0.005)
+
+
+def goals(res):
+    """Worst crest and celerity error and highest shelf over the stations, and whether each meets its goal."""
+    st = res["stations"]
+    crest = max((abs(s["crest"] - 1.0) for s in st), default=math.nan)
+    cel = max((abs(s["celerity"] - 1.0) for s in st if s["celerity"] == s["celerity"]), default=math.nan)
+    shelf = max((s["shelf_over_h0"] for s in st if s["shelf_over_h0"] == s["shelf_over_h0"]), default=math.nan)
+    return dict(worst_crest=crest, worst_celerity=cel, highest_shelf=shelf, crest_met=crest <= GOALS["crest"],
+                celerity_met=cel <= GOALS["celerity"], shelf_met=shelf <= GOALS["shelf"])
+
+
 def summary(res):
     lines = [f"{res['start']} H0/h0 = {res['height']:g}, h0/dx = {res['h0_over_dx']:.0f}, {' '.join(res['sets'])}: "
              f"{res['n_particles']} particles, {res['steps']} steps, {res['wall_s']:.0f} s"
@@ -253,6 +268,10 @@ def summary(res):
     for r in res["stations"]:
         lines.append(f"  {r['x_over_h0']:5.0f}  {r['travelled_over_h0']:9.1f}  {r['crest']:8.4f}  {r['celerity']:6.4f}"
                      f"  {r['celerity_own']:10.4f}  {r['volume']:6.3f}  {r['shelf_over_h0']:8.4f}")
+    g = res.get("goals") or goals(res)
+    lines.append(f"  goals: crest {100 * g['worst_crest']:.1f} % (2 %: {'met' if g['crest_met'] else 'NOT met'}), "
+                 f"celerity {100 * g['worst_celerity']:.1f} % (1 %: {'met' if g['celerity_met'] else 'NOT met'}), "
+                 f"shelf {g['highest_shelf']:.4f} h0 (0.005: {'met' if g['shelf_met'] else 'NOT met'})")
     return "\n".join(lines)
 
 
@@ -278,6 +297,7 @@ def main(argv=None):
         res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill)
     except DeckError as e:
         sys.exit(f"deck error: {e}")
+    res["goals"] = goals(res)
     print(summary(res))
     tag = args.tag or f"{args.start}_H{args.height:g}_d{res['h0_over_dx']:.0f}"
     out = Path(args.out)
