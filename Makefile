@@ -34,7 +34,7 @@ venv: $(STAMP)
 run: $(CORE)
 	$(WCSPH) run decks/dam_break_martin_moyce.toml --force
 
-## the test suite (about 9-10 minutes on 2 quiet cores, numba compile included; longer under load)
+## the test suite (about 10 minutes on 2 quiet cores, numba compile included; longer under load)
 test: $(STAMP)
 	$(PY) -m pytest -q
 

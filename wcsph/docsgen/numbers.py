@@ -5,7 +5,7 @@ A hand-written page quotes a measured number as ``{{ n:FILE:KEY.PATH:FORMAT }}``
 (``cheapest_meeting_requirement.errors.m_rms``, ``ensemble.0.cfl``), FORMAT a Python format spec (``.1%``,
 ``.2f``; ``%`` is written with a space before it, as the docs do). ``{{ headline_table }}`` is the table of
 headline results that the README carries too, ``{{ decks_table }}`` every deck in ``decks/`` with its own
-description.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
+description, ``{{ make_targets }}`` the Makefile's targets with their comments.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
 expands both on every page; a placeholder that does not resolve fails the build.
 """
 import json
@@ -13,7 +13,7 @@ import re
 
 from wcsph.docsgen import DOCS
 
-PLACEHOLDER = re.compile(r"\{\{\s*(n:[^}]+?|headline_table|decks_table)\s*\}\}")
+PLACEHOLDER = re.compile(r"\{\{\s*(n:[^}]+?|headline_table|decks_table|make_targets)\s*\}\}")
 
 
 class MissingNumber(LookupError):
@@ -54,6 +54,8 @@ def expand(markdown):
             return table(links=False)
         if token == "decks_table":
             return decks_table()
+        if token == "make_targets":
+            return make_targets()
         return number(token)
 
     return PLACEHOLDER.sub(sub, markdown)
@@ -71,6 +73,23 @@ def decks_table():
         d = tomllib.loads(path.read_text())
         variants = ", ".join(f"`--variant {v}`" for v in d.get("variants", {})) or "-"
         rows.append(f"| `decks/{path.name}` | {d.get('description', '').replace('|', '/')} | {variants} |")
+    return "\n".join(rows)
+
+
+def make_targets():
+    """The Makefile's targets with the ``##`` comment above each, as a table: the Makefile is the source."""
+    rows = ["| target | what it does |", "|---|---|"]
+    notes = []
+    for line in (DOCS.parent / "Makefile").read_text().splitlines():
+        if line.startswith("## "):
+            notes.append(line[3:].strip())
+            continue
+        m = re.match(r"^([a-z][\w-]*):(?!=)", line)
+        if m and notes:
+            text = " ".join(notes).replace("|", "/").replace("<", "&lt;")
+            rows.append(f"| `make {m.group(1)}` | {text} |")
+        if not line.startswith("#") and not re.match(r"^[A-Z_]+\s*\?=", line):  # a knob's default keeps them
+            notes = []
     return "\n".join(rows)
 
 
