@@ -5,8 +5,9 @@ A hand-written page quotes a measured number as ``{{ n:FILE:KEY.PATH:FORMAT }}``
 (``cheapest_meeting_requirement.errors.m_rms``, ``ensemble.0.cfl``), FORMAT a Python format spec (``.1%``,
 ``.2f``; ``%`` is written with a space before it, as the docs do). ``{{ headline_table }}`` is the table of
 headline results that the README carries too, ``{{ decks_table }}`` every deck in ``decks/`` with its own
-description, ``{{ make_targets }}`` the Makefile's targets with their comments.  The MkDocs hook (``wcsph/docsgen/mkdocs_hooks.py``)
-expands both on every page; a placeholder that does not resolve fails the build.
+description, ``{{ make_targets }}`` the Makefile's targets with their comments.  The MkDocs hook
+(``wcsph/docsgen/mkdocs_hooks.py``) expands them on every page; a placeholder that does not resolve fails the
+build.
 """
 import json
 import re
