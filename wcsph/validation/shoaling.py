@@ -92,7 +92,11 @@ def score(run_dir, deck, derived):
                               level_before_over_h0=float(np.nanmean(eta[before]) / h0) if before.any() else None)
         rows.append(row)
     slope_rows = [r for r in rows if r["gauge"] in SLOPE_GAUGES]
-    res = dict(H0_over_h0=H0 / h0, h0=h0, dx=deck.particles.dx, h0_over_dx=h0 / deck.particles.dx,
+    ph = deck.physics
+    physics = dict(gradient_correction=ph.gradient_correction.kind, xsph=ph.xsph.epsilon, viscosity=ph.viscosity.kind,
+                   density_filter=ph.density_filter.kind, fill=getattr(deck.fluid[0], "fill", None),
+                   mass_width=float(specs["g1"].width or 4.0 * derived.h) if "g1" in specs else None)
+    res = dict(H0_over_h0=H0 / h0, h0=h0, dx=deck.particles.dx, h0_over_dx=h0 / deck.particles.dx, physics=physics,
                slope=slope, x_toe=x_toe, gauges=rows, goals=GOALS,
                sgn_series=dict(t=ts[::20].tolist(), eta=series[::20].tolist()))
     for label in ("mass", "kernel"):
@@ -138,6 +142,7 @@ def main(argv=None):
     def extra(ap):
         ap.add_argument("--variant", default=None, help="the deck's variant (d10, d15; default h0/20)")
         ap.add_argument("--score-only", action="store_true", help="score the run already in --runs")
+        ap.add_argument("--tag", default=None, help="name of the run folder and outputs (default: the variant)")
 
     args = case_args(__doc__, argv, extra=extra)
     runner = existing_run if args.score_only else fresh_run
@@ -145,7 +150,7 @@ def main(argv=None):
     if args.variant:
         from wcsph.deck_load import read_toml
         sets = [f"{k}={v!r}" for k, v in read_toml(DECK)["variants"][args.variant].items()] + sets
-    tag = args.variant or "d20"
+    tag = args.tag or args.variant or "d20"
     out = args.runs / f"solitary_shoaling_{tag}"
     deck, scene, info = runner(DECK, sets, out)
     res = score(out, deck, scene.derived)

@@ -2,7 +2,9 @@
 
 Every JSON that ``wcsph.validation.travel`` wrote into a folder is one line of a chart of crest height against
 distance, per wave height, and one row of a table; ``render`` writes the tables into ``docs/waves.md``
-between its ``<!-- travel:NAME -->`` and ``<!-- /travel:NAME -->`` markers, so the page quotes the data.
+between its ``<!-- travel:NAME -->`` and ``<!-- /travel:NAME -->`` markers, and the shoaling runs'
+(``docs/validation/solitary_shoaling_*.json``) between ``<!-- shoaling -->`` and ``<!-- /shoaling -->``, so
+the page quotes the data.
 """
 import json
 import re
@@ -83,6 +85,25 @@ def table(results, distances=(10, 20, 30, 40)):
     return "\n".join(rows)
 
 
+def shoaling_table(paths):
+    """Per gauge of each shoaling run (``wcsph.validation.shoaling`` JSON): still depth, the SGN crest, both
+    gauge readings against it and the kernel gauge's arrival lag."""
+    rows = ["| run | physics | gauge | still depth / h0 | SGN crest / h0 | kernel crest vs SGN | mass crest vs SGN "
+            "| arrival lag (kernel) [t sqrt(g/h0)] |", "|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        r = json.loads(Path(p).read_text())
+        ph = r.get("physics", {})
+        opts = (f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
+                f"{ph.get('viscosity')}, fill {ph.get('fill')}")
+        for g in r["gauges"]:
+            k, m = g.get("kernel", {}), g.get("mass", {})
+            rows.append(f"| {Path(p).stem.replace('solitary_shoaling_', '')} (h0/{r['h0_over_dx']:.0f}) | {opts} | "
+                        f"{g['gauge']} | {g['depth_over_h0']:.3f} | {g['crest_sgn_over_h0']:.3f} | "
+                        f"{_f(k.get('crest_vs_sgn'), '{:+.1%}')} | {_f(m.get('crest_vs_sgn'), '{:+.1%}')} | "
+                        f"{_f(k.get('arrival_lag'), '{:+.2f}')} |")
+    return "\n".join(rows).replace("%", " %")
+
+
 def render(out_dir, page=WAVES_MD):
     """Replace each ``<!-- travel:GROUP -->`` block of the page with the table of the runs whose name starts
     with GROUP (``all``: every run)."""
@@ -98,5 +119,8 @@ def render(out_dir, page=WAVES_MD):
         return f"<!-- travel:{group} -->\n{table(sel)}\n<!-- /travel:{group} -->"
 
     new = re.sub(r"<!-- travel:([\w.-]+) -->.*?<!-- /travel:\1 -->", fill, text, flags=re.S)
+    shoal = sorted((page.parent / "validation").glob("solitary_shoaling_*.json"))
+    new = re.sub(r"<!-- shoaling -->.*?<!-- /shoaling -->",
+                 lambda m: f"<!-- shoaling -->\n{shoaling_table(shoal)}\n<!-- /shoaling -->", new, flags=re.S)
     page.write_text(new)
     return page
