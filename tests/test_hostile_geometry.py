@@ -162,14 +162,11 @@ def test_corpus_through_the_cli_exits_2_naming_the_key_and_writes_nothing(tmp_pa
             mutate(data)
         else:
             args = [a for s in mutate for a in ("--set", s)]
-        deck = DECKS / f".hostile-{os.getpid()}.toml"   # beside the shipped decks: motion files resolve
+        deck = tmp_path / "hostile.toml"   # (no base deck names a file relative to itself)
         deck.write_text(tomli_w.dumps(data))
-        try:
-            out = tmp_path / "out"
-            r = subprocess.run([*WCSPH, "run", str(deck), *args, "--out", str(out)], capture_output=True, text=True,
-                               timeout=120)
-        finally:
-            deck.unlink()
+        out = tmp_path / "out"
+        r = subprocess.run([*WCSPH, "run", str(deck), *args, "--out", str(out)], capture_output=True, text=True,
+                           timeout=120)
         assert r.returncode == code, (name, r.stderr)
         assert key in r.stderr and "Traceback" not in r.stderr, (name, r.stderr)
         assert not out.exists(), name
