@@ -102,7 +102,7 @@ CORPUS = [
     ("gauge unknown kind", _set("gauges.0.kind", "wave"), "gauges[0].kind", "'surge_front'"),
     ("gauge every above t_end", _set("gauges.0.every", 10.0), "gauges[0].every", "<= time.t_end"),
     ("gauge surface unknown", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.1,
-                                                "surface": "smooth"}), "gauges[0].surface", "'kernel', 'top' or 'mass'"),
+                                                "surface": "smooth"}), "gauges[0].surface", "'kernel', 'top', 'mass' or 'connected'"),
     ("gauge width without mass", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.03,
                                                    "level": 0.05, "width": 0.01}), "gauges[0].width",
      'only used with surface = "mass"'),
