@@ -159,3 +159,24 @@ def test_profile_gauge_writes_the_surface_along_a_range_without_frames(tmp_path)
         eta = np.array([rows[c] for c in rows if c != "t"])
         assert np.all(np.abs(eta) < 0.0025)
     assert not list(tmp_path.glob("*.vtu"))
+
+
+def test_coarse_shoaling_follows_sgn_with_the_shipped_gradient_correction(tmp_path):
+    """The 1:34.7 shoaling deck at h0/10 (its d10 variant), as shipped (gradient correction, XSPH off, bed
+    fill), to just past the last gauge: no fluid through the bed, every gauge's crest on time within 0.3 in
+    t sqrt(g/h0) of SGN's (measured: 0.05-0.23), and the kernel crest within 8 % of SGN's at the three deeper
+    slope gauges (measured: -0.1, -1.6, -4.9 %), where the plain gradient is 25-36 % low."""
+    from wcsph.progress import Reporter
+    from wcsph.simulation import run
+    from wcsph.validation.shoaling import DECK as SHOAL, score
+
+    deck = load_deck(SHOAL, ["particles.dx=0.044", "time.t_end=11.0", "output.enabled=false"])
+    scene = build(deck, SHOAL.parent)
+    info = run(scene, tmp_path, Reporter("quiet"))
+    assert info["status"] == "done" and info["health"]["leaked_max"] == 0
+    res = score(tmp_path, deck, scene.derived)
+    by = {g["gauge"]: g for g in res["gauges"]}
+    assert all(abs(g["kernel"]["arrival_lag"]) < 0.3 for g in res["gauges"]), [g["kernel"] for g in res["gauges"]]
+    for name in ("g1", "g2", "g3"):
+        assert abs(by[name]["kernel"]["crest_vs_sgn"]) < 0.08, (name, by[name]["kernel"])
+    assert by["g1"]["crest_sgn_over_h0"] > 1.25 * deck.wavemaker.height / deck.wavemaker.depth   # it shoals

@@ -119,11 +119,13 @@ def rayleigh(x, H, h0, x0, g=G):
 
 
 def beach(H0, h0=0.2, slope=1 / 15, x_toe=4.0, x_start=2.0, x_stop=None, dx=0.005, cfl=0.4, smooth=0.02,
-          probes=None):
+          probes=None, widths=None):
     """Crest track (t, x_crest, eta_crest) of a Rayleigh wave starting at x_start over a flat bed that turns
     into a 1:m slope at x_toe (the kink rounded over ``smooth`` m); runs until the crest passes x_stop
     (default: where the still depth is h0/3). With ``probes`` (positions [m]) also the surface elevation
-    there at every step, linearly interpolated: (track, times, eta[time, probe])."""
+    there at every step, linearly interpolated: (track, times, eta[time, probe]); with ``widths`` as well (one
+    per probe, 0 for none), that elevation smoothed as a mass elevation gauge smooths it (the 1D Wendland weight
+    of radius w, ``wcsph.surface.mass_depth``): (track, times, eta, eta_smoothed)."""
     x_stop = x_stop if x_stop is not None else x_toe + (2 / 3) * h0 / slope
     x = np.arange(x_start - 6.0, x_toe + h0 / slope * 0.9, dx)
     s = (x - x_toe) / smooth
@@ -137,11 +139,20 @@ def beach(H0, h0=0.2, slope=1 / 15, x_toe=4.0, x_start=2.0, x_stop=None, dx=0.00
         raise ValueError("the grid reaches too near the shoreline")
     model = SGN(x, b, bx, bxx)
     dt = cfl * dx / c
-    t, track, series = 0.0, [], []
+    t, track, series, smooth = 0.0, [], [], []
+    weights = None
+    if widths is not None:
+        weights = np.zeros((len(probes), x.size))
+        for j, (xp, w) in enumerate(zip(probes, widths)):
+            q = np.abs(x - xp) / w if w > 0 else np.full(x.size, np.inf)
+            k = np.where(q < 1.0, (1.0 - q) ** 3 * (1.0 + 3.0 * q), 0.0)
+            weights[j] = k / k.sum() if k.sum() > 0 else (np.abs(x - xp) == np.abs(x - xp).min())
     while True:
         zeta = h + b - h0
         if probes is not None:
             series.append(np.interp(probes, x, zeta))
+            if weights is not None:
+                smooth.append(weights @ zeta)
         i = int(np.argmax(zeta))
         if 0 < i < x.size - 1:  # the crest between grid points, by a parabola
             a_, b_, c_ = zeta[i - 1], zeta[i], zeta[i + 1]
@@ -152,6 +163,8 @@ def beach(H0, h0=0.2, slope=1 / 15, x_toe=4.0, x_start=2.0, x_stop=None, dx=0.00
             break
         h, u = model.step(h, u, dt)
         t += dt
+    if probes is not None and weights is not None:
+        return np.array(track), dt * np.arange(len(series)), np.array(series), np.array(smooth)
     if probes is not None:
         return np.array(track), dt * np.arange(len(series)), np.array(series)
     return np.array(track)

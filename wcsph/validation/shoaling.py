@@ -9,7 +9,8 @@ theoretical wave, not from the simulated one: the Rayleigh wave of height H0 wit
 at the time the Goring law puts it there (the crest is at x0 + c (t - start) - lam, lam = k_lambda / k behind
 the paddle's rest position; ``resolved.toml``'s ``derived.wavemaker.lam``). Per gauge: the highest elevation
 (mass and kernel readings), its time, the SGN crest and time at that point, and the mean level before the
-wave arrives. Goals (issue 22): the crest within 5 % of SGN at every slope gauge, the arrival within 0.3 in
+wave arrives. A kernel gauge is compared with SGN's crest at the point, a mass gauge with SGN's wave smoothed
+as the gauge smooths (its width): a crest a few widths long reads low through either. Goals (issue 22): the crest within 5 % of SGN at every slope gauge, the arrival within 0.3 in
 t sqrt(g/h0). JSON and a figure in --out (docs/validation/).
 """
 import json
@@ -35,8 +36,9 @@ def bed_of(deck):
     return float(pts[i, 0]), float(rise[i])
 
 
-def sgn_reference(deck, derived, xs, dx_sgn=0.01):
-    """SGN crest height and arrival time (run time) at each of ``xs``, and the time series there."""
+def sgn_reference(deck, derived, xs, dx_sgn=0.01, widths=None):
+    """SGN crest height and arrival time (run time) at each of ``xs``, and the time series there; with
+    ``widths`` (a mass gauge's smoothing radius per x) also the crest as such a gauge would read SGN's wave."""
     from wcsph.validation.sgn import beach
 
     w = deck.wavemaker
@@ -45,10 +47,13 @@ def sgn_reference(deck, derived, xs, dx_sgn=0.01):
     law = derived.wavemaker
     x_start = x_toe - 0.5 * (x_toe - w.x0)                   # on the flat, halfway from the paddle to the toe
     t_offset = w.start + (x_start - w.x0 + law["lam"]) / law["celerity"]
-    track, ts, series = beach(H0, h0=h0, slope=slope, x_toe=x_toe, x_start=x_start, x_stop=max(xs) + 2 * h0,
-                              dx=dx_sgn, probes=np.asarray(xs, float))
+    out = beach(H0, h0=h0, slope=slope, x_toe=x_toe, x_start=x_start, x_stop=max(xs) + 2 * h0, dx=dx_sgn,
+                probes=np.asarray(xs, float), widths=widths)
+    ts, series = out[1], out[2]
     crest = series.max(axis=0)
     arrival = np.array([_peak_time(ts, series[:, j]) for j in range(len(xs))]) + t_offset
+    if widths is not None:
+        return crest, arrival, ts + t_offset, series, out[3].max(axis=0)
     return crest, arrival, ts + t_offset, series
 
 
@@ -73,12 +78,14 @@ def score(run_dir, deck, derived):
     specs = {s.name: s for s in deck.gauges if s.kind == "elevation"}
     names = [n for n in ("g0",) + SLOPE_GAUGES if n in specs]
     xs = [specs[n].x for n in names]
-    crest_sgn, t_sgn, ts, series = sgn_reference(deck, derived, xs)
+    widths = [float(specs[n].width or 4.0 * derived.h) if specs[n].surface == "mass" else 0.0 for n in names]
+    crest_sgn, t_sgn, ts, series, crest_sgn_mass = sgn_reference(deck, derived, xs, widths=widths)
     k, c = derived.wavemaker["k"], derived.wavemaker["celerity"]
     rows = []
     for j, name in enumerate(names):
         row = dict(gauge=name, x=xs[j], depth_over_h0=min(1.0, 1.0 - (xs[j] - x_toe) * slope / h0),
-                   crest_sgn_over_h0=float(crest_sgn[j] / h0), t_sgn=float(t_sgn[j]))
+                   crest_sgn_over_h0=float(crest_sgn[j] / h0), t_sgn=float(t_sgn[j]),
+                   crest_sgn_mass_over_h0=float(crest_sgn_mass[j] / h0))
         for suffix, label in (("", "mass"), ("_k", "kernel")):
             if name + suffix not in specs:
                 continue
@@ -86,8 +93,9 @@ def score(run_dir, deck, derived):
             t, eta = data["t"], data["eta"]
             t_arr = _peak_time(t, eta)
             before = t < t_arr - 3.0 / (k * c)
+            ref = crest_sgn_mass[j] if label == "mass" else crest_sgn[j]      # SGN read as this gauge reads
             row[label] = dict(crest_over_h0=float(np.nanmax(eta) / h0),
-                              crest_vs_sgn=float(np.nanmax(eta) / crest_sgn[j] - 1.0),
+                              crest_vs_sgn=float(np.nanmax(eta) / ref - 1.0),
                               arrival=t_arr, arrival_lag=float((t_arr - t_sgn[j]) * tscale),
                               level_before_over_h0=float(np.nanmean(eta[before]) / h0) if before.any() else None)
         rows.append(row)
