@@ -86,28 +86,6 @@ def _top_in_window(x, y, kind, x_lo, x_hi):
 
 
 @njit
-def _shepard_at(x, y, kind, p, u, v, xp, yp, h, kernel):
-    """Shepard-interpolated (p, u, v) of the fluid at (xp, yp); NaN where no fluid is within 2h."""
-    sw = 0.0
-    sp = 0.0
-    su = 0.0
-    sv = 0.0
-    for i in range(x.shape[0]):
-        if kind[i] != 0:
-            continue
-        r = np.hypot(x[i] - xp, y[i] - yp) / h
-        if r < 2.0:
-            w = kernel_w(kernel, r, h)
-            sw += w
-            sp += w * p[i]
-            su += w * u[i]
-            sv += w * v[i]
-    if sw == 0.0:
-        return np.nan, np.nan, np.nan
-    return sp / sw, su / sw, sv / sw
-
-
-@njit
 def _probe_at(x, y, kind, p, u, v, m, rho, xp, yp, h, kernel):
     """Shepard-interpolated (p, u, v) of the fluid at (xp, yp), NaN where no fluid is within 2h, and the
     sample's support: the kernel sum of the fluid's volume m/rho (1 inside the fluid, about 1/2 on a wall

@@ -52,6 +52,18 @@ def _phi(cx, cy, cv, n, xp, yp, h, kernel):
 
 
 @njit
+def _bisect_half(cx, cy, cv, n, xp, lo, hi, h, kernel):
+    """The y in [lo, hi] where phi(xp, y) = 1/2, given phi(lo) >= 1/2 > phi(hi) (bisection)."""
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        if _phi(cx, cy, cv, n, xp, mid, h, kernel) >= HALF:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@njit
 def _column(x, y, vol, kind, xp, h):
     """The fluid particles within 2h of the vertical line x = xp, and their number."""
     n = 0
@@ -90,13 +102,7 @@ def column_surface(x, y, vol, kind, xp, h, kernel):
     while lo > bottom:
         f_lo = _phi(cx, cy, cv, n, xp, lo, h, kernel)
         if f_lo >= HALF and f_hi < HALF:
-            for _ in range(BISECTIONS):
-                mid = 0.5 * (lo + hi)
-                if _phi(cx, cy, cv, n, xp, mid, h, kernel) >= HALF:
-                    lo = mid
-                else:
-                    hi = mid
-            return 0.5 * (lo + hi)
+            return _bisect_half(cx, cy, cv, n, xp, lo, hi, h, kernel)
         hi = lo
         f_hi = f_lo
         lo = hi - step
@@ -133,13 +139,7 @@ def connected_surface(x, y, vol, kind, xp, h, kernel, bed):
     while lo < top:
         hi = lo + step
         if _phi(cx, cy, cv, n, xp, hi, h, kernel) < HALF:
-            for _ in range(BISECTIONS):
-                mid = 0.5 * (lo + hi)
-                if _phi(cx, cy, cv, n, xp, mid, h, kernel) >= HALF:
-                    lo = mid
-                else:
-                    hi = mid
-            return 0.5 * (lo + hi)
+            return _bisect_half(cx, cy, cv, n, xp, lo, hi, h, kernel)
         lo = hi
     return np.nan
 

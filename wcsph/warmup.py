@@ -77,7 +77,7 @@ def warm_up(deck, steps=2):
 
     from wcsph.boundaries.wavemakers import place
     from wcsph.checks import first_bad
-    from wcsph.gauges import _max_fluid_x, _shepard_at, _top_in_window
+    from wcsph.gauges import _max_fluid_x, _probe_at, _top_in_window
 
     before = cache_misses()
     t0 = time.perf_counter()
@@ -88,7 +88,7 @@ def warm_up(deck, steps=2):
     first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, -1.0, 1.0, -1.0, 1.0, 0.0, 1e9)
     _max_fluid_x(s.x, s.kind)
     _top_in_window(s.x, s.y, s.kind, 0.0, 1.0)
-    _shepard_at(s.x, s.y, s.kind, s.p, s.u, s.v, 0.01, 0.01, solver.h, solver.kernel)
+    _probe_at(s.x, s.y, s.kind, s.p, s.u, s.v, s.m, s.rho, 0.01, 0.01, solver.h, solver.kernel)
     if deck.wavemaker is not None:
         x = np.zeros(s.n)
         place(s.kind, s.x_ref, s.y_ref, True, 0.0, 0.0, 0.0, 0.0, x, x.copy(), x.copy(), x.copy())
