@@ -101,7 +101,8 @@ def score(run_dir, deck, derived):
         rows.append(row)
     slope_rows = [r for r in rows if r["gauge"] in SLOPE_GAUGES]
     ph = deck.physics
-    physics = dict(gradient_correction=ph.gradient_correction.kind, xsph=ph.xsph.epsilon, viscosity=ph.viscosity.kind,
+    physics = dict(kernel=ph.kernel.kind, h_over_dx=deck.particles.h_over_dx,
+                   gradient_correction=ph.gradient_correction.kind, xsph=ph.xsph.epsilon, viscosity=ph.viscosity.kind,
                    density_filter=ph.density_filter.kind, fill=getattr(deck.fluid[0], "fill", None),
                    mass_width=float(specs["g1"].width or 4.0 * derived.h) if "g1" in specs else None)
     res = dict(H0_over_h0=H0 / h0, h0=h0, dx=deck.particles.dx, h0_over_dx=h0 / deck.particles.dx, physics=physics,

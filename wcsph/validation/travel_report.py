@@ -93,7 +93,8 @@ def shoaling_table(paths):
     for p in paths:
         r = json.loads(Path(p).read_text())
         ph = r.get("physics", {})
-        opts = (f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
+        opts = (f"{ph.get('kernel')} h = {ph.get('h_over_dx')} dx, "
+                f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
                 f"{ph.get('viscosity')}, fill {ph.get('fill')}")
         for g in r["gauges"]:
             k, m = g.get("kernel", {}), g.get("mass", {})
