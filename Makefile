@@ -89,6 +89,7 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
 	$(MAKE) validate-waves
 	$(PY) -m wcsph.validation.report
+	$(PY) -m wcsph.docsgen --readme
 
 ## waves that travel (docs/waves.md): the solitary wave over a flat bed 60 h0 long, made by the paddle and put in
 ## from theory (H0/h0 = 0.2, h0/10), and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's
@@ -108,6 +109,7 @@ validate-beach: $(STAMP)
 	  --set particles.dx=$(BEACH_DX) --set output.every=0.02 > runs/beach_$$r.log 2>&1 & done; wait
 	$(PY) -m wcsph.validation.beach --heights
 	$(PY) -m wcsph.validation.report
+	$(PY) -m wcsph.docsgen --readme
 
 ## case 5 at the paper's dx = 0.5 cm, on 2 threads, one height after the other: H0/h0 = 0.4 (breaks at ~4.9 s;
 ## 51k particles, ~81k steps to the deck's t_end = 6 s, ~35-40 minutes), 0.3 (the paper's figure 10; breaks at
@@ -123,6 +125,7 @@ validate-beach-paper: $(STAMP)
 	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 $(if $(PAPER_T_END),--set time.t_end=$(PAPER_T_END)) $(PAPER_SETS) \
 	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
 	$(PY) -m wcsph.validation.report
+	$(PY) -m wcsph.docsgen --readme
 
 ## PySPH 1.0b2 (PYSPH_VENV, defined at the top), installed once (it compiles; ~10 minutes)
 $(PYSPH_VENV)/.installed:
@@ -140,6 +143,7 @@ pareto: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
 	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
+	$(PY) -m wcsph.docsgen --readme
 
 ## wcsph against PySPH at the paper's a/50, alone on the machine: medians of 3 alternating runs (~5 min)
 bench-pysph: $(STAMP) $(PYSPH_VENV)/.installed

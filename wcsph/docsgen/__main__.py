@@ -1,5 +1,6 @@
 """``python -m wcsph.docsgen``: write every generated page (``make docs`` runs this before ``mkdocs build``).
 
+``--readme`` only renders the README's table (``make validate`` and its siblings run it after the report).
 ``--docs DIR`` writes the pages into another copy of ``docs/`` and leaves the README alone (the test that
 builds the site does so in a scratch folder). ``--check`` writes nothing and exits 1 when the README's
 headline table or ``docs/validation.md`` is not what the committed JSON gives (the two generated texts that
@@ -41,9 +42,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m wcsph.docsgen", description=__doc__.splitlines()[0])
     ap.add_argument("--docs", type=Path, default=None, help="write into this copy of docs/ (README left alone)")
     ap.add_argument("--check", action="store_true", help="only say whether the committed generated texts are current")
+    ap.add_argument("--readme", action="store_true", help="only render the README's headline table (make validate)")
     args = ap.parse_args(argv)
     if args.check:
         return check()
+    if args.readme:
+        print("wrote README.md's headline table" if headline.update_readme() else "README.md has no markers")
+        return 0
     write(args.docs or DOCS)
     if args.docs is None:
         print("wrote README.md's headline table" if headline.update_readme()
