@@ -76,6 +76,13 @@ def _outputs_are_documented(run):
              if not p.name.startswith("render_") and p.suffix != ".png"}
     assert {"particles.pvd", "run.json", "resolved.toml", "checkpoint.npz", "metrics.json"} <= files
     missing = [f for f in sorted(files) if f not in page]
+    import meshio
+
+    frame = meshio.read(sorted(run.glob("particles_*.vtu"))[-1])
+    fields = set(frame.point_data)
+    assert {"velocity", "pressure", "density", "kind", "id"} <= fields
+    listing = page.split("particles_000000.vtu", 1)[1].split("surge_front.csv", 1)[0]
+    missing += [f"frame field {f}" for f in sorted(fields) if f not in listing]
     keys = [k for k in json.loads((run / "run.json").read_text()) if f"`{k}`" not in page]
     assert missing == [] and keys == [], f"not on docs/reference/outputs.md: {missing + keys}"
 
