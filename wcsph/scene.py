@@ -279,7 +279,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
             problems.append((f"gauges[{i}].name", name, f"{REMOVED} is the run's list of removed particles"))
     if deck.time.cfl > 1.0:
         warnings.append(f"time.cfl = {deck.time.cfl:g}: above 1, every run of the stability map blew up "
-                        "(README, 'The stability map'); 0.2 is the paper's")
+                        "(docs/validation.md, 'The stability map'); 0.2 is the paper's")
     lo, hi = deck.checks.rho_band
     if not lo < 1.0 < hi:
         problems.append(("checks.rho_band", [lo, hi], "needs lo < 1 < hi (multiples of rho0)"))

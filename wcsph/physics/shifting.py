@@ -26,7 +26,7 @@ concentration deficit and drift outward into the surface layer, where they can o
 it: in 60 s of the flap deck at d/20 that layer crowded to half the lattice spacing, the kernel
 surface rose 0.44 m (2.2 dx) above the water's mass level two depths out, and the wavy part of the
 flume lost 7 cm more of its level to the far end than without shifting.  With the rule: 0.18 m and
-3.4 cm (README, "Particle shifting").  The concentration gradient is exact: zero on a uniform
+3.4 cm (docs/notes.md, "Particle shifting").  The concentration gradient is exact: zero on a uniform
 lattice in the interior, whatever the kernel.
 """
 import math
