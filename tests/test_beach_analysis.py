@@ -57,8 +57,8 @@ def _jet_frames(tmp_path, u_jet, x_crest, times, falls_after, gap_from=0.0):
         xs, ys = np.concatenate([x, cx, jx]), np.concatenate([y, cy, jy])
         u = np.concatenate([np.zeros(x.size + cx.size), np.full(jx.size, u_jet)])
         n = xs.size
-        fields = dict(x=xs, y=ys, u=u, v=np.zeros(n), rho=np.full(n, 1000.0), kind=np.zeros(n, np.int8),
-                      id=np.arange(n))
+        fields = dict(x=xs, y=ys, u=u, v=np.zeros(n), rho=np.full(n, 1000.0), m=np.full(n, 1000.0 * DX * DX),
+                      kind=np.zeros(n, np.int8), id=np.arange(n))
         write_frame(tmp_path / frame_name(k), fields, np.zeros(n))
         pvd.add(float(t), frame_name(k))
     return deck
@@ -108,7 +108,8 @@ def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):
         xs, ys = np.concatenate([x, cx]), np.concatenate([y, cy])
         n = xs.size
         write_frame(tmp_path / frame_name(k), dict(x=xs, y=ys, u=np.zeros(n), v=np.zeros(n), rho=np.full(n, 1e3),
-                                                   kind=np.zeros(n, np.int8), id=np.arange(n)), np.zeros(n))
+                                                   m=np.full(n, 1e3 * DX * DX), kind=np.zeros(n, np.int8),
+                                                   id=np.arange(n)), np.zeros(n))
         pvd.add(float(t), frame_name(k))
         rows.append(f"{t},{xc},{0.05 + 0.05 * t}")
     (tmp_path / "crest.csv").write_text("\n".join(rows) + "\n")
