@@ -106,9 +106,9 @@ def physical(deck, d):
     if not g <= G_MAX:
         problems.append(("physics.gravity", list(deck.physics.gravity), f"|g| = {g:.4g} m/s^2 must be at most "
                          f"{G_MAX:g} (Earth: 9.81; SI units)"))
-    elif 0 < g < G_MIN:
-        problems.append(("physics.gravity", list(deck.physics.gravity), f"|g| = {g:.4g} m/s^2: at least {G_MIN:g} "
-                         "or zero (then physics.eos.v_max is needed)"))
+    elif 0 < g < G_MIN and deck.physics.eos.v_max is None:   # a body force driving a channel flow sets v_max
+        problems.append(("physics.gravity", list(deck.physics.gravity), f"|g| = {g:.4g} m/s^2: at least {G_MIN:g}, "
+                         "or set physics.eos.v_max (v_max = sqrt(|g| H) would make c0 vanish)"))
     elif g > 0 and not G_USUAL[0] <= g <= G_USUAL[1]:
         warnings.append(f"physics.gravity: |g| = {g:.4g} m/s^2 is far from Earth's 9.81 (the deck's units are SI)")
     eos = deck.physics.eos
