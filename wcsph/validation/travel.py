@@ -177,13 +177,14 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
     bed = level - h0
     x_far = max(f.x[1] for f in deck.fluid)
     x_c0 = x_paddle + 4.0 / k if start == "initial" else None
+    lam = d.wavemaker.get("lam", 0.0)                       # the Goring crest starts lam behind the paddle
+    x_start = x_c0 if start == "initial" else x_paddle - lam  # the theoretical crest at t = 0
     if start == "initial":
         impose(scene, H, h0, bed, x_c0, fill)
-        t_end = (x_paddle + (stations[-1] + 1.0) * h0 - x_c0) / c_th * 1.05
-    else:
-        law = d.wavemaker
-        t_end = ((stations[-1] + 1.0) * h0 + law["lam"]) / c_th * 1.05
-    t_end = min(t_end, (x_far - x_paddle - 4.0 / k) / c_th + (law["lam"] / c_th if start == "paddle" else 0.0))
+    # until the theoretical crest is 1 h0 past the last station (5 % slack for a slower wave); a paddle wave is
+    # stopped first, with its crest 4/k short of the far wall (so its last station is 45 h0)
+    t_end = min((x_paddle + (stations[-1] + 1.0) * h0 - x_start) / c_th * 1.05,
+                (x_far - x_paddle - 4.0 / k + lam) / c_th)
     prof = Profile(x_paddle - 0.5 * h0, x_far, max(0.1 * h0, 2.0 * d.dx))
     theory = prof.smooth(lambda xs: H / np.cosh(k * (xs - 0.5 * (prof.x[0] + prof.x[-1]))) ** 2)
     H_seen = float(theory.max())                            # the theory's crest as the smoothing sees it
