@@ -212,9 +212,10 @@ class Elevation(Model):
     surface: Annotated[Literal["kernel", "top", "mass", "connected"], Field(
         description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
                     'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
-                    'particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at the start, '
-                    'clear of walls and the paddle\'s travel; "connected": the kernel surface of the water standing on '
-                    'the bed, stepping up from it (walls counted), not spray or a jet above an air gap')] = "kernel"
+                    'particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at '
+                    'the start, clear of walls and the paddle\'s travel; "connected": the kernel surface of the '
+                    'water standing on the bed, stepping up from it (walls counted), not spray or a jet above an '
+                    'air gap')] = "kernel"
     width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
@@ -227,7 +228,8 @@ class Profile(Model):
     every: Pos
     x: Span = Field(description="[x0, x1] [m]")
     spacing: Optional[Pos] = Field(None, description="between positions [m]; default dx")
-    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
+    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, "
+                                   "as filled")
     surface: Literal["kernel", "connected"] = Field("kernel", description='as for elevation gauges')
 
 

@@ -169,7 +169,8 @@ class Elevation:
         w = derived.wavemaker
         if self.theory and w.get("kind") == "piston_solitary":  # the time origin, beside the column (docs/waves.md)
             sp = deck.wavemaker
-            self.units = self.units[:2] + (f"m; the Goring wave, crest at x0 + c (t - start) - lam with x0 = {sp.x0:g} m, "
+            self.units = self.units[:2] + (f"m; the Goring wave, crest at x0 + c (t - start) - lam with "
+                                           f"x0 = {sp.x0:g} m, "
                                            f"start = {sp.start:g} s, c = {w['celerity']:.6g} m/s, "
                                            f"lam = {w['lam']:.6g} m",)
         how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2",

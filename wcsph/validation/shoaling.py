@@ -3,15 +3,15 @@
     python -m wcsph.validation.shoaling [--set KEY=VALUE ...] [--variant d10|d15] [--out DIR] [--runs DIR]
                                         [--score-only]
 
-Runs ``decks/solitary_shoaling_1to34.7.toml`` (or scores a run already there) and compares each elevation
-gauge with the Serre-Green-Naghdi equations (``wcsph.validation.sgn``) started from the wavemaker's
-theoretical wave, not from the simulated one: the Rayleigh wave of height H0 with its crest on the flat bed
-at the time the Goring law puts it there (the crest is at x0 + c (t - start) - lam, lam = k_lambda / k behind
-the paddle's rest position; ``resolved.toml``'s ``derived.wavemaker.lam``). Per gauge: the highest elevation
-(mass and kernel readings), its time, the SGN crest and time at that point, and the mean level before the
-wave arrives. A kernel gauge is compared with SGN's crest at the point, a mass gauge with SGN's wave smoothed
-as the gauge smooths (its width): a crest a few widths long reads low through either. Goals (issue 22): the crest within 5 % of SGN at every slope gauge, the arrival within 0.3 in
-t sqrt(g/h0). JSON and a figure in --out (docs/validation/).
+Runs ``decks/solitary_shoaling_1to34.7.toml`` (or scores a run already there) and compares each elevation gauge
+with the Serre-Green-Naghdi equations (``wcsph.validation.sgn``) started from the wavemaker's theoretical wave,
+not from the simulated one: the Rayleigh wave of height H0 with its crest on the flat bed at the time the Goring
+law puts it there (the crest is at x0 + c (t - start) - lam, lam = k_lambda / k behind the paddle's rest
+position; ``resolved.toml``'s ``derived.wavemaker.lam``). Per gauge: the highest elevation (mass and kernel
+readings), its time, the SGN crest and time at that point, and the mean level before the wave arrives. A kernel
+gauge is compared with SGN's crest at the point, a mass gauge with SGN's wave smoothed as the gauge smooths (its
+width): a crest a few widths long reads low through either. Goals (issue 22): the crest within 5 % of SGN at
+every slope gauge, the arrival within 0.3 in t sqrt(g/h0). JSON and a figure in --out (docs/validation/).
 """
 import json
 import math
@@ -168,7 +168,8 @@ def main(argv=None):
     (args.out / f"solitary_shoaling_{tag}.json").write_text(json.dumps(res, indent=1))
     for r in res["gauges"]:
         m, kk = r.get("mass", {}), r.get("kernel", {})
-        print(f"{r['gauge']} x = {r['x']:.2f} m, depth {r['depth_over_h0']:.3f} h0: SGN {r['crest_sgn_over_h0']:.4f} h0; "
+        print(f"{r['gauge']} x = {r['x']:.2f} m, depth {r['depth_over_h0']:.3f} h0: "
+              f"SGN {r['crest_sgn_over_h0']:.4f} h0; "
               f"mass {m.get('crest_over_h0', math.nan):.4f} ({100 * m.get('crest_vs_sgn', math.nan):+.1f} %, "
               f"lag {m.get('arrival_lag', math.nan):+.2f}), kernel {kk.get('crest_over_h0', math.nan):.4f} "
               f"({100 * kk.get('crest_vs_sgn', math.nan):+.1f} %, lag {kk.get('arrival_lag', math.nan):+.2f}); "

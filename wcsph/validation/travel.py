@@ -14,16 +14,16 @@ loses is numerical. Two starts tell generation from propagation:
   SGN velocity (u = c eta / (h0 + eta) uniform over the depth, w = -z u_x) and pressure (hydrostatic plus
   rho A (zeta^2 - z^2) / 2, A = u_x^2 + (c - u) u_xx the vertical acceleration over z), the crest at 4/k.
 
-What is measured comes from the fluid's volume, not from where its surface particles are: the water depth
-along the flume is sum_i (m_i / rho_i) W(x - x_i) with a 1D cubic spline W of smoothing length 0.1 h0 (at
-least 2 dx), sampled every ``--sample`` s. At each sample the crest is its highest point (a parabola through
-three grid points), the volume under the wave its integral within 4/k of the crest, and the shelf its mean
-from 14/k to 6/k behind the crest (where the wave's own sech^2 is below 1e-4 H0). Every 5 h0 of the crest's
-path: its height over the theory's (the theoretical profile smoothed by the same W), its celerity over
-sqrt(g (h0 + H0)) (a line through the positions of the crest's centroid, that of its part above half its
-height, within 2.5 h0 of the station; NaN where they do not reach 2 h0 on both sides), the volume over 2 H0 / k and the shelf
-over h0. The track also holds the RMS fluid velocity ahead of the wave (beyond 6/k, clear of the far wall)
-over c: the still water's own motion. Nothing is written but the JSON and, with --chart, the PNG.
+What is measured comes from the fluid's volume, not from where its surface particles are: the water depth along
+the flume is sum_i (m_i / rho_i) W(x - x_i) with a 1D cubic spline W of smoothing length 0.1 h0 (at least 2 dx),
+sampled every ``--sample`` s. At each sample the crest is its highest point (a parabola through three grid
+points), the volume under the wave its integral within 4/k of the crest, and the shelf its mean from 14/k to 6/k
+behind the crest (where the wave's own sech^2 is below 1e-4 H0). Every 5 h0 of the crest's path: its height over
+the theory's (the theoretical profile smoothed by the same W), its celerity over sqrt(g (h0 + H0)) (a line
+through the positions of the crest's centroid, that of its part above half its height, within 2.5 h0 of the
+station; NaN where they do not reach 2 h0 on both sides), the volume over 2 H0 / k and the shelf over h0. The
+track also holds the RMS fluid velocity ahead of the wave (beyond 6/k, clear of the far wall) over c: the still
+water's own motion. Nothing is written but the JSON and, with --chart, the PNG.
 """
 import argparse
 import json
@@ -237,7 +237,8 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
                          crest=float(at[2] / H_seen), celerity=cel / c_th,
                          celerity_own=cel / math.sqrt(d.g * (h0 + at[2])), volume=float(at[3] * k / (2.0 * H)),
                          shelf_over_h0=float(at[4] / h0)))
-    return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None, height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
+    return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None,
+                height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
                 sets=[s for s in sets if not s.startswith("particles.dx=")], k=k, celerity_theory=c_th,
                 crest_theory_smoothed=H_seen / H, smoothing_hs=prof.hs, n_particles=int(solver.state.n),
                 steps=int(solver.step_no), t_end=float(solver.t), wall_s=wall, stopped=stop, stations=rows,
