@@ -66,7 +66,7 @@ def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
     """The profile is aligned on the eta-weighted mean x above 0.7 of the peak: a sech^2 crest at x = 2.93 m with a
     noisy, flat top and a 2 % bump 13 cm ahead on its front face (as in one CFL 0.201 run) is found within 1 cm;
     the highest point alone is the bump."""
-    from wcsph.validation.solitary import _peak_time
+    from wcsph.validation.solitary import peak_time
 
     H, k, xc = 0.057, 2.04, 2.93
     xs = np.arange(1.5, 4.5, 0.0133)
@@ -74,7 +74,7 @@ def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
     bump = np.argmin(np.abs(xs - (xc + 0.13)))
     eta[bump] = 1.02 * H
     assert abs(xs[np.argmax(eta)] - (xc + 0.13)) < 0.01
-    assert abs(_peak_time(xs, eta) - xc) < 0.01
+    assert abs(peak_time(xs, eta) - xc) < 0.01
 
 
 def test_the_array_dispersion_and_transfer_functions_are_the_scalar_ones():

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from wcsph.reference import read_csv
+from wcsph.validation.solitary import peak_time
 from wcsph.validation.common import ROOT
 
 DECK = ROOT / "decks" / "solitary_shoaling_1to34.7.toml"
@@ -51,22 +52,10 @@ def sgn_reference(deck, derived, xs, dx_sgn=0.01, widths=None):
                 probes=np.asarray(xs, float), widths=widths)
     ts, series = out[1], out[2]
     crest = series.max(axis=0)
-    arrival = np.array([_peak_time(ts, series[:, j]) for j in range(len(xs))]) + t_offset
+    arrival = np.array([peak_time(ts, series[:, j]) for j in range(len(xs))]) + t_offset
     if widths is not None:
         return crest, arrival, ts + t_offset, series, out[3].max(axis=0)
     return crest, arrival, ts + t_offset, series
-
-
-def _peak_time(t, eta):
-    """Time of the eta-weighted centroid of the samples above 0.7 of the peak, around it."""
-    e = np.nan_to_num(np.asarray(eta, float), nan=-np.inf)
-    i = int(np.argmax(e))
-    lo, hi = i, i
-    while lo > 0 and e[lo - 1] > 0.7 * e[i]:
-        lo -= 1
-    while hi < len(e) - 1 and e[hi + 1] > 0.7 * e[i]:
-        hi += 1
-    return float(np.sum(t[lo:hi + 1] * e[lo:hi + 1]) / np.sum(e[lo:hi + 1]))
 
 
 def score(run_dir, deck, derived):
@@ -91,7 +80,7 @@ def score(run_dir, deck, derived):
                 continue
             _, data = read_csv(run_dir / f"{name}{suffix}.csv")
             t, eta = data["t"], data["eta"]
-            t_arr = _peak_time(t, eta)
+            t_arr = peak_time(t, eta)
             before = t < t_arr - 3.0 / (k * c)
             ref = crest_sgn_mass[j] if label == "mass" else crest_sgn[j]      # SGN read as this gauge reads
             row[label] = dict(crest_over_h0=float(np.nanmax(eta) / h0),

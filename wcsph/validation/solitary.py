@@ -55,7 +55,7 @@ def surface_profile(vtu, deck, level, x_range, method="kernel"):
     return xs, top
 
 
-def _peak_time(t, eta):
+def peak_time(t, eta):
     """Time of the crest passage: the eta-weighted mean time of the samples above 0.7 of the peak,
     in the run of samples around the maximum (robust to the flicker of the top particle)."""
     e = np.nan_to_num(eta, nan=0.0)
@@ -89,7 +89,7 @@ def score(run_dir, deck, derived, method="kernel"):
     sel = (cr["x_crest"] > x0 + 5 * h) & (cr["x_crest"] < x0 + 20 * h) & (cr["eta_crest"] > 0.5 * H)
     fit = float(np.polyfit(cr["t"][sel], cr["x_crest"][sel], 1)[0]) if sel.sum() > 5 else float("nan")
     gauge_x = [spec.x for spec in deck.gauges if spec.name in ("eta_10h", "eta_15h")]
-    t10, t15 = (_peak_time(g["t"], g["eta"]) for g in (e10, e15))
+    t10, t15 = (peak_time(g["t"], g["eta"]) for g in (e10, e15))
     gauges_speed = (gauge_x[1] - gauge_x[0]) / (t15 - t10)
     # profile at the frame whose crest is nearest 15 h0 from the paddle
     entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
@@ -101,7 +101,7 @@ def score(run_dir, deck, derived, method="kernel"):
     ok = np.isfinite(eta)
     # the crest: the eta-weighted mean x of the run of points above 0.7 of the peak (as the gauges' crest
     # passage); the highest point alone can sit on a bump of the front face (13 cm ahead of the crest in one run)
-    xc = _peak_time(xs[ok], eta[ok])
+    xc = peak_time(xs[ok], eta[ok])
     x_top = float(xs[np.nanargmax(eta)])
 
     def rms_at(centre):
