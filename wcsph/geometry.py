@@ -268,9 +268,7 @@ def still_water_columns(x_span, level, dx, y_base, polylines):
             ceil = cy[j + 1] if j + 1 < cy.size and not cu[j + 1] and cy[j + 1] < top else None
             if j + 1 < cy.size and cu[j + 1] and cy[j + 1] < top:
                 continue                                      # another bed above: inside a wall's solid
-            g_lo = min(0.5 * dx / max(cc[j], 1e-12), 2.0 * dx)
-            if abs(cc[j] - 1.0) < 1e-12:
-                g_lo = 0.5 * dx
+            g_lo = min(0.5 * dx / max(cc[j], 1e-12), 2.0 * dx)    # exactly dx/2 on a flat bed (cos = 1)
             if ceil is None:
                 y, vol = _fill(lo, top, g_lo, None, dx)
                 if abs(lo - y_base) <= 1e-9 * dx and abs(g_lo - 0.5 * dx) <= 1e-12 * dx:
