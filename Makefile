@@ -41,11 +41,11 @@ test: $(STAMP)
 ## the docs site into site/: the generated pages (deck, CLI, outputs, performance, validation report, README's
 ## table) are written first from the code and the committed JSON, then MkDocs builds with warnings as errors
 docs: $(DOCS)
-	$(PY) -m wcsph.docsgen
+	$(PY) -m wcsph.tools.docsgen
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir site
 
 docs-serve: $(DOCS)
-	$(PY) -m wcsph.docsgen
+	$(PY) -m wcsph.tools.docsgen
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs serve
 
 ## lint only (pyproject's [tool.ruff]); formatting is not enforced yet
@@ -56,60 +56,60 @@ lint: $(CORE)
 ## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
 ## (writes docs/performance/bench.json and bench.md, from which docs/performance.md is generated)
 bench: $(STAMP)
-	$(PY) -m wcsph.bench --out docs/performance
+	$(PY) -m wcsph.tools.bench --out docs/performance
 
 ## cost of laminar + SPS against artificial viscosity (20k particles, one process)
 bench-viscosity: $(STAMP)
-	$(PY) -m wcsph.bench --viscosity --out docs/performance
+	$(PY) -m wcsph.tools.bench --viscosity --out docs/performance
 
 ## cost of delta-SPH density diffusion (molteni, fourtakas, antuono), shifting and the kernel gradient correction
 ## against none (20k particles, one process)
 bench-diffusion: $(STAMP)
-	$(PY) -m wcsph.bench --diffusion --out docs/performance
+	$(PY) -m wcsph.tools.bench --diffusion --out docs/performance
 
 ## memory and file growth over 1e5 steps (a few minutes)
 bench-long: $(STAMP)
-	$(PY) -m wcsph.bench --long 100000
+	$(PY) -m wcsph.tools.bench --long 100000
 
 ## validation (cases 1 and 2 with --variant paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes
 ## on 2 cores) and as shipped at d/20, case 4 at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the
 ## Pareto charts, wcsph against PySPH alone, and the stability map (sweep points already run are skipped): CSV,
 ## PNG, JSON under docs/validation/ and docs/validation.md (about 100 minutes; 165 the first time)
 validate: $(STAMP) $(PYSPH_VENV)/.installed
-	$(PY) -m wcsph.validation.dambreak
-	$(PY) -m wcsph.validation.solitary
-	$(PY) -m wcsph.validation.flap
-	$(PY) -m wcsph.validation.flap --variant none
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
-	$(PY) -m wcsph.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
-	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
+	$(PY) -m wcsph.tools.validation.dambreak
+	$(PY) -m wcsph.tools.validation.solitary
+	$(PY) -m wcsph.tools.validation.flap
+	$(PY) -m wcsph.tools.validation.flap --variant none
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_issa.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_flap.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_beach.toml
+	$(PY) -m wcsph.tools.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.tools.stability decks/sweeps/stability_dam_break.toml
 	$(MAKE) validate-waves
-	$(PY) -m wcsph.validation.report
-	$(PY) -m wcsph.docsgen --readme
+	$(PY) -m wcsph.tools.validation.report
+	$(PY) -m wcsph.tools.docsgen --readme
 
 ## waves that travel (docs/waves.md): the solitary wave over a flat bed 60 h0 long, made by the paddle and put in
 ## from theory (H0/h0 = 0.2, h0/10), and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's
 ## theoretical wave; then the charts and docs/waves.md's tables (~1 hour on 2 cores)
 validate-waves: $(STAMP)
-	$(PY) -m wcsph.validation.travel --start paddle --tag paddle_H0.2_d10
-	$(PY) -m wcsph.validation.travel --start initial --tag init_H0.2_d10
-	$(PY) -m wcsph.validation.shoaling
-	$(PY) -m wcsph.validation.travel --chart
+	$(PY) -m wcsph.tools.validation.travel --start paddle --tag paddle_H0.2_d10
+	$(PY) -m wcsph.tools.validation.travel --start initial --tag init_H0.2_d10
+	$(PY) -m wcsph.tools.validation.shoaling
+	$(PY) -m wcsph.tools.validation.travel --chart
 
 ## cases 5-7, the breaking beach: H0/h0 = 0.2, 0.3, 0.4 at dx = 1 cm, frames every 0.02 s for the jet tip,
 ## the three at once on one thread each, logs in runs/beach_*.log (~25 minutes on 2 cores;
 ## the paper's dx = 0.5 cm: make validate-beach BEACH_DX=0.005, ~8x longer; or validate-beach-paper)
 BEACH_DX ?= 0.01
 validate-beach: $(STAMP)
-	mkdir -p runs; for r in 0.2 0.3 0.4; do NUMBA_NUM_THREADS=1 $(PY) -m wcsph.validation.beach --heights $$r \
+	mkdir -p runs; for r in 0.2 0.3 0.4; do NUMBA_NUM_THREADS=1 $(PY) -m wcsph.tools.validation.beach --heights $$r \
 	  --set particles.dx=$(BEACH_DX) --set output.every=0.02 > runs/beach_$$r.log 2>&1 & done; wait
-	$(PY) -m wcsph.validation.beach --heights
-	$(PY) -m wcsph.validation.report
-	$(PY) -m wcsph.docsgen --readme
+	$(PY) -m wcsph.tools.validation.beach --heights
+	$(PY) -m wcsph.tools.validation.report
+	$(PY) -m wcsph.tools.docsgen --readme
 
 ## case 5 at the paper's dx = 0.5 cm, on 2 threads, one height after the other: H0/h0 = 0.4 (breaks at ~4.9 s;
 ## 51k particles, ~81k steps to the deck's t_end = 6 s, ~35-40 minutes), 0.3 (the paper's figure 10; breaks at
@@ -121,11 +121,11 @@ PAPER_T_END ?=
 ## which H0/h0 = 0.3 leaks through the bed and stops at t = 2.98 s)
 PAPER_SETS ?=
 validate-beach-paper: $(STAMP)
-	mkdir -p runs/beach_dx0.005; for r in $(PAPER_HEIGHTS); do NUMBA_NUM_THREADS=2 $(PY) -m wcsph.validation.beach \
+	mkdir -p runs/beach_dx0.005; for r in $(PAPER_HEIGHTS); do NUMBA_NUM_THREADS=2 $(PY) -m wcsph.tools.validation.beach \
 	  --heights $$r --set particles.dx=0.005 --set output.every=0.02 $(if $(PAPER_T_END),--set time.t_end=$(PAPER_T_END)) $(PAPER_SETS) \
 	  --runs runs/beach_dx0.005 --out docs/validation/beach_dx0.005 > runs/beach_dx0.005/log_$$r.txt 2>&1; done
-	$(PY) -m wcsph.validation.report
-	$(PY) -m wcsph.docsgen --readme
+	$(PY) -m wcsph.tools.validation.report
+	$(PY) -m wcsph.tools.docsgen --readme
 
 ## PySPH 1.0b2 (PYSPH_VENV, defined at the top), installed once (it compiles; ~10 minutes)
 $(PYSPH_VENV)/.installed:
@@ -138,24 +138,24 @@ $(PYSPH_VENV)/.installed:
 ## the square column's (~5 min), the flap's (~15 min) and the solitary wave's (~20 min): docs/validation/pareto_*;
 ## points already run are skipped
 pareto: $(STAMP) $(PYSPH_VENV)/.installed
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_issa.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_flap.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_solitary.toml
-	$(PY) -m wcsph.pareto decks/sweeps/pareto_beach.toml
-	$(PY) -m wcsph.docsgen --readme
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_dam_break.toml --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_issa.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_flap.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_beach.toml
+	$(PY) -m wcsph.tools.docsgen --readme
 
 ## wcsph against PySPH at the paper's a/50, alone on the machine: medians of 3 alternating runs (~5 min)
 bench-pysph: $(STAMP) $(PYSPH_VENV)/.installed
-	$(PY) -m wcsph.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
+	$(PY) -m wcsph.tools.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 
 ## the stability map: CFL, c0/v_max, alpha with and without a filter, h/dx, each point classed by the solver
 stability: $(STAMP)
-	$(PY) -m wcsph.stability decks/sweeps/stability_dam_break.toml
+	$(PY) -m wcsph.tools.stability decks/sweeps/stability_dam_break.toml
 
 ## the deck JSON Schema shipped for editors
 schema: $(STAMP)
-	$(WCSPH) schema --out wcsph/schema/deck.schema.json
+	$(WCSPH) schema --out wcsph/deck/schema/deck.schema.json
 
 clean:
 	rm -rf runs validation bench .pytest_cache site

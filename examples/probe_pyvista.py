@@ -12,10 +12,10 @@ this is for points you think of afterwards.
 import argparse
 import csv
 import sys
-import tomllib
 from pathlib import Path
 
 import numpy as np
+import tomllib
 
 
 def smoothing_length(run):

@@ -4,9 +4,9 @@
                                         [--periods 5] [--standing] [--set key=value ...] [--json out.json]
 
 This uses wcsph as a library rather than through a deck file: a deck is built as a dict and validated
-(``wcsph.deck_load.validate``), the scene is built from it (``wcsph.scene.build``), its still water is
+(``wcsph.deck.load.validate``), the scene is built from it (``wcsph.scene.build.build``), its still water is
 reshaped into an Airy wave (columns stretched to eta = a cos kx, the linear velocity and pressure fields),
-and the solver is stepped directly (``wcsph.solver.Solver``), measuring as it goes. Nothing is written.
+and the solver is stepped directly (``wcsph.engine.solver.Solver``), measuring as it goes. Nothing is written.
 
 The flume is one wavelength long and periodic in x, with the wave decks' bed (two staggered layers, as
 the paper's) and their physics (laminar + SPS, no XSPH, MLS filter every 60 steps, CFL 0.2). The wave's
@@ -31,12 +31,12 @@ import time
 
 import numpy as np
 
-from wcsph.deck_load import validate
+from wcsph.deck.load import validate
+from wcsph.engine.physics.eos import density_from_pressure
+from wcsph.engine.solver import Solver
+from wcsph.engine.state import FIELD_NAMES, State
 from wcsph.errors import DeckError
-from wcsph.physics.eos import density_from_pressure
-from wcsph.scene import build
-from wcsph.solver import Solver
-from wcsph.state import FIELD_NAMES, State
+from wcsph.scene.build import build
 
 
 def deck(depth, wavelength, dx, t_end):

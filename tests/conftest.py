@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import wcsph  # noqa: F401  (threading policy before numba)
-from wcsph.deck_load import read_toml, validate
+from wcsph.deck.load import read_toml, validate
 
 ROOT = Path(__file__).resolve().parent.parent
 DECKS = ROOT / "decks"
@@ -55,7 +55,7 @@ def perturbed_lattice(n=12, dx=0.01, jitter=0.2, seed=0, walls=True):
 def sorted_search(fields, h, hi=0.25, columns=64):
     """Sort the particle fields in ``fields`` (dict of arrays; x and y required) into the cell order of a
     neighbour search of radius 2.2 h over [-0.05, hi]^2, and build its lists: (sorted fields, search)."""
-    from wcsph.neighbors import Grid, NeighborSearch
+    from wcsph.engine.neighbors import Grid, NeighborSearch
 
     ns = NeighborSearch(Grid.covering(-0.05, hi, -0.05, hi, 2.2 * h), len(fields["x"]), 2.2 * h, columns=columns)
     perm = ns.sort(fields["x"], fields["y"]).copy()

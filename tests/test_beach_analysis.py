@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from wcsph.validation.beach import _overturned, _surface
+from wcsph.tools.validation.beach import _overturned, _surface
 
 DX = 0.01
 LEVEL = 0.2
@@ -39,7 +39,7 @@ def _jet_frames(tmp_path, u_jet, x_crest, times, falls_after, gap_from=0.0):
     it falls to 0.1 H0 after ``falls_after``; before ``gap_from`` the water under the jet is filled
     (a vertical face, not yet overturned)."""
     from tests.conftest import DECKS
-    from wcsph.deck_load import load_deck
+    from wcsph.deck.load import load_deck
     from wcsph.io.vtu import PVDWriter, frame_name, write_frame
 
     deck = load_deck(DECKS / "solitary_beach.toml")
@@ -65,7 +65,7 @@ def _jet_frames(tmp_path, u_jet, x_crest, times, falls_after, gap_from=0.0):
 
 
 def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
-    from wcsph.validation.beach import jet_tip
+    from wcsph.tools.validation.beach import jet_tip
 
     u_jet = 1.7
     deck = _jet_frames(tmp_path, u_jet, 5.5, np.arange(0.0, 0.2001, 0.02), falls_after=0.12)
@@ -79,7 +79,7 @@ def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
 def test_jet_tip_waits_for_an_air_gap_that_opens_late(tmp_path):
     """The vertical face (t_b) comes first and the jet overturns 8 frames later: the track runs from t_b
     to the last frame with a gap (it stopped after 5 gapless frames before it)."""
-    from wcsph.validation.beach import jet_tip
+    from wcsph.tools.validation.beach import jet_tip
 
     deck = _jet_frames(tmp_path, 1.7, 5.5, np.arange(0.0, 0.3001, 0.02), falls_after=0.24, gap_from=0.16)
     track = jet_tip(tmp_path, deck, {"t_b": 0.0})
@@ -91,10 +91,10 @@ def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):
     import tomli_w
 
     from tests.conftest import DECKS
-    from wcsph.compare import compare
-    from wcsph.deck_load import load_deck, read_toml
+    from wcsph.deck.load import load_deck, read_toml
     from wcsph.io.vtu import PVDWriter, frame_name, write_frame
-    from wcsph.validation.beach import score
+    from wcsph.tools.compare import compare
+    from wcsph.tools.validation.beach import score
 
     data = read_toml(DECKS / "solitary_beach.toml")
     (tmp_path / "resolved.toml").write_text(tomli_w.dumps(data))

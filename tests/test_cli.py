@@ -168,8 +168,8 @@ def test_output_path_that_is_a_file_is_a_clear_error(tmp_path):
 
 
 def test_compare_scores_the_run_against_its_deck_reference(small_run):
-    from wcsph.reference import read_csv
-    from wcsph.validation.surge import nondimensional, score
+    from wcsph.tools.reference import read_csv
+    from wcsph.tools.validation.surge import nondimensional, score
 
     out, _ = small_run
     r = wcsph("compare", str(out))

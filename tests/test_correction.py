@@ -1,13 +1,13 @@
-"""Kernel gradient correction of the pressure term (``wcsph/physics/correction.py``) against its NumPy twin,
+"""Kernel gradient correction of the pressure term (``wcsph/engine/physics/correction.py``) against its NumPy twin,
 its consistency on a linear field, its free-surface blend, and momentum conservation with it on."""
 import numpy as np
 import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from tests.test_physics_twins import B, C0, DX, GAMMA, RHO0, _numba_rates
-from wcsph.kernels import KERNELS
-from wcsph.physics.correction import correction_matrix
+from tests.test_physics_twins import C0, DX, GAMMA, RHO0, B, _numba_rates
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.physics.correction import correction_matrix
 
 BLEND = (0.8, 0.95)
 

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from tests.conftest import DECKS
-from wcsph.deck_load import load_deck
-from wcsph.progress import Reporter
-from wcsph.reference import read_csv
-from wcsph.scene import build
-from wcsph.simulation import run
+from wcsph.deck.load import load_deck
+from wcsph.driver.progress import Reporter
+from wcsph.driver.simulation import run
+from wcsph.scene.build import build
+from wcsph.tools.reference import read_csv
 
 
 @pytest.mark.parametrize("column,tank,dx,t_end", [

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from tests.conftest import DECKS
-from wcsph.deck_load import load_deck
+from wcsph.deck.load import load_deck
+from wcsph.engine.physics.damping import damp
 from wcsph.errors import DeckError
-from wcsph.physics.damping import damp
 
 
 def _twin(x, u, v, kind, start, end, rate, dt):
@@ -42,8 +42,8 @@ def test_a_surge_running_into_a_zone_loses_its_run_up_on_the_far_wall(tmp_path):
     """The dam break of case 1 at a/12: the front reaches the far wall at x = 4a and climbs it. A zone
     over the far half of the tank (rate 50/s at the wall) takes the surge's momentum: the run-up is
     lower, and the fluid in the zone's far end moves slower than without it."""
-    from wcsph.scene import build
-    from wcsph.solver import Solver
+    from wcsph.engine.solver import Solver
+    from wcsph.scene.build import build
 
     def run(sets):
         deck = load_deck(DECKS / "dam_break_martin_moyce.toml",

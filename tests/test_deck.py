@@ -5,10 +5,10 @@ import pytest
 import tomli_w
 
 from tests.conftest import DECKS, ROOT
-from wcsph.deck import Deck
-from wcsph.deck_load import load_deck, parse_value, validate
+from wcsph.deck.load import load_deck, parse_value, validate
+from wcsph.deck.model import Deck
 from wcsph.errors import DeckError
-from wcsph.scene import build, derive, resolved
+from wcsph.scene.build import build, derive, resolved
 
 
 def _msg(data, sets=()):
@@ -91,7 +91,7 @@ def test_resolved_deck_round_trips(dam_data):
 
 
 def test_derived_constants_follow_the_paper(dam_data):
-    from wcsph.deck_load import variant_overrides
+    from wcsph.deck.load import variant_overrides
 
     d = derive(validate(dam_data, variant_overrides(dam_data, "paper")))
     assert d.h == pytest.approx(1.3 * 0.00114)
@@ -102,5 +102,5 @@ def test_derived_constants_follow_the_paper(dam_data):
 
 
 def test_shipped_json_schema_is_current():
-    shipped = json.loads((ROOT / "wcsph" / "schema" / "deck.schema.json").read_text())
+    shipped = json.loads((ROOT / "wcsph" / "deck" / "schema" / "deck.schema.json").read_text())
     assert shipped == Deck.model_json_schema(), "run `make schema` and commit the result"

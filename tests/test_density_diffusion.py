@@ -9,11 +9,11 @@ falls (measured 0.93 of rho g z at dx = 2 cm; Fourtakas 1.006, MLS every 60 step
 import numpy as np
 import pytest
 
-from wcsph.deck_load import validate
-from wcsph.progress import Reporter
-from wcsph.reference import read_csv
-from wcsph.scene import build
-from wcsph.simulation import run
+from wcsph.deck.load import validate
+from wcsph.driver.progress import Reporter
+from wcsph.driver.simulation import run
+from wcsph.scene.build import build
+from wcsph.tools.reference import read_csv
 
 DEPTH, PROBE_Y, T_END = 0.2, 0.08, 3.0
 

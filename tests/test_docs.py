@@ -16,7 +16,7 @@ import pytest
 from click.testing import CliRunner
 
 from wcsph.cli import main as cli
-from wcsph.docsgen import cliref, deckref, headline, numbers
+from wcsph.tools.docsgen import cliref, deckref, headline, numbers
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -134,7 +134,7 @@ def test_readme_carries_the_headline_table_of_the_committed_json():
     text = (ROOT / "README.md").read_text()
     block = headline.current_readme_block(text)
     assert block is not None, "README.md lost its headline-table markers"
-    assert block == headline.readme_block(), "README's table is stale: run python -m wcsph.docsgen"
+    assert block == headline.readme_block(), "README's table is stale: run python -m wcsph.tools.docsgen"
 
 
 def test_readme_is_short():
@@ -142,9 +142,9 @@ def test_readme_is_short():
 
 
 def test_validation_report_is_what_its_json_gives():
-    from wcsph.validation import report
+    from wcsph.tools.validation import report
 
-    assert (DOCS / "validation.md").read_text() == report.render(), "run python -m wcsph.validation.report"
+    assert (DOCS / "validation.md").read_text() == report.render(), "run python -m wcsph.tools.validation.report"
 
 
 def _hand_pages():
@@ -213,7 +213,7 @@ def test_site_builds_strictly(tmp_path):
     shutil.copy(ROOT / "mkdocs.yml", tmp_path)
     (tmp_path / "wcsph").symlink_to(ROOT / "wcsph")
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1", PYTHONPATH=str(ROOT))
-    gen = subprocess.run([sys.executable, "-m", "wcsph.docsgen", "--docs", str(tmp_path / "docs")], cwd=ROOT,
+    gen = subprocess.run([sys.executable, "-m", "wcsph.tools.docsgen", "--docs", str(tmp_path / "docs")], cwd=ROOT,
                          capture_output=True, text=True, env=env)
     assert gen.returncode == 0, gen.stdout + gen.stderr
     res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", "site"],
@@ -278,7 +278,7 @@ def test_make_run_installs_the_wcsph_that_the_readme_names():
 
 
 def test_performance_page_follows_its_json(tmp_path, monkeypatch):
-    from wcsph.docsgen import performance
+    from wcsph.tools.docsgen import performance
 
     shutil.copytree(DOCS / "performance", tmp_path / "performance")
     bench = json.loads((tmp_path / "performance" / "bench.json").read_text())

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import DECKS, ROOT, WCSPH
-from wcsph.reference import read_csv
+from wcsph.tools.reference import read_csv
 
 EXAMPLES = ROOT / "examples"
 FLAP = str(DECKS / "flap_waves.toml")

@@ -3,9 +3,9 @@ the lattice itself over a flat bed, no pair closer than dx/2 and dx/2 off a slop
 import numpy as np
 import pytest
 
-from wcsph import geometry
-from wcsph.deck_load import validate
-from wcsph.scene import build
+from wcsph.deck.load import validate
+from wcsph.scene import geometry
+from wcsph.scene.build import build
 
 
 def _pairs_min(x, y):

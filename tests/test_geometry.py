@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from wcsph import geometry
-from wcsph.deck_load import validate
-from wcsph.scene import build
-from wcsph.solver import Solver
+from wcsph.deck.load import validate
+from wcsph.engine.solver import Solver
+from wcsph.scene import geometry
+from wcsph.scene.build import build
 
 DX = 0.02
 
@@ -128,7 +128,7 @@ def test_still_water_fills_the_whole_rows_nearest_its_level(level, dx, rows):
     dx = 0.266667 m is 14.99998 rows) used to lose a row, 7 % of the flap deck's water at d/15. Where the
     rows miss the level by more than 1 % of dx the deck gets a warning naming fluid[0].level, and the
     hydrostatic pressure and the gauges' still-water level are those of the rows' surface."""
-    from wcsph.gauges import still_level
+    from wcsph.driver.gauges import still_level
 
     scene = build(_still(level, dx))
     s = scene.state

@@ -8,9 +8,9 @@ import pytest
 from tests import twins
 from tests.conftest import DECKS, perturbed_lattice, sorted_search
 from tests.test_cli import wcsph
-from wcsph import geometry
-from wcsph.health import noise_terms
-from wcsph.kernels import KERNELS
+from wcsph.driver.health import noise_terms
+from wcsph.engine.kernels import KERNELS
+from wcsph.scene import geometry
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 COARSE = ["--set", "particles.dx=0.00475"]  # a/12

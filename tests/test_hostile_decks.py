@@ -13,9 +13,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import DECKS, WCSPH
-from wcsph.deck_load import read_toml, validate
+from wcsph.deck.load import read_toml, validate
 from wcsph.errors import DeckError
-from wcsph.scene import build
+from wcsph.scene.build import build
 
 BASE = read_toml(DECKS / "dam_break_martin_moyce.toml")
 
@@ -184,7 +184,7 @@ def test_mutated_decks_are_rejected_cleanly_or_accepted(path, value):
         scene_deck = validate(data)
         # accepted values must still pass the cross-checks or be named by them
         try:
-            from wcsph.scene import cross_check, derive
+            from wcsph.scene.build import cross_check, derive
 
             cross_check(scene_deck, derive(scene_deck))
         except DeckError as e:

@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 
 from tests.conftest import DECKS, WCSPH
 from tests.test_scene_checks import _clean
-from wcsph.deck_load import read_toml, validate
+from wcsph.deck.load import read_toml, validate
 from wcsph.errors import DeckError
-from wcsph.scene import build
+from wcsph.scene.build import build
 
 BASES = {k: read_toml(DECKS / f) for k, f in (("mm", "dam_break_martin_moyce.toml"), ("wet", "dam_break_wet_bed.toml"),
                                                ("flap", "flap_waves.toml"), ("piston", "solitary_piston.toml"))}
@@ -277,8 +277,8 @@ def test_moved_geometry_builds_clean_or_names_a_key(data):
     f = s.kind == 0
     tank = scene.deck.boundaries.walls[0]
     assert np.all((s.x[f] > tank.x[0]) & (s.x[f] < tank.x[1]) & (s.y[f] > tank.y[0]))   # inside the tank
-    from wcsph.checks import first_bad
-    from wcsph.solver import Solver
+    from wcsph.driver.checks import first_bad
+    from wcsph.engine.solver import Solver
 
     solver = Solver(scene)           # and its first steps run: nothing out of the domain or the density band
     for _ in range(2):

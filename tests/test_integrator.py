@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from wcsph.integrators import advance, extrapolate, finish, half_step
+from wcsph.engine.integrators import advance, extrapolate, finish, half_step
 
 
 def _pc_solve(dt, t_end=1.0):

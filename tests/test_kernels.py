@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from tests import twins
-from wcsph.kernels import KERNELS, kernel_f, kernel_w, kernel_wf
+from wcsph.engine.kernels import KERNELS, kernel_f, kernel_w, kernel_wf
 
 H = 0.013
 

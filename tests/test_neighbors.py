@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from tests import twins
-from wcsph.neighbors import Grid, NeighborSearch, gather
-from wcsph.state import FIELD_NAMES, State
+from wcsph.engine.neighbors import Grid, NeighborSearch, gather
+from wcsph.engine.state import FIELD_NAMES, State
 
 
 def _random(n, seed):

@@ -10,9 +10,9 @@ import pytest
 import tomli_w
 
 from tests.conftest import WCSPH
-from wcsph.deck_load import load_deck, read_toml
+from wcsph.deck.load import load_deck, read_toml
 from wcsph.io import checkpoint
-from wcsph.reference import read_csv
+from wcsph.tools.reference import read_csv
 
 # a 20 x 10 cm block on a 40 cm plate with a back wall and a free end: the fluid runs off the end
 SPILL = {
@@ -68,7 +68,7 @@ def test_fluid_leaving_the_domain_is_removed_listed_and_accounted_for(tmp_path):
     gone = rows["id"].astype(np.int64)
     assert np.intersect1d(fluid1, gone).size == 0 and np.unique(gone).size == gone.size
     assert np.array_equal(np.sort(np.concatenate([fluid1, gone])), np.sort(fluid0))
-    from wcsph.scene import build
+    from wcsph.scene.build import build
 
     init = build(load_deck(out / "resolved.toml"), tmp_path).state      # masses by id (hydrostatic: not all equal)
     m0 = np.zeros(init.id.max() + 1)
@@ -114,8 +114,8 @@ def test_a_run_resumed_after_removals_is_bit_identical_to_a_straight_run(tmp_pat
 def test_after_a_removal_the_neighbour_list_is_every_pair_within_the_radius(tmp_path):
     """Solver.remove against brute force: the list holds exactly the pairs of kept particles closer than the
     search radius at the last build, in the kept particles' new numbering."""
-    from wcsph.scene import build
-    from wcsph.solver import Solver
+    from wcsph.engine.solver import Solver
+    from wcsph.scene.build import build
 
     deck = load_deck(_deck(tmp_path))
     solver = Solver(build(deck, tmp_path))
@@ -179,7 +179,7 @@ def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(t
     rho0 = load_deck(deck).particles.rho0
     assert np.all(rows["out_of_band"] == 1) and np.all((rows["rho"] < 0.8 * rho0) | (rows["rho"] > 1.25 * rho0))
     ck, _ = checkpoint.read(out / "checkpoint.npz")
-    from wcsph.scene import build
+    from wcsph.scene.build import build
 
     start = build(load_deck(out / "resolved.toml")).state  # c0 sets the hydrostatic density, hence the masses
     m0 = start.m[start.kind == 0].sum()

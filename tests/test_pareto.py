@@ -2,7 +2,7 @@
 import math
 import random
 
-from wcsph.pareto.__main__ import cheapest_meeting, error_of, front, summarise
+from wcsph.tools.pareto.__main__ import cheapest_meeting, error_of, front, summarise
 
 
 def _rows():
@@ -46,8 +46,8 @@ def test_pysph_ratio_is_taken_at_equal_or_lower_error():
 
 
 def test_wave_height_scores_have_scalars_for_sweep_tables(monkeypatch):
-    import wcsph.validation.flap as flap
-    from wcsph.compare import _wave_height
+    import wcsph.tools.validation.flap as flap
+    from wcsph.tools.compare import _wave_height
 
     monkeypatch.setattr(flap, "score", lambda run_dir, deck, gauge: ({"H_ratio": [0.9, 1.02], "T_ratio": [1.0, 0.995]},
                                                                      None))
@@ -67,9 +67,9 @@ def test_pysph_point_runs_an_interpreter_given_by_a_relative_path(tmp_path, monk
 
     import numpy as np
 
-    from wcsph.pareto.tasks import A, HEIGHT, pysph_point
-    from wcsph.reference import read_csv
-    from wcsph.validation.surge import MM_TABLE2
+    from wcsph.tools.pareto.tasks import HEIGHT, A, pysph_point
+    from wcsph.tools.reference import read_csv
+    from wcsph.tools.validation.surge import MM_TABLE2
 
     _, ref = read_csv(MM_TABLE2)
     scale = math.sqrt(HEIGHT / A * 9.81 / A)                       # T = t sqrt(n^2 g / a), Z = x / a
@@ -92,7 +92,7 @@ def test_pysph_point_runs_an_interpreter_given_by_a_relative_path(tmp_path, monk
 def test_head_to_head_stops_with_a_message_when_pysph_fails(tmp_path, capsys):
     """A PySPH run that does not finish ends the head-to-head with exit 1, a message naming the
     interpreter, and the previous JSON left as it was (it used to raise KeyError: 'step_wall_s')."""
-    from wcsph.pareto.headtohead import main
+    from wcsph.tools.pareto.headtohead import main
 
     out = tmp_path / "h2h.json"
     out.write_text("{}")

@@ -4,13 +4,13 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from wcsph.kernels import KERNELS
-from wcsph.neighbors import Grid, NeighborSearch
-from wcsph.physics import filters
-from wcsph.physics.diffusion import density_gradient
-from wcsph.physics.eos import density_from_pressure, tait, tait_B
-from wcsph.rhs import rates
-from wcsph.timestep import step_limit
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.neighbors import Grid, NeighborSearch
+from wcsph.engine.physics import filters
+from wcsph.engine.physics.diffusion import density_gradient
+from wcsph.engine.physics.eos import density_from_pressure, tait, tait_B
+from wcsph.engine.rhs import rates
+from wcsph.engine.timestep import step_limit
 
 DX = 0.01
 RHO0, GAMMA, C0 = 1000.0, 7.0, 12.0
@@ -227,7 +227,7 @@ def test_step_limit_matches_twin(criterion):
 
 
 def test_health_check_finds_the_first_bad_particle_like_numpy():
-    from wcsph.checks import QUANTITY, first_bad
+    from wcsph.driver.checks import QUANTITY, first_bad
 
     rng = np.random.default_rng(7)
     n = 400
@@ -254,7 +254,7 @@ def test_health_check_finds_the_first_bad_particle_like_numpy():
 def test_surge_front_gauge_is_max_fluid_x_plus_half_dx():
     from types import SimpleNamespace
 
-    from wcsph.gauges import SurgeFront
+    from wcsph.driver.gauges import SurgeFront
 
     rng = np.random.default_rng(8)
     x = rng.uniform(0, 1, 500)

@@ -9,10 +9,10 @@ width L + dx; against the nominal width L the steady profile is ~12 % off.
 import numpy as np
 import pytest
 
-from wcsph.deck_load import validate
-from wcsph.reference import read_csv
-from wcsph.scene import build
-from wcsph.solver import Solver
+from wcsph.deck.load import validate
+from wcsph.engine.solver import Solver
+from wcsph.scene.build import build
+from wcsph.tools.reference import read_csv
 
 L, NU, F = 1e-3, 1e-6, 2e-4
 UMAX = F * L * L / (8 * NU)

@@ -60,7 +60,7 @@ def test_several_times_nearest_frames_and_one_file_each(run_dir, tmp_path):
 
 
 def test_python_api_fluid_only_clim_and_folder_out(run_dir, tmp_path):
-    from wcsph.render import render_frames
+    from wcsph.tools.render import render_frames
 
     lines = []
     paths = render_frames(run_dir, [0.0, 0.03, 0.03], field="density", fluid_only=True, out=tmp_path / "pics",
@@ -71,7 +71,7 @@ def test_python_api_fluid_only_clim_and_folder_out(run_dir, tmp_path):
 
 
 def test_window_draws_only_the_particles_inside(run_dir, tmp_path):
-    from wcsph.render import render_frames
+    from wcsph.tools.render import render_frames
 
     full = render_frames(run_dir, [0.03], field="kind", out=tmp_path / "full.png", size=(300, 300))[0]
     # the left half of the column, walls left out: fewer colours than the whole tank with its walls
@@ -87,7 +87,7 @@ def test_window_draws_only_the_particles_inside(run_dir, tmp_path):
 
 
 def test_one_colour_range_over_all_chosen_frames(run_dir):
-    from wcsph.render import _colour_range, _read, _values, select_frames
+    from wcsph.tools.render import _colour_range, _read, _values, select_frames
 
     chosen = select_frames(run_dir, [0.0, 0.03])
     data = []
@@ -100,7 +100,7 @@ def test_one_colour_range_over_all_chosen_frames(run_dir):
 
 
 def test_output_names():
-    from wcsph.render import output_paths
+    from wcsph.tools.render import output_paths
 
     assert output_paths("r", "pressure", [0.1]) == [Path("r/render_pressure_t0.1.png")]
     assert [p.name for p in output_paths("r", "velocity", [0.1, 0.2], out="a/b.png")] == ["b_t0.1.png", "b_t0.2.png"]

@@ -73,7 +73,7 @@ def test_two_runs_started_together_with_a_cold_cache(tmp_path):
 
 def _hold(folder):
     """Another process holding the folder's lock, as a run would: (process, its pid)."""
-    code = ("import sys, time; from wcsph import runlock; runlock.acquire(sys.argv[1]); print('held', flush=True); "
+    code = ("import sys, time; from wcsph.driver import runlock; runlock.acquire(sys.argv[1]); print('held', flush=True); "
             "time.sleep(120)")
     p = subprocess.Popen([sys.executable, "-c", code, str(folder)], stdout=subprocess.PIPE, text=True,
                          env=env_threads(1))
@@ -82,7 +82,7 @@ def _hold(folder):
 
 
 def test_a_run_resume_or_sweep_point_into_a_held_folder_exits_2_at_once_naming_the_pid(tmp_path):
-    from wcsph.sweep.execute import run_point
+    from wcsph.tools.sweep.execute import run_point
 
     out = tmp_path / "run"
     r = wcsph("run", DAM, *SMALL, "--out", str(out))
@@ -171,7 +171,7 @@ def test_compare_names_the_line_of_a_malformed_gauge_csv(stopped_run, tmp_path):
 
 
 def test_a_cut_last_line_is_not_malformed(tmp_path):
-    from wcsph.reference import read_csv
+    from wcsph.tools.reference import read_csv
 
     p = tmp_path / "g.csv"
     p.write_text("# x\nt,x\n0.0,1.0\n0.1")

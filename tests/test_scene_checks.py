@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from tests.conftest import DECKS
-from wcsph.deck_load import load_deck, read_toml, validate
+from wcsph.deck.load import load_deck, read_toml, validate
 from wcsph.errors import DeckError
-from wcsph.geometry_checks import close_pairs, solid_side
-from wcsph.scene import build
+from wcsph.scene.build import build
+from wcsph.scene.geometry_checks import close_pairs, solid_side
 
 WET = DECKS / "dam_break_wet_bed.toml"
 MM = DECKS / "dam_break_martin_moyce.toml"
@@ -159,7 +159,7 @@ def test_close_pairs_finds_what_brute_force_finds():
 
 @pytest.mark.parametrize("path", sorted(glob.glob(str(DECKS / "*.toml"))), ids=lambda p: p.split("/")[-1])
 def test_every_shipped_deck_and_variant_has_no_coincident_or_wall_embedded_fluid(path):
-    from wcsph.deck_load import variant_decks
+    from wcsph.deck.load import variant_decks
 
     for deck in [load_deck(path), *variant_decks(path).values()]:
         assert _clean(build(deck, DECKS).state, deck.particles.dx * (1 - 1e-6)), deck.name
@@ -185,7 +185,7 @@ def test_gauges_outside_the_domain_or_in_a_wall_are_refused(gauge, key, fragment
 
 
 def test_a_probe_is_sampled_where_it_is_put_with_its_support(tmp_path):
-    from wcsph.gauges import make_gauges
+    from wcsph.driver.gauges import make_gauges
 
     data = _gauge(read_toml(MM), kind="probe", name="wall", x=0.0, y=0.01)     # on the left wall's face
     _gauge(data, kind="probe", name="inside", x=0.02, y=0.03)
@@ -223,7 +223,7 @@ def test_a_probe_is_sampled_where_it_is_put_with_its_support(tmp_path):
     (["physics.gravity=[0.0, -1e6]"], "physics.gravity", "must be at most 10000"),
 ])
 def test_unbounded_or_unphysical_set_ups_are_refused_before_allocation(sets, key, fragment, monkeypatch):
-    import wcsph.scene as scene
+    import wcsph.scene.build as scene
 
     monkeypatch.setattr(scene.geometry, "block_points", lambda *a: pytest.fail("particles were made"))
     with pytest.raises(DeckError) as e:

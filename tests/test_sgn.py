@@ -1,8 +1,8 @@
-"""The SGN reference (wcsph/validation/sgn.py): its exact solitary wave, mass, and the shoaling limits."""
+"""The SGN reference (wcsph/tools/validation/sgn.py): its exact solitary wave, mass, and the shoaling limits."""
 import numpy as np
 import pytest
 
-from wcsph.validation.sgn import SGN, beach, crest_along_slope, rayleigh
+from wcsph.tools.validation.sgn import SGN, beach, crest_along_slope, rayleigh
 
 H0, h0 = 0.08, 0.2
 

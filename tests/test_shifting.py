@@ -1,11 +1,11 @@
-"""Particle shifting (wcsph/physics/shifting.py): the kernel against its NumPy twin, and what it must do."""
+"""Particle shifting (wcsph/engine/physics/shifting.py): the kernel against its NumPy twin, and what it must do."""
 import numpy as np
 import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from wcsph.kernels import KERNELS
-from wcsph.physics.shifting import shift_vectors
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.physics.shifting import shift_vectors
 
 DX = 0.01
 H = 1.3 * DX

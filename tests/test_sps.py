@@ -9,10 +9,10 @@ import pytest
 
 from tests import twins
 from tests.conftest import sorted_search
-from wcsph.kernels import KERNELS
-from wcsph.physics.eos import tait, tait_B
-from wcsph.physics.sps import strain
-from wcsph.rhs import rates
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.physics.eos import tait, tait_B
+from wcsph.engine.physics.sps import strain
+from wcsph.engine.rhs import rates
 
 DX = 0.01
 H = 1.3 * DX

@@ -1,9 +1,9 @@
-"""The kernel free surface (wcsph/surface.py) against a NumPy twin, lattices and the gauges that use it."""
+"""The kernel free surface (wcsph/engine/surface.py) against a NumPy twin, lattices and the gauges that use it."""
 import numpy as np
 import pytest
 
-from wcsph.kernels import KERNELS
-from wcsph.surface import column_surface, crest_near, surface_along
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.surface import column_surface, crest_near, surface_along
 
 DX = 0.01
 H = 1.3 * DX
@@ -90,13 +90,13 @@ def test_elevation_and_crest_gauges_read_the_kernel_surface(tmp_path):
     """The gauges on a still lattice: kernel surface at the level; top + dx/2 the same; crest likewise."""
     from types import SimpleNamespace
 
-    from wcsph.gauges import Crest, Elevation
+    from wcsph.driver.gauges import Crest, Elevation
 
     x, y, vol, kind = _block(0.2, width=0.4)
     rho = np.full(x.size, 1000.0)
     state = SimpleNamespace(x=x, y=y, kind=kind, m=vol * rho, rho=rho)
     derived = SimpleNamespace(dx=DX, h=H, wavemaker=None)
-    from wcsph.validation.common import gauge_surface
+    from wcsph.tools.validation.common import gauge_surface
 
     for method in ("kernel", "top"):
         spec = SimpleNamespace(name="g", every=0.1, x=0.2, level=0.2, surface=method)
@@ -115,7 +115,7 @@ def test_elevation_and_crest_gauges_read_the_kernel_surface(tmp_path):
 def test_mass_depth_matches_numpy_twin_and_reads_a_lattice_depth():
     """mass_depth against brute-force NumPy on a disordered cloud, and the depth of a still lattice to 1 % of dx
     (the sum over the lattice of the smoothing weight is 1 to ~2e-4 at w = 4h)."""
-    from wcsph.surface import mass_depth
+    from wcsph.engine.surface import mass_depth
 
     rng = np.random.default_rng(11)
     x, y, vol, kind = _block(0.1)
@@ -139,7 +139,7 @@ def test_mass_gauge_follows_the_column_mass_not_the_surface_layer():
     crowd together (as a disordered surface layer does), the kernel surface moves but the mass level does not."""
     from types import SimpleNamespace
 
-    from wcsph.gauges import Elevation
+    from wcsph.driver.gauges import Elevation
 
     x, y, vol, kind = _block(0.2, width=0.4)
     rho = np.full(x.size, 1000.0)

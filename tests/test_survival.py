@@ -14,7 +14,7 @@ import pytest
 
 from tests.conftest import DECKS, WCSPH
 from wcsph.io import checkpoint
-from wcsph.reference import read_csv
+from wcsph.tools.reference import read_csv
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 SMALL = ["--set", "particles.dx=0.0057", "--set", "output.every=0.005", "--set", "checkpoint.every_frames=1"]

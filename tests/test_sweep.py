@@ -6,9 +6,9 @@ import pytest
 
 from tests.conftest import DECKS
 from tests.test_cli import wcsph
+from wcsph.deck.load import parse_value
 from wcsph.errors import DeckError
-from wcsph.sweep.plan import label_of, literal, load_plan
-from wcsph.deck_load import parse_value
+from wcsph.tools.sweep.plan import label_of, literal, load_plan
 
 SWEEP = f"""
 name = "tiny"

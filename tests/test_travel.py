@@ -1,14 +1,14 @@
-"""The waves-that-travel measurements: the solitary wave imposed at t = 0 (wcsph/validation/travel.py), the
-volume profile it is measured by, and the SGN reference of the shoaling deck (wcsph/validation/shoaling.py)."""
+"""The waves-that-travel measurements: the solitary wave imposed at t = 0 (wcsph/tools/validation/travel.py), the
+volume profile it is measured by, and the SGN reference of the shoaling deck (wcsph/tools/validation/shoaling.py)."""
 import math
 
 import numpy as np
 import pytest
 
 from tests.conftest import DECKS
-from wcsph.deck_load import load_deck
-from wcsph.scene import build, derive, still_water_level
-from wcsph.validation.travel import DECK, Profile, _w1, flume_deck, impose, rayleigh_k
+from wcsph.deck.load import load_deck
+from wcsph.scene.build import build, derive, still_water_level
+from wcsph.tools.validation.travel import DECK, Profile, _w1, flume_deck, impose, rayleigh_k
 
 
 def _imposed(height=0.2, dx=0.04):
@@ -58,7 +58,8 @@ def test_shoaling_reference_starts_as_the_goring_wave_on_the_flat():
     """The SGN reference is started from the wavemaker's theoretical wave: at the flat-bed gauge (10 h0) its
     crest is H0 (to 0.5 %) and it arrives when the Goring law's crest x0 + c t - lam gets there (to 0.5 %);
     on the slope it grows (shoaling)."""
-    from wcsph.validation.shoaling import DECK as SHOAL, sgn_reference
+    from wcsph.tools.validation.shoaling import DECK as SHOAL
+    from wcsph.tools.validation.shoaling import sgn_reference
 
     deck = load_deck(SHOAL)
     d = derive(deck, SHOAL.parent)
@@ -74,7 +75,7 @@ def test_shoaling_reference_starts_as_the_goring_wave_on_the_flat():
 def test_elevation_gauges_state_the_goring_time_origin_beside_the_theory_column():
     """The eta_theory column's unit line says where the Goring wave's crest is (x0 + c (t - start) - lam, with
     the run's lam and c), and the column's wave has its crest H0 there."""
-    from wcsph.gauges import Elevation
+    from wcsph.driver.gauges import Elevation
 
     deck = load_deck(DECKS / "solitary_piston.toml")
     scene = build(deck, DECKS)
@@ -92,16 +93,15 @@ def test_connected_gauge_reads_the_water_on_the_bed_not_the_spray_above_it():
     """A still tank with a blob of spray 3h above its surface: the kernel surface is the spray's top, the
     connected one the water's (within dx/4 of the level), and both agree with no spray."""
     from tests.conftest import tank_deck
-    from wcsph.gauges import _bed_under
-    from wcsph.kernels import KERNELS
-    from wcsph.surface import column_surface, connected_surface
+    from wcsph.engine.kernels import KERNELS
+    from wcsph.engine.surface import bed_under, column_surface, connected_surface
 
     deck = tank_deck(dx=0.01, width=0.2, depth=0.1)
     s = build(deck).state
     d = build(deck).derived
     x, y, vol, kind = s.x, s.y, s.m / s.rho, s.kind
     xp, k = 0.1, KERNELS[deck.physics.kernel.kind]
-    bed = _bed_under(s, xp, d.dx)
+    bed = bed_under(s, xp, d.dx)
     assert bed < 0.0
     for args in ((x, y, vol, kind),):
         assert connected_surface(*args, xp, d.h, k, bed) == pytest.approx(0.1, abs=0.25 * d.dx)
@@ -114,10 +114,10 @@ def test_connected_gauge_reads_the_water_on_the_bed_not_the_spray_above_it():
 
 
 def test_connected_gauge_runs_in_a_deck_and_reads_still_water_as_level(tmp_path):
-    from wcsph.deck_load import validate
-    from wcsph.progress import Reporter
-    from wcsph.reference import read_csv
-    from wcsph.simulation import run
+    from wcsph.deck.load import validate
+    from wcsph.driver.progress import Reporter
+    from wcsph.driver.simulation import run
+    from wcsph.tools.reference import read_csv
 
     data = {"name": "tank", "particles": {"dx": 0.01},
             "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
@@ -135,10 +135,10 @@ def test_connected_gauge_runs_in_a_deck_and_reads_still_water_as_level(tmp_path)
 def test_profile_gauge_writes_the_surface_along_a_range_without_frames(tmp_path):
     """A profile row per sample, a column per position (named by its x); still water reads its level at every
     position, and the rows come every `every` s."""
-    from wcsph.deck_load import validate
-    from wcsph.progress import Reporter
-    from wcsph.reference import read_csv
-    from wcsph.simulation import run
+    from wcsph.deck.load import validate
+    from wcsph.driver.progress import Reporter
+    from wcsph.driver.simulation import run
+    from wcsph.tools.reference import read_csv
 
     data = {"name": "tank", "particles": {"dx": 0.01},
             "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
@@ -166,9 +166,10 @@ def test_coarse_shoaling_follows_sgn_with_the_shipped_gradient_correction(tmp_pa
     fill), to just past the last gauge: no fluid through the bed, every gauge's crest on time within 0.3 in
     t sqrt(g/h0) of SGN's (measured: 0.05-0.23), and the kernel crest within 8 % of SGN's at the three deeper
     slope gauges (measured: -0.1, -1.6, -4.9 %), where the plain gradient is 25-36 % low."""
-    from wcsph.progress import Reporter
-    from wcsph.simulation import run
-    from wcsph.validation.shoaling import DECK as SHOAL, score
+    from wcsph.driver.progress import Reporter
+    from wcsph.driver.simulation import run
+    from wcsph.tools.validation.shoaling import DECK as SHOAL
+    from wcsph.tools.validation.shoaling import score
 
     deck = load_deck(SHOAL, ["particles.dx=0.044", "time.t_end=11.0", "output.enabled=false"])
     scene = build(deck, SHOAL.parent)

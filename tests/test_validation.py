@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 from tests.conftest import DECKS, tank_deck
-from wcsph.deck_load import load_deck
-from wcsph.progress import Reporter
-from wcsph.reference import read_csv
-from wcsph.scene import build
-from wcsph.simulation import run
-from wcsph.solver import Solver
-from wcsph.validation.surge import nondimensional, score
+from wcsph.deck.load import load_deck
+from wcsph.driver.progress import Reporter
+from wcsph.driver.simulation import run
+from wcsph.engine.solver import Solver
+from wcsph.scene.build import build
+from wcsph.tools.reference import read_csv
+from wcsph.tools.validation.surge import nondimensional, score
 
 
 @pytest.mark.parametrize("layout", ["staggered", "lattice"])
@@ -69,7 +69,7 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
     # waves 2 and 3 one wavelength from the flap, by the mass gauge. Measured: H = 0.925, 0.961 of the target,
     # T = 1.014, 0.984 (the two together 0.999), first harmonic 2 a1 = 0.896 H; without the gradient correction
     # 0.815, 0.791 and 0.785
-    from wcsph.validation.flap import score as flap_score
+    from wcsph.tools.validation.flap import score as flap_score
 
     deck = load_deck(DECKS / "flap_waves.toml", ["particles.dx=0.4", "time.t_end=24.0", "output.enabled=false"])
     info = run(build(deck), tmp_path, Reporter("quiet"))
@@ -92,7 +92,7 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
 def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shifted):
     # case 2 (Issa's square column a = 30 cm in a 90 cm tank) at the deck's a/20, against Martin & Moyce's
     # n = 1 data up to Z = 3, scored as `make validate` scores the paper's settings
-    from wcsph.deck_load import read_toml, variant_overrides
+    from wcsph.deck.load import read_toml, variant_overrides
 
     sets = ["output.enabled=false"]
     if variant == "laminar_sps":   # the paper variant's viscosity, at the deck's a/20 rather than the variant's dx
@@ -122,7 +122,7 @@ def test_coarse_beach_shoals_as_the_sgn_equations_and_breaks_on_the_slope(tmp_pa
     # as in `make pareto`, which runs to 6 s): crest at the toe 0.960 H0, within 5.5 % of the Serre-Green-Naghdi
     # crest where h >= h0/2, highest crest 1.107 H_toe at x = 6.13 m (no vertical face or air gap: the breaker
     # type needs 1 cm or finer), no leak
-    from wcsph.validation.beach import score as beach_score
+    from wcsph.tools.validation.beach import score as beach_score
 
     deck = load_deck(DECKS / "solitary_beach.toml", ["particles.dx=0.02", "time.t_end=5.1"])
     info = run(build(deck), tmp_path, Reporter("quiet"))

@@ -3,7 +3,7 @@ import pytest
 
 from tests.conftest import DECKS
 from tests.test_cli import wcsph
-from wcsph.deck_load import load_deck, read_toml
+from wcsph.deck.load import load_deck, read_toml
 from wcsph.errors import DeckError
 
 SHIPPED = sorted(p for p in DECKS.glob("*.toml"))

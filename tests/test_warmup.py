@@ -5,8 +5,8 @@ from pathlib import Path
 import numba
 
 import wcsph
+from wcsph.driver.warmup import _dispatchers, solver_modules
 from wcsph.io.runinfo import NOT_SOLVER
-from wcsph.warmup import _dispatchers, solver_modules
 
 PKG = Path(wcsph.__file__).resolve().parent
 
@@ -26,7 +26,7 @@ def _modules_with_kernels():
 def test_every_module_with_a_kernel_is_warmed():
     have = {m.__name__ for m in solver_modules()}
     need = _modules_with_kernels()
-    assert {"wcsph.physics.correction", "wcsph.physics.damping", "wcsph.health", "wcsph.surface"} <= need
+    assert {"wcsph.engine.physics.correction", "wcsph.engine.physics.damping", "wcsph.driver.health", "wcsph.engine.surface"} <= need
     assert need <= have, f"not warmed: {sorted(need - have)}"
 
 

@@ -5,13 +5,14 @@ import subprocess
 
 import numpy as np
 import pytest
+from wcsph.engine.boundaries.wavemakers import FromFile, make_law, place
 
 from tests.conftest import DECKS, WCSPH
-from wcsph import geometry, waves
-from wcsph.boundaries.wavemakers import FromFile, make_law, place
-from wcsph.deck_load import load_deck, read_toml, validate
+from wcsph.deck.load import load_deck, read_toml, validate
+from wcsph.engine.boundaries import waves
 from wcsph.errors import DeckError
-from wcsph.scene import build, resolved
+from wcsph.scene import geometry
+from wcsph.scene.build import build, resolved
 
 SOL = DECKS / "solitary_piston.toml"
 
@@ -105,7 +106,7 @@ def test_paddle_whose_foot_leaves_the_bed_is_refused():
 
 
 def test_a_checkpoint_with_the_motion_files_relative_path_still_resumes():
-    from wcsph.simulation import _differences
+    from wcsph.driver.simulation import _differences
 
     old = {"wavemaker": {"path": "motion.csv"}, "derived": {"wavemaker": {"file": "decks/motion.csv"}}}
     now = {"wavemaker": {"path": "/home/u/decks/motion.csv"}, "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}}}
@@ -204,9 +205,9 @@ COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": (
 @pytest.mark.parametrize("form", sorted(COARSE_BOUNDS))
 def test_coarse_solitary_wave(tmp_path, form):
     """dx = h0/10 (the shipped deck: h0/15, `make validate`)."""
-    from wcsph.progress import Reporter
-    from wcsph.simulation import run
-    from wcsph.validation.solitary import score
+    from wcsph.driver.progress import Reporter
+    from wcsph.driver.simulation import run
+    from wcsph.tools.validation.solitary import score
 
     deck = load_deck(SOL, ["particles.dx=0.02", "output.every=0.1", f'wavemaker.wavenumber="{form}"'])
     scene = build(deck, DECKS)
@@ -215,7 +216,7 @@ def test_coarse_solitary_wave(tmp_path, form):
     r = score(tmp_path, deck, scene.derived)
     (c_lo, c_hi), (v_lo, v_hi), prof = COARSE_BOUNDS[form]
     assert c_lo < r["crest_ratio_10h"] < c_hi
-    from wcsph.compare import compare
+    from wcsph.tools.compare import compare
 
     assert compare(tmp_path)["metrics"]["crest_ratio_10h"] == pytest.approx(r["crest_ratio_10h"])
     assert v_lo < r["celerity_ratio"] < v_hi
@@ -223,7 +224,7 @@ def test_coarse_solitary_wave(tmp_path, form):
 
 
 def test_the_depth_at_the_paddle_is_the_bed_under_it_not_the_lowest_wall():
-    from wcsph.paddle_checks import _bed_under
+    from wcsph.scene.paddle_checks import _bed_under
 
     walls = [np.array([[-0.2, 1.0], [-0.2, 0.0], [0.5, 0.0], [0.5, -0.1], [3.0, -0.1], [5.0, 0.5]])]
     assert _bed_under(walls, 0.2, 0.3) == 0.0            # on the shelf

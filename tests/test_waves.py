@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from wcsph.reference import read_csv
-from wcsph.waves import Goring, biesel_flap, biesel_piston, solitary_celerity, solitary_k, wavenumber
+from wcsph.engine.boundaries.waves import Goring, biesel_flap, biesel_piston, solitary_celerity, solitary_k, wavenumber
+from wcsph.tools.reference import read_csv
 
 
 def test_dispersion_relation():
@@ -48,7 +48,7 @@ def test_goring_law_satisfies_its_ode(form):
 
 
 def test_flap_scoring_separates_the_first_harmonic_from_crest_to_trough():
-    from wcsph.validation.flap import first_harmonic, waves_at
+    from wcsph.tools.validation.flap import first_harmonic, waves_at
 
     T, a1, a2 = 4.7, 0.45, 0.09
     t = np.arange(0.0, 30.0, 0.02)
@@ -66,7 +66,7 @@ def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
     """The profile is aligned on the eta-weighted mean x above 0.7 of the peak: a sech^2 crest at x = 2.93 m with a
     noisy, flat top and a 2 % bump 13 cm ahead on its front face (as in one CFL 0.201 run) is found within 1 cm;
     the highest point alone is the bump."""
-    from wcsph.validation.solitary import peak_time
+    from wcsph.tools.validation.solitary import peak_time
 
     H, k, xc = 0.057, 2.04, 2.93
     xs = np.arange(1.5, 4.5, 0.0133)
@@ -78,7 +78,7 @@ def test_solitary_profile_crest_is_the_centroid_not_a_bump_on_the_front():
 
 
 def test_the_array_dispersion_and_transfer_functions_are_the_scalar_ones():
-    from wcsph.waves import BIESEL, _biesel_array, wavenumbers
+    from wcsph.engine.boundaries.waves import BIESEL, _biesel_array, wavenumbers
 
     T = np.array([0.5, 1.0, 2.0, 4.7, 10.0, 30.0])
     for d in (0.2, 1.0, 4.0):
@@ -95,7 +95,7 @@ def test_a_paddles_linear_wave_settles_to_biesels_and_its_front_moves_at_the_gro
     height, in phase with the paddle's velocity, at the phase speed; the front arrives at x / c_g."""
     from types import SimpleNamespace
 
-    from wcsph.boundaries.wavemakers import Regular
+    from wcsph.engine.boundaries.wavemakers import Regular
 
     T, d, H = 2.0, 1.0, 0.1
     spec = SimpleNamespace(period=T, depth=d, height=H, ramp_periods=1.0, start=0.0)

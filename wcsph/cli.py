@@ -79,7 +79,7 @@ def main():
 
 
 def _load(deck_path, sets, variant=None):
-    from wcsph.deck_load import load_deck
+    from wcsph.deck.load import load_deck
 
     return load_deck(deck_path, sets, variant=variant)
 
@@ -88,8 +88,8 @@ VARIANT_HELP = "apply the deck's [variants.NAME] overrides (before any --set), e
 
 
 def _prepare_out(out, deck, force, resume):
-    from wcsph import runlock
-    from wcsph.simulation import OWN_FILES
+    from wcsph.driver import runlock
+    from wcsph.driver.simulation import OWN_FILES
 
     if resume and not out.is_dir():
         _fail(f"error: --resume {out}: no such folder (nothing to resume; a new run takes --out)", 2)
@@ -137,10 +137,10 @@ def _prepare_out(out, deck, force, resume):
 @_guard
 def run(deck, sets, variant, out, force, resume, quiet, progress):
     """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
-    from wcsph import runlock
-    from wcsph.progress import Reporter
-    from wcsph.scene import build
-    from wcsph.simulation import run as run_scene
+    from wcsph.driver import runlock
+    from wcsph.driver.progress import Reporter
+    from wcsph.driver.simulation import run as run_scene
+    from wcsph.scene.build import build
 
     for option, folder in (("--out", out), ("--resume", resume)):
         if folder is not None and not str(folder).strip():
@@ -165,8 +165,8 @@ def run(deck, sets, variant, out, force, resume, quiet, progress):
 @_guard
 def check(deck, sets, variant):
     """Validate DECK (and each of its [variants]) and print what a run would be, without running it."""
-    from wcsph.deck_load import variant_decks
-    from wcsph.scene import build
+    from wcsph.deck.load import variant_decks
+    from wcsph.scene.build import build
 
     d = _load(deck, sets, variant)
     scene = build(d, deck.parent)
@@ -205,7 +205,7 @@ def check(deck, sets, variant):
 @_guard
 def schema(out):
     """Print the JSON Schema of a deck (for editors: completion and checking)."""
-    from wcsph.deck import Deck
+    from wcsph.deck.model import Deck
 
     text = json.dumps(Deck.model_json_schema(), indent=2) + "\n"
     if out:
@@ -232,7 +232,7 @@ def schema(out):
 @_guard
 def render(run_dir, times, field, fluid_only, out, clim, size, window):
     """Draw the frames of RUN_DIR nearest to the --time values as PNG images."""
-    from wcsph.render import render_frames
+    from wcsph.tools.render import render_frames
 
     render_frames(run_dir, times, field=field, fluid_only=fluid_only, out=out,
                   clim=clim, size=size, log=click.echo, window=window)
@@ -245,7 +245,7 @@ def render(run_dir, times, field, fluid_only, out, clim, size, window):
 @_guard
 def compare(run_dir, partial):
     """Score the finished run in RUN against the reference its deck names; writes RUN/metrics.json."""
-    from wcsph.compare import compare as score_run
+    from wcsph.tools.compare import compare as score_run
 
     out = score_run(run_dir, partial=partial)
     if not out["complete"]:
@@ -277,15 +277,15 @@ def compare(run_dir, partial):
 @_guard
 def sweep(sweep_file, out, scheduler, workers, threads, rerun_failed, rerun_stale, dry_run):
     """Run every point of SWEEP (a base deck and a grid of overrides) on Dask; writes table.csv."""
-    from wcsph.sweep.execute import execute
-    from wcsph.sweep.plan import load_plan
+    from wcsph.tools.sweep.execute import execute
+    from wcsph.tools.sweep.plan import load_plan
 
     plan = load_plan(sweep_file, out=out, workers=workers, threads=threads)
     if dry_run:
         for p in plan.points:
             click.echo(f"{p.label}: " + " ".join(f"--set {s}" for s in p.sets))
         return
-    from wcsph import runlock
+    from wcsph.driver import runlock
 
     try:
         rows = execute(plan, scheduler=scheduler, rerun_failed=rerun_failed, log=click.echo, rerun_stale=rerun_stale)

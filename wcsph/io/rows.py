@@ -6,6 +6,9 @@ ones, written before a crash, would be duplicated) and is appended to.
 """
 from wcsph.io import atomic
 
+#: the run's list of the particles that left the domain (written by ``driver/outflow.py``)
+REMOVED = "removed.csv"
+
 
 def open_rows(path, comment, columns, units, resume_t=None, fill=None):
     """The open file to append rows to: ``path`` truncated to ``resume_t`` when resuming and present, else a

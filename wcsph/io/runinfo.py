@@ -15,14 +15,14 @@ def deck_hash(resolved_text):
     return hashlib.sha256(resolved_text.encode("utf-8")).hexdigest()[:16]
 
 
-#: what does not change a run's results: scoring, charts, sweeps, pictures, benchmarks, progress display
-NOT_SOLVER = ("validation", "pareto", "sweep", "schema", "docsgen", "render.py", "render_options.py", "bench.py",
-              "stability.py", "progress.py")
+#: what does not change a run's results: the package's ``tools/`` (scoring, charts, sweeps, pictures, benchmarks,
+#: docs) and the command line that only dispatches to the layers below
+NOT_SOLVER = ("tools", "cli.py")
 
 
 @functools.lru_cache(maxsize=1)
 def code_sha():
-    """A hash of the source that makes a run's results: every module of the package but ``NOT_SOLVER``.
+    """A hash of the source that makes a run's results: every module of the package outside ``tools/``.
     Unlike the git commit it does not change with the docs or the tests, and it sees uncommitted edits."""
     root = Path(__file__).resolve().parent.parent
     h = hashlib.sha256()

@@ -1,0 +1,83 @@
+"""Kernel gradient correction (KGC) of the pressure term (Bonet & Lok 1999; Randles & Libersky 1996).
+
+On particles that are not a perfect lattice the SPH gradient is not even first-order consistent:
+sum_b V_b (r_b - r_a) (x) grad_a W_ab is not the identity.  In a wave that error scatters the
+wave's energy into disordered particle motion: with the plain pressure term a linear wave
+(kd = 0.98, d/20, the flap deck's physics, ``examples/progressive_wave.py``) loses 9-11 % of its
+amplitude per period and travels 2.5 % fast, whatever the viscosity, filter, sound speed, CFL or
+resolution (docs/findings.md, "Wave damping"); Schulze et al. (2025) report the same of basic SPH
+and cure it with a gradient correction near the surface.  Here the corrected gradient is
+
+    grad~_a W_ab = L_ab grad_a W_ab,   L_ab = (L_a + L_b) / 2,
+    L_a = [sum_b V_b (r_b - r_a) (x) grad_a W_ab]^-1        over all neighbours, walls included,
+
+in the pressure term only, d u_a/dt = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) L_ab grad_a W_ab.
+The pair average keeps the pair forces equal and opposite, so linear momentum is conserved.
+Viscosity, SPS stress, continuity and XSPH keep the plain gradient.
+
+At the free surface the kernel is cut by the air, whose pressure is zero: the plain sum there
+already stands for that missing half, and the inverse of a half-empty moment would double the
+vertical pressure gradient.  So the correction is phased in with the kernel's completeness
+
+    gamma_a = sum_b V_b W_ab  (a included; 1 inside the fluid, about 1/2 on the free surface):
+    s = clip((gamma_a - lo) / (hi - lo), 0, 1),   L_a <- I + s (L_a - I),
+
+and where the moment matrix is singular (det below ``DET_MIN`` trace^2, fewer than two
+non-collinear neighbours) L_a = I.  Boundary particles carry L = I.  The matrix is computed
+from the positions at the start of each step (a neighbour pass of its own) and used by both of
+the step's RHS evaluations: nothing is carried from step to step, so a restart needs nothing
+more.  (A pass before each evaluation cost 1.70x a plain step on the 20k dam break,
+``make bench-diffusion``; the particles move a small fraction of h in half a step.)
+"""
+import math
+
+from wcsph.engine._jit import njit, prange
+from wcsph.engine.kernels import kernel_wf
+from wcsph.engine.neighbors import min_image
+from wcsph.engine.physics.diffusion import DET_MIN
+
+#: deck ``physics.gradient_correction.kind`` values
+KINDS = ("none", "kgc")
+
+
+@njit(parallel=True)
+def correction_matrix(x, y, rho, m, kind, nbr, nn, h, kernel, period, lo, hi, lxx, lxy, lyy):
+    """L_a of every particle, blended to the identity by the kernel's completeness (module docstring)."""
+    support2 = 4.0 * h * h
+    inv_h = 1.0 / h
+    w_self, _ = kernel_wf(kernel, 0.0, h)
+    for a in prange(x.shape[0]):
+        lxx[a] = 1.0
+        lxy[a] = 0.0
+        lyy[a] = 1.0
+        if kind[a] != 0:
+            continue
+        mxx = 0.0
+        mxy = 0.0
+        myy = 0.0
+        gamma = m[a] / rho[a] * w_self
+        for k in range(nn[a]):
+            b = nbr[a, k]
+            dx = min_image(x[a] - x[b], period)
+            dy = y[a] - y[b]
+            r2 = dx * dx + dy * dy
+            if r2 >= support2:
+                continue
+            w, f = kernel_wf(kernel, math.sqrt(r2) * inv_h, h)
+            vb = m[b] / rho[b]
+            gamma += vb * w
+            # (r_b - r_a) (x) grad_a W = -f r_ab (x) r_ab: symmetric, positive semi-definite
+            mxx -= vb * f * dx * dx
+            mxy -= vb * f * dx * dy
+            myy -= vb * f * dy * dy
+        s = (gamma - lo) / (hi - lo)
+        if s <= 0.0:
+            continue
+        det = mxx * myy - mxy * mxy
+        scale = mxx + myy
+        if not (scale > 0.0 and det > DET_MIN * scale * scale):
+            continue
+        s = min(s, 1.0)
+        lxx[a] = 1.0 + s * (myy / det - 1.0)
+        lxy[a] = -s * mxy / det
+        lyy[a] = 1.0 + s * (mxx / det - 1.0)

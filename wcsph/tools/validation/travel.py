@@ -1,0 +1,311 @@
+"""Does a solitary wave keep its height? Crest, celerity, volume and trailing shelf every 5 h0 over a flat bed.
+
+    python -m wcsph.tools.validation.travel [--deck decks/solitary_flat.toml] [--height 0.2] [--dx 0.02]
+        [--start paddle|initial] [--set KEY=VALUE ...] [--tag NAME] [--out docs/validation/travel]
+    python -m wcsph.tools.validation.travel --chart [--out DIR]      # every JSON in DIR: chart, docs/waves.md tables
+
+Over a flat bed the Rayleigh / Serre solitary wave, eta = H0 sech^2(k (x - c t)), k = sqrt(3 H0 / (4 h0^2
+(h0 + H0))), c = sqrt(g (h0 + H0)), is a steady solution of the equations SPH approximates, so whatever it
+loses is numerical. Two starts tell generation from propagation:
+
+- ``paddle``: the deck as it is, a Goring piston making the wave from still water;
+- ``initial``: no paddle (a wall at x = 0); the still water's columns filled to h0 + eta at t = 0 (as many
+  particles as the depth holds whole dx, evenly spread: ``impose``), with the
+  SGN velocity (u = c eta / (h0 + eta) uniform over the depth, w = -z u_x) and pressure (hydrostatic plus
+  rho A (zeta^2 - z^2) / 2, A = u_x^2 + (c - u) u_xx the vertical acceleration over z), the crest at 4/k.
+
+What is measured comes from the fluid's volume, not from where its surface particles are: the water depth along
+the flume is sum_i (m_i / rho_i) W(x - x_i) with a 1D cubic spline W of smoothing length 0.1 h0 (at least 2 dx),
+sampled every ``--sample`` s. At each sample the crest is its highest point (a parabola through three grid
+points), the volume under the wave its integral within 4/k of the crest, and the shelf its mean from 14/k to 6/k
+behind the crest (where the wave's own sech^2 is below 1e-4 H0). Every 5 h0 of the crest's path: its height over
+the theory's (the theoretical profile smoothed by the same W), its celerity over sqrt(g (h0 + H0)) (a line
+through the positions of the crest's centroid, that of its part above half its height, within 2.5 h0 of the
+station; NaN where they do not reach 2 h0 on both sides), the volume over 2 H0 / k and the shelf over h0. The
+track also holds the RMS fluid velocity ahead of the wave (beyond 6/k, clear of the far wall) over c: the still
+water's own motion. Nothing is written but the JSON and, with --chart, the PNG.
+"""
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from wcsph.deck.load import read_toml, validate
+from wcsph.engine.physics.eos import density_from_pressure
+from wcsph.engine.solver import Solver
+from wcsph.engine.state import FIELD_NAMES, State
+from wcsph.errors import DeckError, InstabilityError
+from wcsph.scene.build import build, still_water_level
+
+DECK = Path(__file__).resolve().parents[3] / "decks" / "solitary_flat.toml"
+OUT = Path(__file__).resolve().parents[3] / "docs" / "validation" / "travel"
+STATIONS = tuple(5.0 * i for i in range(1, 11))   # x / h0 at which the crest is reported
+
+
+def rayleigh_k(H, h0):
+    return math.sqrt(3.0 * H / (4.0 * h0 * h0 * (h0 + H)))
+
+
+def flume_deck(path, height, start, sets=()):
+    """The deck's data, the wave height set to ``height`` h0; ``initial``: the paddle replaced by a wall at x0,
+    and v_max fixed at sqrt(g (h0 + H0)) so that c0 is the paddle run's."""
+    data = read_toml(path)
+    w = data["wavemaker"]
+    h0 = float(w["depth"])
+    if height is not None:
+        w["height"] = height * h0
+    if start == "initial":
+        data.pop("wavemaker")
+        x0, top = float(w["x0"]), float(w["y"][1])
+        walls = data["boundaries"]["walls"]
+        bed = walls[0]["points"]
+        walls[0]["points"] = [[x0, top], [x0, bed[0][1]]] + [p for p in bed[1:]]
+        g = math.hypot(*data.get("physics", {}).get("gravity", [0.0, -9.81]))
+        data.setdefault("physics", {}).setdefault("eos", {}).setdefault("v_max", math.sqrt(g * (h0 + w["height"])))
+    data["gauges"] = []
+    data.setdefault("output", {})["enabled"] = False
+    return validate(data, list(sets)), h0, float(w["height"]), float(w["x0"])
+
+
+def _sgn_fields(x, H, h0, x_c, g):
+    """eta, u, u_x and the vertical acceleration per unit height A of the Rayleigh wave, crest at x_c."""
+    k, c = rayleigh_k(H, h0), math.sqrt(g * (h0 + H))
+    eta = H / np.cosh(k * (x - x_c)) ** 2
+    u = c * eta / (h0 + eta)
+    eta_x = -2.0 * k * np.tanh(k * (x - x_c)) * eta
+    u_x = c * h0 * eta_x / (h0 + eta) ** 2
+    eta_xx = 2.0 * k * k * eta * (2.0 - 3.0 * eta / H)      # (sech^2)'' = 2 k^2 sech^2 (2 - 3 sech^2)
+    u_xx = c * h0 * (eta_xx / (h0 + eta) ** 2 - 2.0 * eta_x ** 2 / (h0 + eta) ** 3)
+    return eta, u, u_x, u_x ** 2 + (c - u) * u_xx
+
+
+def impose(scene, H, h0, bed, x_c, fill="rows"):
+    """Reshape the still water into the Rayleigh wave (module docstring); walls get the pressure beneath it.
+
+    ``fill = "rows"``: each of the still water's columns holds round((h0 + eta) / dx) particles, spread evenly
+    to the surface (the spacing within 1/(2 n) of dx: a near-isotropic start); ``"stretch"``: the columns'
+    particles stretched by (h0 + eta) / h0 (40 % taller spacing under an H0/h0 = 0.4 crest)."""
+    s, d = scene.state, scene.derived
+    f = {name: getattr(s, name).copy() for name in FIELD_NAMES}
+    fluid = f["kind"] == 0
+    if fill == "rows":
+        cols = np.unique(np.round(f["x"][fluid] / (1e-6 * d.dx))) * (1e-6 * d.dx)
+        depth = h0 + H / np.cosh(rayleigh_k(H, h0) * (cols - x_c)) ** 2
+        n = np.maximum(np.rint(depth / d.dx).astype(np.int64), 1)
+        xc_ = np.repeat(cols, n)
+        j = np.concatenate([np.arange(m) for m in n])
+        dz = np.repeat(depth / n, n)
+        new = dict(x=xc_, y=bed + (j + 0.5) * dz, kind=np.zeros(xc_.size, np.int8))
+        f = {name: np.concatenate([new.get(name, np.zeros(xc_.size, f[name].dtype)), f[name][~fluid]])
+             for name in FIELD_NAMES}
+        f["id"] = np.arange(f["x"].size)
+        fluid = f["kind"] == 0
+        vol_fluid = np.concatenate([dz * d.dx, np.zeros((~fluid).sum())])
+    else:
+        stretch = np.where(fluid, 1.0 + H / np.cosh(rayleigh_k(H, h0) * (f["x"] - x_c)) ** 2 / h0, 1.0)
+        f["y"] = np.where(fluid, bed + (f["y"] - bed) * stretch, f["y"])
+        vol_fluid = d.dx ** 2 * stretch
+    eta, u, u_x, A = _sgn_fields(f["x"], H, h0, x_c, d.g)
+    z = f["y"] - bed
+    zeta = h0 + eta
+    p = d.rho0 * d.g * (zeta - z) + d.rho0 * A * (zeta ** 2 - np.maximum(z, 0.0) ** 2) / 2.0
+    rho = density_from_pressure(np.maximum(p, 0.0), d.rho0, d.B, d.gamma)
+    f["y_ref"] = f["y"].copy()
+    f["x_ref"] = f["x"].copy()
+    f["m"] = np.where(fluid, rho * vol_fluid, f["m"] * rho / np.where(fluid, rho, f["rho"]))
+    f["rho"] = rho
+    f["u"] = np.where(fluid, u, 0.0)
+    f["v"] = np.where(fluid, -z * u_x, 0.0)
+    scene.state = State(**f)
+    d.n_fluid = int(fluid.sum())
+    d.n_particles = int(fluid.size)
+
+
+def _w1(q):
+    """1D cubic spline of unit integral for q = |x| / hs (support 2 hs), times hs."""
+    return (2.0 / 3.0) * np.where(q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q ** 3,
+                                  np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0))
+
+
+class Profile:
+    """Depth sum_i V_i W(x - x_i) on a grid of spacing hs/4 from x0 to x1."""
+
+    def __init__(self, x0, x1, hs):
+        self.hs, self.dg = hs, hs / 4.0
+        self.x = np.arange(x0, x1 + 0.5 * self.dg, self.dg)
+        self.reach = int(math.ceil(2.0 * hs / self.dg)) + 1
+
+    def of(self, x, vol):
+        n = self.x.size
+        base = np.floor((x - self.x[0]) / self.dg).astype(np.int64)
+        out = np.zeros(n)
+        for off in range(-self.reach, self.reach + 2):
+            j = base + off
+            ok = (j >= 0) & (j < n)
+            q = np.abs(self.x[j[ok]] - x[ok]) / self.hs
+            out += np.bincount(j[ok], vol[ok] * _w1(q) / self.hs, minlength=n)
+        return out
+
+    def smooth(self, f, fine=16):
+        """A function of x smoothed by the same W (the theory as the measurement sees it)."""
+        xs = np.arange(self.x[0] - 2 * self.hs, self.x[-1] + 2 * self.hs, self.dg / fine)
+        return self.of(xs, f(xs) * self.dg / fine)
+
+
+def _crest(x, e):
+    i = int(np.argmax(e))
+    if 0 < i < x.size - 1:
+        a, b, c = e[i - 1], e[i], e[i + 1]
+        den = a - 2.0 * b + c
+        off = 0.5 * (a - c) / den if den < 0 else 0.0
+        return x[i] + off * (x[1] - x[0]), b - 0.25 * (a - c) * off
+    return x[i], e[i]
+
+
+def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS, fill="rows"):
+    sets = list(sets) + ([f"particles.dx={dx}"] if dx is not None else [])
+    deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets)
+    k = rayleigh_k(H, h0)
+    scene = build(deck, Path(deck_path).parent)
+    d = scene.derived
+    c_th = math.sqrt(d.g * (h0 + H))                        # the theory's celerity
+    level = still_water_level(deck)
+    bed = level - h0
+    x_far = max(f.x[1] for f in deck.fluid)
+    x_c0 = x_paddle + 4.0 / k if start == "initial" else None
+    lam = d.wavemaker.get("lam", 0.0)                       # the Goring crest starts lam behind the paddle
+    x_start = x_c0 if start == "initial" else x_paddle - lam  # the theoretical crest at t = 0
+    if start == "initial":
+        impose(scene, H, h0, bed, x_c0, fill)
+    # until the theoretical crest is 1 h0 past the last station (5 % slack for a slower wave); a paddle wave is
+    # stopped first, with its crest 4/k short of the far wall (so its last station is 45 h0)
+    t_end = min((x_paddle + (stations[-1] + 1.0) * h0 - x_start) / c_th * 1.05,
+                (x_far - x_paddle - 4.0 / k + lam) / c_th)
+    prof = Profile(x_paddle - 0.5 * h0, x_far, max(0.1 * h0, 2.0 * d.dx))
+    theory = prof.smooth(lambda xs: H / np.cosh(k * (xs - 0.5 * (prof.x[0] + prof.x[-1]))) ** 2)
+    H_seen = float(theory.max())                            # the theory's crest as the smoothing sees it
+    solver = Solver(scene)
+    x_min = x_paddle + (d.wavemaker.get("stroke", 0.0) if start == "paddle" else 0.0) + 2.0 * h0
+    track, stop, wall0 = [], None, time.perf_counter()
+    while True:
+        s = solver.state
+        if not track or solver.t >= track[-1][0] + sample - 1e-12:
+            fl = s.kind == 0
+            eta = prof.of(s.x[fl], s.m[fl] / s.rho[fl]) - h0
+            eta[prof.x < s.x[fl].min() + 2 * prof.hs] = np.nan   # the end wall or paddle: the kernel cut by it
+            x_th = x_c0 + c_th * solver.t if start == "initial" else x_paddle + c_th * solver.t - d.wavemaker["lam"]
+            look = (prof.x > x_th - 0.2 * (x_th - x_paddle) - 3.0 / k) & (prof.x < x_th + 3.0 / k)
+            xc, hc = _crest(prof.x, np.where(look, np.nan_to_num(eta, nan=-1.0), -1.0))
+            top = (np.abs(prof.x - xc) <= 2.0 / k) & (eta >= 0.5 * hc)     # the crest's upper half: its centroid
+            xm = float(np.sum(prof.x[top] * eta[top]) / np.sum(eta[top])) if top.any() else xc
+            under = np.abs(prof.x - xc) <= 4.0 / k
+            behind = (prof.x >= max(xc - 14.0 / k, x_min)) & (prof.x <= xc - 6.0 / k)
+            vol = float(np.trapezoid(eta[under], prof.x[under]))
+            shelf = float(np.mean(eta[behind])) if behind.sum() > 3 else math.nan
+            ahead = fl & (s.x > xc + 6.0 / k) & (s.x < x_far - 2.0 * h0)
+            noise = float(np.sqrt(np.mean(s.u[ahead] ** 2 + s.v[ahead] ** 2))) if ahead.any() else math.nan
+            track.append((solver.t, xc, hc, vol, shelf, xm, noise))
+        if solver.t >= t_end:
+            break
+        try:
+            solver.step()
+        except InstabilityError as e:
+            stop = str(e)
+            break
+    wall = time.perf_counter() - wall0
+    tr = np.array(track)
+    tr = tr[tr[:, 2] > 0.3 * H]                                 # a wave has formed (the paddle's first moments)
+    origin = x_c0 if start == "initial" else x_paddle
+    rows = []
+    for xs in stations:
+        x_s = x_paddle + xs * h0
+        if x_s <= origin + 2.5 * h0 or tr[-1, 1] < x_s + 2.5 * h0 and tr[-1, 1] < x_s:
+            continue
+        i = int(np.argmax(tr[:, 1] >= x_s))
+        if i == 0:
+            continue
+        a = (x_s - tr[i - 1, 1]) / (tr[i, 1] - tr[i - 1, 1])
+        at = tr[i - 1] + a * (tr[i] - tr[i - 1])
+        near = np.abs(tr[:, 5] - x_s) <= 2.5 * h0
+        both = near.any() and tr[near, 5].min() < x_s - 2.0 * h0 and tr[near, 5].max() > x_s + 2.0 * h0
+        cel = float(np.polyfit(tr[near, 0], tr[near, 5], 1)[0]) if both else math.nan
+        rows.append(dict(x_over_h0=xs, travelled_over_h0=(x_s - origin) / h0, t=float(at[0]),
+                         crest=float(at[2] / H_seen), celerity=cel / c_th,
+                         celerity_own=cel / math.sqrt(d.g * (h0 + at[2])), volume=float(at[3] * k / (2.0 * H)),
+                         shelf_over_h0=float(at[4] / h0)))
+    return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None,
+                height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
+                sets=[s for s in sets if not s.startswith("particles.dx=")], k=k, celerity_theory=c_th,
+                crest_theory_smoothed=H_seen / H, smoothing_hs=prof.hs, n_particles=int(solver.state.n),
+                steps=int(solver.step_no), t_end=float(solver.t), wall_s=wall, stopped=stop, stations=rows,
+                track=dict(t=tr[:, 0].tolist(), x=tr[:, 1].tolist(), crest=(tr[:, 2] / H_seen).tolist(),
+                           volume=(tr[:, 3] * k / (2 * H)).tolist(), shelf=(tr[:, 4] / h0).tolist(),
+                           noise_ahead=(tr[:, 6] / c_th).tolist()))
+
+
+#: the flat-bed goals (issue 22): crest within 2 % of H0 and celerity within 1 % of sqrt(g (h0 + H0)) at every
+#: station to 50 h0, the trailing shelf below 0.005 h0
+GOALS = dict(crest=0.02, celerity=0.01, shelf=0.005)
+
+
+def goals(res):
+    """Worst crest and celerity error and highest shelf over the stations, and whether each meets its goal."""
+    st = res["stations"]
+    crest = max((abs(s["crest"] - 1.0) for s in st), default=math.nan)
+    cel = max((abs(s["celerity"] - 1.0) for s in st if s["celerity"] == s["celerity"]), default=math.nan)
+    shelf = max((s["shelf_over_h0"] for s in st if s["shelf_over_h0"] == s["shelf_over_h0"]), default=math.nan)
+    return dict(worst_crest=crest, worst_celerity=cel, highest_shelf=shelf, crest_met=crest <= GOALS["crest"],
+                celerity_met=cel <= GOALS["celerity"], shelf_met=shelf <= GOALS["shelf"])
+
+
+def summary(res):
+    lines = [f"{res['start']} H0/h0 = {res['height']:g}, h0/dx = {res['h0_over_dx']:.0f}, {' '.join(res['sets'])}: "
+             f"{res['n_particles']} particles, {res['steps']} steps, {res['wall_s']:.0f} s"
+             + (f"; STOPPED: {res['stopped']}" if res["stopped"] else "")]
+    lines.append("   x/h0  travelled  crest/H0  c/c_th  c/c(own H)  volume  shelf/h0")
+    for r in res["stations"]:
+        lines.append(f"  {r['x_over_h0']:5.0f}  {r['travelled_over_h0']:9.1f}  {r['crest']:8.4f}  {r['celerity']:6.4f}"
+                     f"  {r['celerity_own']:10.4f}  {r['volume']:6.3f}  {r['shelf_over_h0']:8.4f}")
+    g = res.get("goals") or goals(res)
+    lines.append(f"  goals: crest {100 * g['worst_crest']:.1f} % (2 %: {'met' if g['crest_met'] else 'NOT met'}), "
+                 f"celerity {100 * g['worst_celerity']:.1f} % (1 %: {'met' if g['celerity_met'] else 'NOT met'}), "
+                 f"shelf {g['highest_shelf']:.4f} h0 (0.005: {'met' if g['shelf_met'] else 'NOT met'})")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--deck", default=str(DECK))
+    ap.add_argument("--height", type=float, default=0.2, help="H0 / h0")
+    ap.add_argument("--dx", type=float, default=None, help="particle spacing [m] (default: the deck's)")
+    ap.add_argument("--start", choices=("paddle", "initial"), default="paddle")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--sample", type=float, default=0.02, help="sampling interval [s]")
+    ap.add_argument("--fill", choices=("rows", "stretch"), default="rows", help="how --start initial fills the wave")
+    ap.add_argument("--tag", default=None, help="the JSON's name (default from the options)")
+    ap.add_argument("--out", default=str(OUT))
+    ap.add_argument("--chart", action="store_true", help="only chart and tabulate the JSON already in --out "
+                    "(docs/waves.md's tables)")
+    args = ap.parse_args(argv)
+    if args.chart:
+        from wcsph.tools.validation.travel_report import charts, render
+        print(*charts(args.out), render(args.out))
+        return
+    try:
+        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill)
+    except DeckError as e:
+        sys.exit(f"deck error: {e}")
+    res["goals"] = goals(res)
+    print(summary(res))
+    tag = args.tag or f"{args.start}_H{args.height:g}_d{res['h0_over_dx']:.0f}"
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / f"{tag}.json").write_text(json.dumps(res, indent=1))
+
+
+if __name__ == "__main__":
+    main()

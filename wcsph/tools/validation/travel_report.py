@@ -1,0 +1,127 @@
+"""Charts and tables of the waves-that-travel runs (``python -m wcsph.tools.validation.travel --chart``).
+
+Every JSON that ``wcsph.tools.validation.travel`` wrote into a folder is one line of a chart of crest height against
+distance, per wave height, and one row of a table; ``render`` writes the tables into ``docs/waves.md``
+between its ``<!-- travel:NAME -->`` and ``<!-- /travel:NAME -->`` markers, and the shoaling runs'
+(``docs/validation/solitary_shoaling_*.json``) between ``<!-- shoaling -->`` and ``<!-- /shoaling -->``, so
+the page quotes the data.
+"""
+import json
+import re
+from pathlib import Path
+
+WAVES_MD = Path(__file__).resolve().parents[3] / "docs" / "waves.md"
+
+
+def load(out_dir):
+    """(name, result) of every run in the folder (a file that is no result, such as a placeholder, is skipped)."""
+    out = []
+    for f in sorted(Path(out_dir).glob("*.json")):
+        r = json.loads(f.read_text())
+        if isinstance(r, dict) and "stations" in r:
+            out.append((f.stem, r))
+    return out
+
+
+def _x(r, s):
+    return s["travelled_over_h0"] if r["start"] == "initial" else s["x_over_h0"]
+
+
+def chart(out_dir, path=None, only=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    results = [(n, r) for n, r in load(out_dir) if only is None or only(n)]
+    heights = sorted({r["height"] for _, r in results})
+    fig, axes = plt.subplots(len(heights), 1, figsize=(9, 4.4 * len(heights)), squeeze=False)
+    for ax, hh in zip(axes[:, 0], heights):
+        for name, r in results:
+            if r["height"] != hh or not r["stations"]:
+                continue
+            ax.plot([_x(r, s) for s in r["stations"]], [s["crest"] for s in r["stations"]],
+                    "o-" if r["start"] == "initial" else "s--", ms=3, lw=1, label=name)
+        ax.axhspan(0.98, 1.02, color="0.9", zorder=0)
+        ax.set(xlabel="distance travelled / h0 (paddle runs: from the paddle)", ylabel="crest / H0",
+               title=f"Solitary wave H0/h0 = {hh:g} over a flat bed")
+        ax.legend(fontsize=6, ncol=3)
+    fig.tight_layout()
+    path = Path(path) if path else Path(out_dir) / "crest_against_distance.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def charts(out_dir):
+    """The two charts docs/waves.md shows: generation and resolution (runs init_*, paddle_*), and the options
+    at h0/10 beside the shipped physics (opt_*, init_H0.2_d10)."""
+    out = Path(out_dir)
+    return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
+            chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10")]
+
+
+def _at(r, d, key):
+    """The station value of ``key`` nearest ``d`` h0 of travel (within 2.5 h0), or None."""
+    best = min(r["stations"], key=lambda s: abs(_x(r, s) - d), default=None)
+    return None if best is None or abs(_x(r, best) - d) > 2.5 else best[key]
+
+
+def _f(v, fmt="{:.3f}"):
+    return "" if v is None or v != v else fmt.format(v)
+
+
+def table(results, distances=(10, 20, 30, 40)):
+    head = ("| run | start | H0/h0 | h0/dx | options | " + " | ".join(f"crest at {d} h0" for d in distances)
+            + " | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |")
+    rows = [head, "|" + "---|" * (head.count("|") - 1)]
+    for name, r in results:
+        cel = sorted(s["celerity"] for s in r["stations"] if s["celerity"] == s["celerity"])
+        rows.append(f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
+                    f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
+                    + " | ".join(_f(_at(r, d, "crest")) for d in distances)
+                    + f" | {_f(_at(r, 40, 'volume'))} | {_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
+                    f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
+                    + (" (stopped)" if r.get("stopped") else "") + " |")
+    return "\n".join(rows)
+
+
+def shoaling_table(paths):
+    """Per gauge of each shoaling run (``wcsph.tools.validation.shoaling`` JSON): still depth, the SGN crest, both
+    gauge readings against it and the kernel gauge's arrival lag."""
+    rows = ["| run | physics | gauge | still depth / h0 | SGN crest / h0 | kernel crest vs SGN | mass crest vs SGN "
+            "| arrival lag (kernel) [t sqrt(g/h0)] |", "|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        r = json.loads(Path(p).read_text())
+        ph = r.get("physics", {})
+        opts = (f"{ph.get('kernel')} h = {ph.get('h_over_dx')} dx, "
+                f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
+                f"{ph.get('viscosity')}, fill {ph.get('fill')}")
+        for g in r["gauges"]:
+            k, m = g.get("kernel", {}), g.get("mass", {})
+            rows.append(f"| {Path(p).stem.replace('solitary_shoaling_', '')} (h0/{r['h0_over_dx']:.0f}) | {opts} | "
+                        f"{g['gauge']} | {g['depth_over_h0']:.3f} | {g['crest_sgn_over_h0']:.3f} | "
+                        f"{_f(k.get('crest_vs_sgn'), '{:+.1%}')} | {_f(m.get('crest_vs_sgn'), '{:+.1%}')} | "
+                        f"{_f(k.get('arrival_lag'), '{:+.2f}')} |")
+    return "\n".join(rows).replace("%", " %")
+
+
+def render(out_dir, page=WAVES_MD):
+    """Replace each ``<!-- travel:GROUP -->`` block of the page with the table of the runs whose name starts
+    with GROUP (``all``: every run)."""
+    page = Path(page)
+    if not page.exists():
+        return None
+    text = page.read_text()
+    results = load(out_dir)
+
+    def fill(m):
+        group = m.group(1)
+        sel = [(n, r) for n, r in results if group == "all" or n.startswith(group)]
+        return f"<!-- travel:{group} -->\n{table(sel)}\n<!-- /travel:{group} -->"
+
+    new = re.sub(r"<!-- travel:([\w.-]+) -->.*?<!-- /travel:\1 -->", fill, text, flags=re.S)
+    shoal = sorted((page.parent / "validation").glob("solitary_shoaling_*.json"))
+    new = re.sub(r"<!-- shoaling -->.*?<!-- /shoaling -->",
+                 lambda m: f"<!-- shoaling -->\n{shoaling_table(shoal)}\n<!-- /shoaling -->", new, flags=re.S)
+    page.write_text(new)
+    return page
