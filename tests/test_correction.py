@@ -5,6 +5,7 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
+from tests.engine_call import arrays, params
 from tests.test_physics_twins import C0, DX, GAMMA, RHO0, B, _numba_rates
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.physics.correction import correction_matrix
@@ -19,8 +20,8 @@ def _setup(h, walls=True, seed=0, jitter=0.2):
 def _matrix(f, ns, h, kernel, blend=BLEND):
     n = len(f["x"])
     lxx, lxy, lyy = (np.full(n, np.nan) for _ in range(3))
-    correction_matrix(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0,
-                      blend[0], blend[1], lxx, lxy, lyy)
+    prm = params(h, kernel, c0=C0, kgc_lo=blend[0], kgc_hi=blend[1])
+    correction_matrix(arrays(f, prm)[0], (ns.nbr, ns.nn), prm, (lxx, lxy, lyy))
     return lxx, lxy, lyy
 
 

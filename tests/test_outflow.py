@@ -132,7 +132,7 @@ def test_after_a_removal_the_neighbour_list_is_every_pair_within_the_radius(tmp_
     near = (d2 < ns.radius ** 2) & ~np.eye(s.n, dtype=bool)
     for a in range(s.n):
         assert set(ns.nbr[a, :ns.nn[a]].tolist()) == set(np.flatnonzero(near[a]).tolist()), a
-    assert np.all(s.p[s.kind == 0] != 0.0) or np.any(s.rho != solver.rho0)  # the EOS was evaluated
+    assert np.all(s.p[s.kind == 0] != 0.0) or np.any(s.rho != solver.prm.rho0)  # the EOS was evaluated
     solver.step()                                                             # and it steps on
     assert np.all(np.isfinite(s.x))
 

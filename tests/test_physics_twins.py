@@ -4,12 +4,12 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
+from tests.engine_call import Terms, arrays, call_rates, params
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.neighbors import Grid, NeighborSearch
 from wcsph.engine.physics import filters
 from wcsph.engine.physics.diffusion import density_gradient
 from wcsph.engine.physics.eos import density_from_pressure, tait, tait_B
-from wcsph.engine.rhs import rates
 from wcsph.engine.timestep import step_limit
 
 DX = 0.01
@@ -22,21 +22,19 @@ def _setup(h, walls=True, seed=0):
 
 
 def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=None, lagged=None, kgc=None):
-    """``lagged``: a dict that receives the gradient the pass sums for the next evaluation; ``kgc``: the
-    correction matrix (lxx, lxy, lyy) for the pressure term."""
-    n = len(f["x"])
-    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
-    tait(f["rho"], RHO0, B, GAMMA, C0, p, c, pr2)
-    out = {k: np.empty(n) for k in ("ax", "ay", "drho", "xu", "xv", "vsig")}
-    gx_new, gy_new = np.full(n, np.nan), np.full(n, np.nan)
-    rates(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], ns.nbr, ns.nn,
-          h, KERNELS[kernel], alpha, 0.01 * h * h, eps, g[0], g[1], 0.0, False, 0.0, 0.0, p * 0, p * 0, p * 0, 0.0,
-          ddt, ddt_hydro, *(grad if grad is not None else (p * 0, p * 0)), lagged is not None,
-          kgc is not None, *(kgc if kgc is not None else (p * 0, p * 0, p * 0)),
-          out["ax"], out["ay"], out["drho"], out["xu"], out["xv"], out["vsig"], p * 0, p * 0, p * 0, p * 0, gx_new, gy_new)
+    """The compiled RHS with artificial viscosity ``alpha``, XSPH ``eps`` and, when ``ddt > 0``, the density
+    diffusion the arguments name: fourtakas (``ddt_hydro``), antuono (``grad``: the carried gradient; with
+    ``lagged``, a dict that receives the one the pass sums for the next evaluation) or molteni; ``kgc``: the
+    correction matrix (lxx, lxy, lyy) for the pressure term.  Returns (outputs, p, c)."""
+    how = "none" if ddt <= 0 else "fourtakas" if ddt_hydro > 0 else "antuono" if grad is not None else "molteni"
+    terms = Terms(kernel=kernel, viscosity="artificial", xsph=eps > 0, diffusion=how,
+                  gradient="lagged" if lagged is not None else "exact", kgc=kgc is not None)
+    prm = params(h, kernel, c0=C0, alpha=alpha, eps=eps, gx=g[0], gy=g[1], ddt=ddt, ddt_hydro=ddt_hydro)
+    grx, gry = grad if grad is not None else (None, None)
+    out = call_rates(f, ns, terms, prm, grx=grx, gry=gry, kgc=kgc)
     if lagged is not None:
-        lagged.update(grx=gx_new, gry=gy_new)
-    return out, p, c
+        lagged.update(grx=out["grx_new"], gry=out["gry_new"])
+    return out, out["p"], out["c"]
 
 
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
@@ -55,7 +53,8 @@ def test_rates_match_twin(kernel, alpha, eps):
 def _gradient(f, ns, h, kernel):
     n = len(f["x"])
     grx, gry = np.full(n, np.nan), np.full(n, np.nan)
-    density_gradient(f["x"], f["y"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, grx, gry)
+    prm = params(h, kernel, c0=C0)
+    density_gradient(arrays(f, prm)[0], (ns.nbr, ns.nn), prm, (grx, gry))
     return grx, gry
 
 

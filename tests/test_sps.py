@@ -9,10 +9,10 @@ import pytest
 
 from tests import twins
 from tests.conftest import sorted_search
+from tests.engine_call import Terms, arrays, call_rates, params
 from wcsph.engine.kernels import KERNELS
-from wcsph.engine.physics.eos import tait, tait_B
+from wcsph.engine.physics.eos import tait_B
 from wcsph.engine.physics.sps import strain
-from wcsph.engine.rhs import rates
 
 DX = 0.01
 H = 1.3 * DX
@@ -44,15 +44,14 @@ def _flow(seed):
 
 
 def _call_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps, tau_in, kernel="cubic_spline"):
-    """(ax, ay, drho, xu, xv, vsig), (tau/rho^2 xx, xy, yy written, nu_t)."""
-    n = x.size
-    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
-    tait(rho, RHO0, B, GAMMA, C0, p, c, pr2)
-    out = [np.empty(n) for _ in range(6)]
-    new = [np.full(n, np.nan) for _ in range(4)]
-    rates(x, y, u, v, rho, pr2, c, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], 0.0, 0.01 * H * H, 0.0, 0.0, 0.0,
-          nu0, use_sps, CSD2, CID2, *tau_in, 0.0, 0.0, 0.0, p * 0, p * 0, False, False, p * 0, p * 0, p * 0, *out, *new, p * 0, p * 0)
-    return out, new
+    """(ax, ay, drho, xu, xv, vsig), (tau/rho^2 xx, xy, yy written, nu_t): the compiled RHS with the laminar
+    term ``nu0`` and, with ``use_sps``, the SPS stress ``tau_in`` (tau/rho^2) carried in."""
+    f = dict(x=x, y=y, u=u, v=v, rho=rho, m=m, kind=kind)
+    terms = Terms(kernel=kernel, viscosity="laminar", sps=use_sps, xsph=False)
+    prm = params(H, kernel, c0=C0, nu0=nu0, cs_delta2=CSD2, ci_delta2=CID2)
+    out = call_rates(f, ns, terms, prm, txx=tau_in[0], txy=tau_in[1], tyy=tau_in[2])
+    return ([out[k] for k in ("ax", "ay", "drho", "xu", "xv", "vsig")],
+            [out[k] for k in ("txx_new", "txy_new", "tyy_new", "nu_t")])
 
 
 def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):
@@ -97,7 +96,9 @@ def test_exact_strain_pass_gives_what_the_rhs_pass_writes(kernel):
     """stress = "exact" (a second pass, this evaluation's stress) and "lagged" compute one tensor."""
     x, y, ns, u, v, rho, m, kind = _flow(5)
     out = [np.full(x.size, np.nan) for _ in range(3)]
-    strain(x, y, u, v, rho, m, kind, ns.nbr, ns.nn, H, KERNELS[kernel], CSD2, CID2, 0.0, *out)
+    prm = params(H, kernel, c0=C0, cs_delta2=CSD2, ci_delta2=CID2)
+    f = dict(x=x, y=y, u=u, v=v, rho=rho, m=m, kind=kind)
+    strain(arrays(f, prm)[0], (ns.nbr, ns.nn), prm, tuple(out))
     want = _strain(x, y, u, v, rho, m, kind, ns, kernel)[:3]
     for g, w in zip(out, want):
         assert np.abs(w).max() > 0

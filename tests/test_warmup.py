@@ -31,6 +31,10 @@ def test_every_module_with_a_kernel_is_warmed():
 
 
 def test_dispatchers_come_from_every_kernel_module():
+    from wcsph.engine.params import Terms
+    from wcsph.engine.rhs import rates_for
+
+    rates_for(Terms())          # the RHS is compiled per set of terms: once made, the warm-up counts it
     owners = {d.py_func.__module__ for d in _dispatchers()}
     assert all(isinstance(d, numba.core.registry.CPUDispatcher) for d in _dispatchers())
     assert _modules_with_kernels() <= owners

@@ -9,6 +9,7 @@ import numpy as np
 
 from wcsph.engine._jit import njit
 from wcsph.engine.kernels import KERNELS, kernel_w
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.surface import bed_under, column_surface, connected_surface, crest_near, mass_depth, surface_along
 from wcsph.io.rows import open_rows
 
@@ -17,7 +18,7 @@ from wcsph.io.rows import open_rows
 def _max_fluid_x(x, kind):
     best = -np.inf
     for i in range(x.shape[0]):
-        if kind[i] == 0 and x[i] > best:
+        if kind[i] == FLUID and x[i] > best:
             best = x[i]
     return best
 
@@ -28,7 +29,7 @@ def _front_particle(x, y, kind):
     best = -np.inf
     by = np.nan
     for i in range(x.shape[0]):
-        if kind[i] == 0 and x[i] > best:
+        if kind[i] == FLUID and x[i] > best:
             best = x[i]
             by = y[i]
     return best, by
@@ -78,7 +79,7 @@ def _top_in_window(x, y, kind, x_lo, x_hi):
     best = -np.inf
     bx = np.nan
     for i in range(x.shape[0]):
-        if kind[i] == 0 and x_lo <= x[i] < x_hi and y[i] > best:
+        if kind[i] == FLUID and x_lo <= x[i] < x_hi and y[i] > best:
             best = y[i]
             bx = x[i]
     return bx, best
@@ -95,7 +96,7 @@ def _probe_at(x, y, kind, p, u, v, m, rho, xp, yp, h, kernel):
     sv = 0.0
     vol = 0.0
     for i in range(x.shape[0]):
-        if kind[i] != 0:
+        if kind[i] != FLUID:
             continue
         r = np.hypot(x[i] - xp, y[i] - yp) / h
         if r < 2.0:
@@ -124,7 +125,7 @@ def _theory(derived, deck):
     if w["kind"] in ("piston_regular", "flap_regular"):
         from wcsph.engine.boundaries.wavemakers import make_law
 
-        law, series = make_law(spec, derived.g), {}
+        law, series = derived.law or make_law(spec, derived.g), {}
 
         def eta(x, t):
             if x not in series:

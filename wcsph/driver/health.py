@@ -34,6 +34,7 @@ import numpy as np
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_w
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
 from wcsph.scene import geometry
 from wcsph.scene.build import wall_lines
@@ -48,7 +49,7 @@ def noise_terms(x, y, p, m, rho, kind, nbr, nn, h, kernel, period, out):
     w0 = kernel_w(kernel, 0.0, h)
     support2 = 4.0 * h * h
     for a in prange(x.shape[0]):
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             out[a] = 0.0
             continue
         va = m[a] / rho[a] * w0
@@ -56,7 +57,7 @@ def noise_terms(x, y, p, m, rho, kind, nbr, nn, h, kernel, period, out):
         den = va
         for k in range(nn[a]):
             b = nbr[a, k]
-            if kind[b] != 0:
+            if kind[b] != FLUID:
                 continue
             dx = min_image(x[a] - x[b], period)
             dy = y[a] - y[b]
@@ -73,7 +74,7 @@ def pressure_noise(state, search, h, kernel, period, p_scale):
     """The dimensionless pressure noise of the present state (see the module text)."""
     s = state
     noise_terms(s.x, s.y, s.p, s.m, s.rho, s.kind, search.nbr, search.nn, h, kernel, period, s.tmp)
-    fluid = s.kind == 0
+    fluid = s.kind == FLUID
     return float(np.median(np.abs(s.tmp[fluid])) / p_scale) if fluid.any() else 0.0
 
 
@@ -98,7 +99,7 @@ class Health:
         """Measure the present state; returns (particle id, quantity, value, detail) of a stop, or None."""
         s = solver.state
         noise = pressure_noise(s, solver.search, solver.h, solver.kernel, solver.period, self.p_scale)
-        fluid = s.kind == 0
+        fluid = s.kind == FLUID
         through = geometry.through_walls(s.x[fluid], s.y[fluid], self.walls, self.depth)
         n_through = int(np.count_nonzero(through))
         gone = self.outflow.through if self.outflow is not None else 0  # removed after going through a wall

@@ -16,8 +16,10 @@ always stop it.
 """
 import numpy as np
 
-from wcsph.io.rows import REMOVED as NAME
-from wcsph.io.rows import open_rows
+from wcsph.engine.kinds import FLUID
+from wcsph.io.rows import REMOVED, open_rows
+
+NAME = REMOVED   # the file this module writes
 
 COLUMNS = ("t", "step", "id", "x", "y", "u", "v", "rho", "through_wall", "out_of_band")
 UNITS = ("s", "-", "-", "m", "m", "m/s", "m/s", "kg/m^3", "1 if through a wall, else 0",
@@ -29,13 +31,13 @@ def outside(state, domain):
     outside (the domain check stops the run on it)."""
     xmin, xmax, ymin, ymax = domain
     s = state
-    return (s.kind == 0) & ((s.x < xmin) | (s.x > xmax) | (s.y < ymin) | (s.y > ymax))
+    return (s.kind == FLUID) & ((s.x < xmin) | (s.x > xmax) | (s.y < ymin) | (s.y > ymax))
 
 
 def out_of_band(state, rho_lo, rho_hi):
     """Mask of the fluid particles whose (finite) density lies outside [rho_lo, rho_hi]."""
     s = state
-    return (s.kind == 0) & ((s.rho < rho_lo) | (s.rho > rho_hi))
+    return (s.kind == FLUID) & ((s.rho < rho_lo) | (s.rho > rho_hi))
 
 
 class Outflow:

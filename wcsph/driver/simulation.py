@@ -33,6 +33,7 @@ from wcsph.driver.outflow import NAME as REMOVED
 from wcsph.driver.outflow import Outflow, out_of_band
 from wcsph.driver.warmup import warm_up
 from wcsph.engine import _jit
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.physics.eos import tait
 from wcsph.engine.solver import Solver
 from wcsph.errors import DeckError, InstabilityError, Interrupted, StepLimit
@@ -103,7 +104,8 @@ class Run:
         fields = s.by_id(level_n=level_n)
         p = fields["rho"].copy()
         c, pr2 = p.copy(), p.copy()
-        tait(fields["rho"], solver.rho0, solver.B, solver.gamma, solver.c0, p, c, pr2)
+        prm = solver.prm
+        tait(fields["rho"], prm.rho0, prm.B, prm.gamma, prm.c0, p, c, pr2)
         name = frame_name(self.frames)
         write_frame(self.out / name, fields, p)
         self.pvd.add(solver.t if t is None else t, name)
@@ -244,18 +246,18 @@ class Run:
                 self.step_wall += time.perf_counter() - t0
                 s = solver.state
                 code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
-                while code in (4, 5) and s.kind[i] == 0 and self._removes(code):  # removed, not a stop
+                while code in (4, 5) and s.kind[i] == FLUID and self._removes(code):  # removed, not a stop
                     gone = out_of_band(s, lo, hi) if code == 4 else None
                     self.outflow.take(solver, self.health.through, gone, "density" if code == 4 else "domain")
                     s = solver.state
                     code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
                     detail = _band_detail(code, lo, hi, d.domain)
-                    if code == 5 and s.kind[i] == 0:
+                    if code == 5 and s.kind[i] == FLUID:
                         detail += '; checks.out_of_domain = "remove" would take such fluid out and go on'
                     if code == 4:
                         detail += _band_advice(s, d, deck)
-                    if code == 5 and s.kind[i] == 0 and self.health.through(s.x[i], s.y[i]):
+                    if code == 5 and s.kind[i] == FLUID and self.health.through(s.x[i], s.y[i]):
                         detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
                                    "particles were through walls at the last health sample): a wall of more layers "
                                    f"holds better than boundaries.layers = {deck.boundaries.layers}")
@@ -336,7 +338,7 @@ def _sound_advice(s, d, deck):
 
     import numpy as np
 
-    fl = s.kind == 0
+    fl = s.kind == FLUID
     speed = float(np.sqrt(np.max(s.u[fl] ** 2 + s.v[fl] ** 2))) if fl.any() else 0.0
     static = 10.0 * math.sqrt(abs(d.gy) * d.h_ref)
     if speed > MACH_TOO_HIGH * d.c0:

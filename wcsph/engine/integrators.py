@@ -10,6 +10,7 @@ acceleration, density with the continuity rate); the tests apply them to an
 ODE and measure the order.
 """
 from wcsph.engine._jit import njit, prange
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.physics.eos import tait_one
 
 #: deck ``time.integrator`` values (one for now, a registry for more)
@@ -34,7 +35,7 @@ def extrapolate(q, q0):
 def clamp_boundary_density(rho, kind, rho_min):
     """Dynamic boundary particles never go below rho0 (SPHysics 2D), so they never pull fluid."""
     for i in prange(rho.shape[0]):
-        if kind[i] != 0 and rho[i] < rho_min:
+        if kind[i] != FLUID and rho[i] < rho_min:
             rho[i] = rho_min
 
 
@@ -53,7 +54,7 @@ def advance(x0, y0, u0, v0, rho_n, xu, xv, ax, ay, drho, half_dt, kind, clamp, r
         u[i] = u0[i] + half_dt * ax[i]
         v[i] = v0[i] + half_dt * ay[i]
         r = rho_n[i] + half_dt * drho[i]
-        if clamp and kind[i] != 0 and r < rho0:
+        if clamp and kind[i] != FLUID and r < rho0:
             r = rho0
         rho[i] = r
         p[i], c[i], pr2[i] = tait_one(r, rho0, B, gamma, c0)
@@ -68,7 +69,7 @@ def finish(x0, y0, u0, v0, rho_n, kind, clamp, rho0, B, gamma, c0, x, y, u, v, r
         u[i] = 2.0 * u[i] - u0[i]
         v[i] = 2.0 * v[i] - v0[i]
         r = 2.0 * rho[i] - rho_n[i]
-        if clamp and kind[i] != 0 and r < rho0:
+        if clamp and kind[i] != FLUID and r < rho0:
             r = rho0
         rho[i] = r
         p[i], c[i], pr2[i] = tait_one(r, rho0, B, gamma, c0)

@@ -1,29 +1,25 @@
-"""One predictor-corrector step of the WCSPH equations on the particle state.
+"""One time step of the WCSPH equations on the particle state.
 
 The step, in the order it runs:
-  1. when the particles may have moved more than half the skin since the last
-     build (a Verlet list): bin, counting-sort and permute the particles, build
-     the neighbour list;
+  1. when the particles may have moved more than half the skin since the last build (a Verlet list):
+     bin, counting-sort and permute the particles, build the neighbour list;
   2. every N steps, the density filter (MLS or Shepard) on fluid particles;
-  3. RHS at level n (with Antuono's density diffusion and gradient = "exact",
-     after a pass for the renormalised density gradient; "lagged" sums it in
-     the RHS pass for the next evaluation; with ``physics.gradient_correction``,
-     after a pass for the correction matrix, which the step's second RHS reuses);
-     dt from those rates (Monaghan or Courant);
-  4. predictor to n+1/2 (+ EOS), RHS at n+1/2, corrector and extrapolation to
-     n+1 (+ EOS), boundary densities clamped to >= rho0;
-  5. in each ``[[damping]]`` zone the fluid velocity relaxed towards rest (``physics/damping.py``);
-     with ``physics.shifting``, the fluid particles shifted down the gradient of
-     particle concentration (``physics/shifting.py``), then wrapped if periodic.
-The list stays valid while every particle has moved less than skin/2 since it
-was built: ``moved`` bounds that motion by the sum of dt * max|U| per step.
-Kernels never see the deck: ``Solver`` unpacks it into scalars once.
+  3. the passes the chosen terms need before the RHS: the correction matrix (gradient correction, once
+     per step, which both evaluations reuse), the exact SPS stress, the exact density gradient;
+  4. the integrator (``integrators.py``): the predictor-corrector makes two RHS evaluations per step;
+  5. in each ``[[damping]]`` zone the fluid velocity relaxed towards rest (``physics/damping.py``); with
+     shifting, the fluid particles shifted down the gradient of particle concentration
+     (``physics/shifting.py``), then wrapped if periodic.
+The list stays valid while every particle has moved less than skin/2 since it was built: ``moved``
+bounds that motion by the sum of dt * max|U| per step.
+
+The solver never reads the deck: the scene gives it ``Terms`` (which terms; ``rhs.rates_for`` compiles
+the RHS for them), ``Params`` (every number) and the wavemaker's law, all derived once.
 """
 import numpy as np
 
-from wcsph.engine.boundaries.wavemakers import make_law, place
+from wcsph.engine.boundaries.wavemakers import place
 from wcsph.engine.integrators import advance, finish, wrap_x
-from wcsph.engine.kernels import KERNELS
 from wcsph.engine.neighbors import Grid, NeighborSearch, gather
 from wcsph.engine.physics import filters
 from wcsph.engine.physics.correction import correction_matrix
@@ -32,7 +28,7 @@ from wcsph.engine.physics.diffusion import density_gradient
 from wcsph.engine.physics.eos import tait
 from wcsph.engine.physics.shifting import shift_vectors
 from wcsph.engine.physics.sps import strain
-from wcsph.engine.rhs import rates
+from wcsph.engine.rhs import rates_for
 from wcsph.engine.state import CARRIED, FIELD_NAMES, GRADIENT, LEVEL_N, STRESS, State
 from wcsph.engine.timestep import CRITERIA, LIMITERS, max_rate, step_limit
 from wcsph.errors import InstabilityError
@@ -42,51 +38,21 @@ LIMITER_NAMES = LIMITERS
 
 class Solver:
     def __init__(self, scene):
-        deck, d = scene.deck, scene.derived
+        d = scene.derived
         self.state = scene.state
         self.d = d
+        self.terms, self.prm = t, p = scene.terms, scene.params
+        self.rates = rates_for(t)
+        self.h, self.kernel, self.period, self.xmin = p.h, p.kernel, p.period, p.xmin
+        self.criterion = CRITERIA[t.criterion]
         self._shift_work = None  # shifting's scratch arrays, made on its first call
-        ph = deck.physics
-        gc = ph.gradient_correction
-        self.kgc = gc.kind == "kgc"
-        self.kgc_blend = (gc.blend[0], gc.blend[1])
         self._kgc = (np.ones(1), np.zeros(1), np.ones(1))  # L of every particle; a dummy when off
-        self.h = d.h
-        self.kernel = KERNELS[ph.kernel.kind]
-        visc = ph.viscosity
-        self.alpha = getattr(visc, "alpha", 0.0) if visc.kind == "artificial" else 0.0
-        self.nu0 = visc.nu0 if visc.kind == "laminar_sps" else 0.0
-        self.use_sps = visc.kind == "laminar_sps" and visc.sps
-        self.cs_delta2 = self.ci_delta2 = 0.0
-        self.exact_stress = self.use_sps and visc.stress == "exact"
-        if self.use_sps:
-            delta = d.dx if visc.delta == "dx" else 0.5 * np.sqrt(2.0) * d.dx
-            self.cs_delta2 = (visc.cs * delta) ** 2
-            self.ci_delta2 = visc.ci * delta * delta
-        self.eta2 = d.eta2
-        self.eps = ph.xsph.epsilon
-        self.gx, self.gy = d.gx, d.gy
-        self.rho0, self.B, self.gamma, self.c0 = d.rho0, d.B, d.gamma, d.c0
-        self.filter = ph.density_filter.kind
-        dd = ph.density_diffusion
-        self.ddt = 2.0 * dd.delta * d.h * d.c0 if dd.kind != "none" else 0.0
-        self.ddt_hydro = d.rho0 / d.c0 ** 2 if dd.kind == "fourtakas" else 0.0
-        self.ddt_gradient = dd.kind == "antuono" and dd.gradient == "exact"
-        self.lag_gradient = dd.kind == "antuono" and dd.gradient == "lagged"
-        self.filter_every = ph.density_filter.every
-        sh = ph.shifting
-        self.shifting = sh.kind == "fickian"
-        self.shift_args = (sh.A, sh.threshold, sh.cap)
-        self.clamp = deck.boundaries.clamp_density
-        self.cfl = deck.time.cfl
-        self.criterion = CRITERIA[deck.time.dt_criterion]
-        self.dt_min = deck.time.dt_floor * d.dt0
+        self.exact_stress = t.sps and t.sps_stress == "exact"
+        self.exact_gradient = t.diffusion == "antuono" and t.gradient == "exact"
+        self.lag_gradient = t.diffusion == "antuono" and t.gradient == "lagged"
         xmin, xmax, ymin, ymax = d.domain
-        periodic = deck.domain is not None and deck.domain.periodic_x
-        grid = Grid.covering(xmin, xmax, ymin, ymax, d.cell, periodic)
-        self.period = grid.period
-        self.xmin = xmin
-        self.search = NeighborSearch(grid, self.state.n, d.cell, columns=self._columns(deck))
+        grid = Grid.covering(xmin, xmax, ymin, ymax, p.cell, t.periodic)
+        self.search = NeighborSearch(grid, self.state.n, p.cell, columns=p.columns)
         self.step_no = 0
         self.t = 0.0
         self.dt = 0.0
@@ -94,22 +60,16 @@ class Solver:
         self.moved = np.inf          # bound on the motion since the last list build [m]
         self.expect = 0.0            # motion expected in the next step [m]
         self.rebuilds = 0
-        self.law = make_law(deck.wavemaker, d.g, scene.deck_dir) if deck.wavemaker is not None else None
+        self.law = scene.law
         if self.law is not None:
             self.flap = self.law.motion == "flap"
-            self.hinge = (deck.wavemaker.x0, deck.wavemaker.y[0])
+            self.hinge = (p.hinge_x, p.hinge_y)
             self._place(0.0)
         n = self.state.n
         self.xb = np.empty(n)        # positions at the last list build (checkpoints rebuild the same list)
         self.yb = np.empty(n)
         self.filter_fallbacks = 0
-        self.damping = [(z.x[0], z.x[1], z.rate) for z in deck.damping]
-
-    @staticmethod
-    def _columns(deck):
-        r = 2.0 * deck.particles.h_over_dx * 1.1
-        per_layer = 2 if deck.boundaries.layout == "staggered" else 1
-        return int(np.pi * r * r * 1.3 * per_layer) + 8
+        self.damping = scene.damping
 
     def _place(self, t):
         """Paddle particles where the wavemaker law puts them at time t."""
@@ -120,23 +80,19 @@ class Solver:
         place(s.kind, s.x_ref, s.y_ref, self.flap, q, rate, self.hinge[0], self.hinge[1], s.x, s.y, s.u, s.v)
 
     def _eos(self):
-        s = self.state
-        tait(s.rho, self.rho0, self.B, self.gamma, self.c0, s.p, s.c, s.pr2)
+        s, p = self.state, self.prm
+        tait(s.rho, p.rho0, p.B, p.gamma, p.c0, s.p, s.c, s.pr2)
 
     def _rates(self):
-        s, ns = self.state, self.search
+        """One evaluation of the RHS at the current state, with the passes its terms need before it."""
+        s, ns, p = self.state, self.search, self.prm
+        nl = (ns.nbr, ns.nn)
         if self.exact_stress:
-            strain(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                   self.cs_delta2, self.ci_delta2, self.period, s.txx, s.txy, s.tyy)
-        if self.ddt_gradient:
-            density_gradient(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period,
-                             s.grx, s.gry)
-        rates(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, ns.nbr, ns.nn,
-              self.h, self.kernel, self.alpha, self.eta2, self.eps, self.gx, self.gy,
-              self.nu0, self.use_sps, self.cs_delta2, self.ci_delta2, s.txx, s.txy, s.tyy, self.period,
-              self.ddt, self.ddt_hydro, s.grx, s.gry, self.lag_gradient, self.kgc, *self._kgc,
-              s.ax, s.ay, s.drho, s.xu, s.xv, s.vsig, s.txx_new, s.txy_new, s.tyy_new, s.nu_t, s.grx_new, s.gry_new)
-        if self.use_sps and not self.exact_stress:
+            strain(s.arrays(), nl, p, (s.txx, s.txy, s.tyy))
+        if self.exact_gradient:
+            density_gradient(s.arrays(), nl, p, (s.grx, s.gry))
+        self.rates(s.arrays(self._kgc), nl, p, s.rates())
+        if self.terms.sps and not self.exact_stress:
             s.swap_carried(STRESS)
         if self.lag_gradient:
             s.swap_carried(GRADIENT)
@@ -144,51 +100,48 @@ class Solver:
     def _correct(self):
         """The gradient correction L at level n, which both RHS evaluations of the step use (positions move a
         small fraction of h in a step; a pass per evaluation would cost ~1.7x a plain step, one per step 1.33x)."""
-        if not self.kgc:
+        if not self.terms.kgc:
             return
         s, ns = self.state, self.search
         if self._kgc[0].shape[0] != s.n:   # made on the first call (and after a removal): off costs nothing
             self._kgc = (np.empty(s.n), np.empty(s.n), np.empty(s.n))
-        correction_matrix(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period,
-                          *self.kgc_blend, *self._kgc)
+        correction_matrix(s.arrays(), (ns.nbr, ns.nn), self.prm, self._kgc)
 
     def _nu_max(self):
-        if self.nu0 == 0.0 and not self.use_sps:
+        if self.terms.viscosity != "laminar":
             return 0.0
-        return self.nu0 + (float(self.state.nu_t.max()) if self.use_sps else 0.0)
+        return self.prm.nu0 + (float(self.state.nu_t.max()) if self.terms.sps else 0.0)
 
     def _advance(self, half_dt):
         """Every field from level n by half_dt times its current rate, then the EOS."""
-        s = self.state
+        s, p = self.state, self.prm
         advance(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.xu, s.xv, s.ax, s.ay, s.drho, half_dt, s.kind,
-                self.clamp, self.rho0, self.B, self.gamma, self.c0, s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+                self.terms.clamp, p.rho0, p.B, p.gamma, p.c0, s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
 
     def _finish(self):
-        s = self.state
-        finish(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.kind, self.clamp, self.rho0, self.B, self.gamma, self.c0,
+        s, p = self.state, self.prm
+        finish(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.kind, self.terms.clamp, p.rho0, p.B, p.gamma, p.c0,
                s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
 
     def _shift(self, dt):
         """Particle shifting at level n+1 (``physics/shifting.py``); the list stays valid: ``moved`` counts it."""
-        s, ns = self.state, self.search
-        coef, threshold, cap = self.shift_args
+        s, ns, p = self.state, self.search, self.prm
         work = self._shift_work
         if work is None or work[0].shape[0] != s.n:  # only runs that shift pay for these (and after a removal)
             work = self._shift_work = tuple(np.empty(s.n) for _ in range(6))
-        biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel,
-                                self.period, coef, dt, threshold, cap, s.shx, s.shy, *work)
+        biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, p.h, p.kernel,
+                                p.period, p.shift_A, dt, p.shift_threshold, p.shift_cap, s.shx, s.shy, *work)
         s.x += s.shx
         s.y += s.shy
         self.moved += biggest
 
     def apply_filter(self):
-        s, ns = self.state, self.search
-        if self.filter == "mls":
-            filters.mls(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period, s.tmp,
-                        s.fallback)
+        s, ns, p = self.state, self.search, self.prm
+        if self.terms.filter == "mls":
+            filters.mls(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, p.h, p.kernel, p.period, s.tmp, s.fallback)
             self.filter_fallbacks += int(s.fallback.sum())
         else:
-            filters.shepard(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, self.h, self.kernel, self.period, s.tmp)
+            filters.shepard(s.x, s.y, s.rho, s.m, s.kind, ns.nbr, ns.nn, p.h, p.kernel, p.period, s.tmp)
         s.rho[:] = s.tmp
         self._eos()
 
@@ -261,29 +214,32 @@ class Solver:
             setattr(self, k, scalars[k])
         self.limiter_counts = dict(scalars["limiter_counts"])
 
+    def _limit(self):
+        s, p = self.state, self.prm
+        return step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind, p.h, p.cfl, self.criterion,
+                          self._nu_max())
+
     def step(self):
         s = self.state
-        half_skin = 0.5 * self.d.skin
+        half_skin = 0.5 * self.prm.skin
         if self.moved + self.expect >= half_skin:
             self.prepare()
-        if self.filter != "none" and self.step_no > 0 and self.step_no % self.filter_every == 0:
+        if self.terms.filter != "none" and self.step_no > 0 and self.step_no % self.prm.filter_every == 0:
             self.apply_filter()
         s.save_level()
         self._correct()
         self._rates()
-        dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
-                                          self.h, self.cfl, self.criterion, self._nu_max())
+        dt, which, who, umax = self._limit()
         if self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
             self.prepare()
             s.save_level()
             self._correct()                     # the particles were permuted
             self._rates()
-            dt, which, who, umax = step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind,
-                                              self.h, self.cfl, self.criterion, self._nu_max())
-        if not dt >= self.dt_min:
+            dt, which, who, umax = self._limit()
+        if not dt >= self.prm.dt_min:
             pid = int(s.id[who]) if who >= 0 else -1
             raise InstabilityError(self.step_no, self.t, pid, "time step dt", float(dt),
-                                   f"below the floor {self.dt_min:.3g} s = time.dt_floor x first dt; "
+                                   f"below the floor {self.prm.dt_min:.3g} s = time.dt_floor x first dt; "
                                    f"limited by the {LIMITER_NAMES[which]} criterion", t_last_good=self.t)
         self.limiter_counts[LIMITER_NAMES[which]] += 1
         half = 0.5 * dt
@@ -297,7 +253,7 @@ class Solver:
             damp(s.x, s.u, s.v, s.kind, start, end, rate, dt)
         umax_half = max_rate(s.xu, s.xv)
         self.moved += dt * umax_half
-        if self.shifting:
+        if self.terms.shifting:
             self._shift(dt)
         if self.period > 0.0:
             wrap_x(s.x, self.xmin, self.period)
@@ -306,5 +262,3 @@ class Solver:
         self.t += dt
         self.step_no += 1
         return dt
-
-

@@ -34,6 +34,7 @@ import numpy as np
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_w
+from wcsph.engine.kinds import FLUID
 
 HALF = 0.5
 STEPS_PER_H = 8
@@ -68,14 +69,14 @@ def _column(x, y, vol, kind, xp, h):
     """The fluid particles within 2h of the vertical line x = xp, and their number."""
     n = 0
     for i in range(x.shape[0]):
-        if kind[i] == 0 and abs(x[i] - xp) < 2.0 * h:
+        if kind[i] == FLUID and abs(x[i] - xp) < 2.0 * h:
             n += 1
     cx = np.empty(n)
     cy = np.empty(n)
     cv = np.empty(n)
     k = 0
     for i in range(x.shape[0]):
-        if kind[i] == 0 and abs(x[i] - xp) < 2.0 * h:
+        if kind[i] == FLUID and abs(x[i] - xp) < 2.0 * h:
             cx[k] = x[i]
             cy[k] = y[i]
             cv[k] = vol[i]
@@ -127,7 +128,7 @@ def connected_surface(x, y, vol, kind, xp, h, kernel, bed):
         if abs(x[i] - xp) < 2.0 * h:
             cx[k], cy[k], cv[k] = x[i], y[i], vol[i]
             k += 1
-            if kind[i] == 0 and y[i] < bed + 2.0 * h:
+            if kind[i] == FLUID and y[i] < bed + 2.0 * h:
                 wet = True
     if not wet:
         return np.nan
@@ -151,7 +152,7 @@ def mass_depth(x, kind, m, xp, w, rho0):
     found = False
     inv_w = 1.0 / w
     for i in range(x.shape[0]):
-        if kind[i] == 0:
+        if kind[i] == FLUID:
             q = abs(x[i] - xp) * inv_w
             if q < 1.0:
                 found = True
@@ -176,7 +177,7 @@ def crest_near(x, y, vol, kind, x_top, h, kernel, dx):
     """
     n = int(np.ceil(8.0 * h / dx))
     xs = x_top + np.arange(-n, n + 1) * 0.25 * dx
-    near = np.flatnonzero((kind == 0) & (np.abs(x - x_top) < 4.0 * h + 0.25 * n * dx))  # one pass, not 2n + 1
+    near = np.flatnonzero((kind == FLUID) & (np.abs(x - x_top) < 4.0 * h + 0.25 * n * dx))  # one pass, not 2n + 1
     eta = surface_along(x[near], y[near], vol[near], kind[near], xs, h, kernel)
     if not np.isfinite(eta).any():
         return np.nan, np.nan
@@ -195,6 +196,6 @@ def bed_under(state, xp, dx):
     """The top of the wall particles under xp (within dx of it, below the lowest fluid particle there): where a
     connected gauge starts stepping up."""
     near = np.abs(state.x - xp) < dx
-    fluid_low = state.y[near & (state.kind == 0)].min() if np.any(near & (state.kind == 0)) else np.inf
-    below = near & (state.kind != 0) & (state.y < fluid_low)
+    fluid_low = state.y[near & (state.kind == FLUID)].min() if np.any(near & (state.kind == FLUID)) else np.inf
+    below = near & (state.kind != FLUID) & (state.y < fluid_low)
     return float(state.y[below].max()) if below.any() else np.nan

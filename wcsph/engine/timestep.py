@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from wcsph.engine._jit import njit
+from wcsph.engine.kinds import FLUID
 
 #: deck ``time.dt_criterion`` -> internal id
 CRITERIA = {"monaghan": 0, "courant": 1}
@@ -35,7 +36,7 @@ def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion, nu_max):
         s = xu[a] * xu[a] + xv[a] * xv[a]   # every particle: a paddle moves too
         if s > umax2:
             umax2 = s
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             continue
         if criterion == 0:
             f = math.sqrt(ax[a] * ax[a] + ay[a] * ay[a])

@@ -8,13 +8,14 @@ constants made explicit, which wcsph writes as ``resolved.toml``.
 """
 import math
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from wcsph.deck.model import Block, Deck, Polyline, StillWater, Tank
 from wcsph.engine.boundaries.wavemakers import make_law
 from wcsph.engine.kernels import KERNELS
+from wcsph.engine.kinds import FLUID, PADDLE, WALL
 from wcsph.engine.physics.eos import density_from_pressure, tait_B
 from wcsph.engine.state import State
 from wcsph.engine.timestep import first_step_estimate
@@ -24,6 +25,7 @@ from wcsph.scene import geometry, setup_checks
 from wcsph.scene.gauge_setup import check_mass_gauges
 from wcsph.scene.geometry_checks import check_particles, overlap_problems
 from wcsph.scene.paddle_checks import check_wavemaker
+from wcsph.scene.params import engine_records
 
 #: neighbour-list skin as a fraction of h (covers the motion between the two RHS of a step)
 SKIN = 0.4
@@ -54,6 +56,8 @@ class Derived:
     mass_fluid: float
     domain: list = field(default_factory=list)
     wavemaker: dict = field(default_factory=dict)
+    #: the wavemaker's law, built once here (the solver, the checks and the gauges use this one); not written
+    law: object = field(default=None, repr=False, compare=False)
 
     @property
     def g(self):
@@ -174,7 +178,7 @@ def derive(deck: Deck, deck_dir=".") -> Derived:
         eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
         steps_estimate=steps, n_fluid=n_fluid, n_boundary=n_wall,
         n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
-        wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {},
+        wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {}, law=law,
     )
 
 
@@ -313,6 +317,13 @@ class Scene:
     state: State
     warnings: list
     deck_dir: str = "."
+    terms: object = None       # engine/params.Terms: which terms the RHS holds
+    params: object = None      # engine/params.Params: every number the kernels get
+    damping: tuple = ()        # (x start, x end, rate) of each [[damping]] zone
+
+    @property
+    def law(self):
+        return self.derived.law
 
 
 def build(deck: Deck, deck_dir=".") -> Scene:
@@ -336,11 +347,11 @@ def build(deck: Deck, deck_dir=".") -> Scene:
         top = _column_top(x, rects[i][1][1], rects, dx)
         p = rho0 * g * (top - y) if b.hydrostatic else np.zeros_like(y)
         xs.append(x), ys.append(y), rhos.append(density_from_pressure(p, rho0, d.B, d.gamma))
-        vols.append(np.full(x.shape, dx * dx) if area is None else area), kinds.append(np.zeros(x.shape, np.int8))
+        vols.append(np.full(x.shape, dx * dx) if area is None else area), kinds.append(np.full(x.shape, FLUID, np.int8))
     origin = [_fluid_rect(deck.fluid[0], deck)[i][0] for i in (0, 1)] if deck.fluid else None  # the fluid's lattice
     lines, labels = _labelled_lines(deck)
     placed = []
-    for line, label, code in zip(lines, labels, [1] * len(walls) + [2] * len(_paddle_lines(deck))):
+    for line, label, code in zip(lines, labels, [WALL] * len(walls) + [PADDLE] * len(_paddle_lines(deck))):
         x, y, area = geometry.wall_points(line, dx, deck.boundaries.layers, deck.boundaries.layout, origin)
         if deck.domain is not None and deck.domain.periodic_x:
             x, y, area = geometry.wrap_periodic(x, y, area, deck.domain.x, dx)
@@ -358,11 +369,13 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     kind = np.concatenate(kinds)
     n = x.shape[0]
     state = State(x=x, y=y, u=np.zeros(n), v=np.zeros(n), rho=rho, m=rho * vol, kind=kind, id=np.arange(n))
-    d.n_fluid = int(np.count_nonzero(kind == 0))
+    d.n_fluid = int(np.count_nonzero(kind == FLUID))
     d.n_boundary = n - d.n_fluid
     d.n_particles = n
     check_mass_gauges(deck, d, state)
-    return Scene(deck, d, state, warnings, str(deck_dir))
+    terms, params = engine_records(deck, d)
+    damping = tuple((z.x[0], z.x[1], z.rate) for z in deck.damping)
+    return Scene(deck, d, state, warnings, str(deck_dir), terms, params, damping)
 
 
 def resolved(deck: Deck, d: Derived) -> dict:
@@ -370,6 +383,9 @@ def resolved(deck: Deck, d: Derived) -> dict:
     data = deck.model_dump(mode="python", exclude_none=True)
     if d.wavemaker.get("file"):
         data["wavemaker"]["path"] = d.wavemaker["file"]  # absolute, so resolved.toml runs from anywhere
-    data["derived"] = {k: v for k, v in asdict(d).items()}
+    data["derived"] = {f.name: getattr(d, f.name) for f in fields(d) if f.name != "law"}
     data["derived"]["kernel_id"] = KERNELS[deck.physics.kernel.kind]
+    terms, params = engine_records(deck, d)
+    data["derived"]["terms"] = terms._asdict()      # what the compiled RHS holds
+    data["derived"]["params"] = params._asdict()    # every number the kernels get
     return data

@@ -5,8 +5,8 @@ moved: ``setup_checks.gauge_positions`` refuses one outside the domain or behind
 import numpy as np
 
 from wcsph.engine.kernels import KERNELS
+from wcsph.engine.kinds import FLUID
 from wcsph.errors import DeckError
-from wcsph.scene import geometry
 
 
 def check_mass_gauges(deck, d, state):
@@ -16,7 +16,7 @@ def check_mass_gauges(deck, d, state):
     kernel surface at x must exist."""
     from wcsph.engine.surface import bed_under, column_surface
 
-    fl = state.kind == 0
+    fl = state.kind == FLUID
     fluid_x = np.sort(state.x[fl])
     stroke = (d.wavemaker or {}).get("stroke")
     bad = []

@@ -27,7 +27,7 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
     xmin, xmax, ymin, ymax = d.domain
     s = d.dx if deck.boundaries.layout == "lattice" else 0.5 * d.dx
     back = deck.boundaries.layers * s + d.dx
-    law = make_law(w, d.g, deck_dir)
+    law = d.law if d.law is not None else make_law(w, d.g, deck_dir)
     lo, hi = law.swept()
     start = law.at(0.0)[0]  # the paddle is built at x0 (upright) and moves by the law from its first instant
     shift = start if law.motion == "piston" else (w.y[1] - w.y[0]) * math.sin(start)

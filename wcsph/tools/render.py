@@ -19,11 +19,11 @@ from pathlib import Path
 import numpy as np
 
 from wcsph.deck.load import tomllib  # tomli on Python 3.10
+from wcsph.engine.kinds import FLUID
 from wcsph.errors import MISSING, DeckError
 from wcsph.io.atomic import replace_atomic
 from wcsph.tools.render_options import FIELDS, check_options, check_window
 
-FLUID, WALL, PADDLE = 0, 1, 2
 WALL_COLOUR = "#9a9a9a"
 FONT = "times"  # VTK's "arial" draws [ ] like ( ), which would hide the units' brackets
 

@@ -21,9 +21,8 @@ import numpy as np
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.boundaries import waves
+from wcsph.engine.kinds import PADDLE
 from wcsph.errors import DeckError
-
-PADDLE = 2
 
 
 class Law:

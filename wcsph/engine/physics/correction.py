@@ -33,28 +33,45 @@ import math
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_wf
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
-from wcsph.engine.physics.diffusion import DET_MIN
+from wcsph.engine.physics.gradients import moment_add, regular
 
 #: deck ``physics.gradient_correction.kind`` values
 KINDS = ("none", "kgc")
 
 
+@njit(inline="always")
+def blended_inverse(mxx, mxy, myy, gamma, lo, hi):
+    """L = I + s (M^-1 - I), s = clip((gamma - lo) / (hi - lo), 0, 1); L = I where M is singular."""
+    s = (gamma - lo) / (hi - lo)
+    if s <= 0.0:
+        return 1.0, 0.0, 1.0
+    det, ok = regular(mxx, mxy, myy)
+    if not ok:
+        return 1.0, 0.0, 1.0
+    s = min(s, 1.0)
+    return 1.0 + s * (myy / det - 1.0), -s * mxy / det, 1.0 + s * (mxx / det - 1.0)
+
+
 @njit(parallel=True)
-def correction_matrix(x, y, rho, m, kind, nbr, nn, h, kernel, period, lo, hi, lxx, lxy, lyy):
-    """L_a of every particle, blended to the identity by the kernel's completeness (module docstring)."""
+def correction_matrix(st, nl, prm, out):
+    """L_a of every particle into ``out`` = (lxx, lxy, lyy), blended to the identity by the kernel's
+    completeness (module docstring); ``st``: ``state.Arrays``, ``nl``: (nbr, nn), ``prm``: ``params.Params``."""
+    x, y, rho, m, kind = st.x, st.y, st.rho, st.m, st.kind
+    nbr, nn = nl[0], nl[1]
+    lxx, lxy, lyy = out[0], out[1], out[2]
+    h, period, kernel, lo, hi = prm.h, prm.period, prm.kernel, prm.kgc_lo, prm.kgc_hi
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
     w_self, _ = kernel_wf(kernel, 0.0, h)
     for a in prange(x.shape[0]):
-        lxx[a] = 1.0
-        lxy[a] = 0.0
-        lyy[a] = 1.0
-        if kind[a] != 0:
+        if kind[a] != FLUID:
+            lxx[a] = 1.0
+            lxy[a] = 0.0
+            lyy[a] = 1.0
             continue
-        mxx = 0.0
-        mxy = 0.0
-        myy = 0.0
+        mxx = mxy = myy = 0.0
         gamma = m[a] / rho[a] * w_self
         for k in range(nn[a]):
             b = nbr[a, k]
@@ -66,18 +83,5 @@ def correction_matrix(x, y, rho, m, kind, nbr, nn, h, kernel, period, lo, hi, lx
             w, f = kernel_wf(kernel, math.sqrt(r2) * inv_h, h)
             vb = m[b] / rho[b]
             gamma += vb * w
-            # (r_b - r_a) (x) grad_a W = -f r_ab (x) r_ab: symmetric, positive semi-definite
-            mxx -= vb * f * dx * dx
-            mxy -= vb * f * dx * dy
-            myy -= vb * f * dy * dy
-        s = (gamma - lo) / (hi - lo)
-        if s <= 0.0:
-            continue
-        det = mxx * myy - mxy * mxy
-        scale = mxx + myy
-        if not (scale > 0.0 and det > DET_MIN * scale * scale):
-            continue
-        s = min(s, 1.0)
-        lxx[a] = 1.0 + s * (myy / det - 1.0)
-        lxy[a] = -s * mxy / det
-        lyy[a] = 1.0 + s * (mxx / det - 1.0)
+            mxx, mxy, myy = moment_add(mxx, mxy, myy, vb * f, dx, dy)
+        lxx[a], lxy[a], lyy[a] = blended_inverse(mxx, mxy, myy, gamma, lo, hi)

@@ -14,6 +14,7 @@ zone's edge (a sudden rate would itself reflect).  Positions and densities are l
 import math
 
 from wcsph.engine._jit import njit, prange
+from wcsph.engine.kinds import FLUID
 
 
 @njit(parallel=True)
@@ -21,7 +22,7 @@ def damp(x, u, v, kind, start, end, rate, dt):
     """Relax the velocity of the fluid particles in the zone [start, end] (see the module text)."""
     inv = 1.0 / (end - start)
     for a in prange(x.shape[0]):
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             continue
         s = (x[a] - start) * inv
         if s <= 0.0:

@@ -15,7 +15,7 @@ with the renormalised gradient (Randles & Libersky 1996) over the fluid neighbou
 
     <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab,   L_a = [sum_b V_b (r_b - r_a) (x) grad_a W_ab]^-1
 
-which ``density_gradient`` computes in its own neighbour pass before each RHS evaluation
+which ``density_gradient`` computes (``gradients.py``'s sums) in its own neighbour pass before each RHS evaluation
 (``gradient = "exact"``), or the RHS pass sums it for the next evaluation, half a time step
 later (``"lagged"``, the default: no second pass, as the lagged SPS stress).  It is exact for
 a linear field, and zero where L_a is singular (fewer than two non-collinear neighbours),
@@ -26,32 +26,60 @@ import math
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_wf
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
+from wcsph.engine.physics.gradients import difference_add, moment_add, solve_gradient
 
-#: deck ``physics.density_diffusion.kind`` values
-KINDS = ("none", "molteni", "fourtakas", "antuono")
+#: deck ``physics.density_diffusion.kind`` values -> the id ``rhs.py`` specialises on
+PSI = {"none": 0, "molteni": 1, "fourtakas": 2, "antuono": 3}
+KINDS = tuple(PSI)
 
-DET_MIN = 1e-2   # det(L^-1) / trace(L^-1)^2 below this (1/4 for a full support): treated as singular
+
+@njit(inline="always")
+def diffusion(ddt, mb, rhob, psi, f):
+    """2 delta h c0 (m_b/rho_b) psi_ab F_ab: the pair's diffusive density rate (``ddt = 2 delta h c0``)."""
+    return ddt * mb / rhob * psi * f
+
+
+@njit(inline="always")
+def psi_molteni(rhoa, rhob):
+    """psi_ab = rho_a - rho_b (Molteni & Colagrossi 2009)."""
+    return rhoa - rhob
+
+
+@njit(inline="always")
+def psi_fourtakas(rhoa, rhob, hgx, hgy, dx, dy):
+    """psi_ab = rho_a - rho_b - (rho0/c0^2) g . r_ab, with (hgx, hgy) = (rho0/c0^2) g (Fourtakas et al. 2019)."""
+    return rhoa - rhob - (hgx * dx + hgy * dy)
+
+
+@njit(inline="always")
+def psi_antuono(rhoa, rhob, gsumx, gsumy, dx, dy):
+    """psi_ab = rho_a - rho_b - (<grad rho>_a + <grad rho>_b) . r_ab / 2, given the pair sum of the renormalised
+    gradients (Antuono et al. 2010)."""
+    return rhoa - rhob - 0.5 * (gsumx * dx + gsumy * dy)
 
 
 @njit(parallel=True)
-def density_gradient(x, y, rho, m, kind, nbr, nn, h, kernel, period, grx, gry):
+def density_gradient(st, nl, prm, out):
+    """The renormalised density gradient of every fluid particle over its fluid neighbours into ``out`` =
+    (grx, gry); 0 on boundaries and where the moment matrix is singular."""
+    x, y, rho, m, kind = st.x, st.y, st.rho, st.m, st.kind
+    nbr, nn = nl[0], nl[1]
+    grx, gry = out[0], out[1]
+    h, period, kernel = prm.h, prm.period, prm.kernel
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
     for a in prange(x.shape[0]):
         grx[a] = 0.0
         gry[a] = 0.0
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             continue
         rhoa = rho[a]
-        mxx = 0.0
-        mxy = 0.0
-        myy = 0.0
-        sx = 0.0
-        sy = 0.0
+        mxx = mxy = myy = sx = sy = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
-            if kind[b] != 0:
+            if kind[b] != FLUID:
                 continue
             dx = min_image(x[a] - x[b], period)
             dy = y[a] - y[b]
@@ -60,21 +88,6 @@ def density_gradient(x, y, rho, m, kind, nbr, nn, h, kernel, period, grx, gry):
                 continue
             _, f = kernel_wf(kernel, math.sqrt(r2) * inv_h, h)
             vf = m[b] / rho[b] * f
-            # (r_b - r_a) (x) grad_a W = -f r_ab (x) r_ab: symmetric, positive semi-definite
-            mxx -= vf * dx * dx
-            mxy -= vf * dx * dy
-            myy -= vf * dy * dy
-            drb = rho[b] - rhoa
-            sx += vf * drb * dx
-            sy += vf * drb * dy
+            mxx, mxy, myy = moment_add(mxx, mxy, myy, vf, dx, dy)
+            sx, sy = difference_add(sx, sy, vf, rho[b] - rhoa, dx, dy)
         grx[a], gry[a] = solve_gradient(mxx, mxy, myy, sx, sy)
-
-
-@njit
-def solve_gradient(mxx, mxy, myy, sx, sy):
-    """L s for the symmetric moment matrix [[mxx, mxy], [mxy, myy]] = L^-1; (0, 0) where it is singular."""
-    det = mxx * myy - mxy * mxy
-    scale = mxx + myy
-    if scale > 0.0 and det > DET_MIN * scale * scale:
-        return (myy * sx - mxy * sy) / det, (mxx * sy - mxy * sx) / det
-    return 0.0, 0.0

@@ -19,6 +19,7 @@ import math
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_w
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
 
 #: deck ``physics.density_filter.kind`` values
@@ -32,7 +33,7 @@ def shepard(x, y, rho, m, kind, nbr, nn, h, kernel, period, rho_new):
     w0 = kernel_w(kernel, 0.0, h)
     support2 = 4.0 * h * h
     for a in prange(x.shape[0]):
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             rho_new[a] = rho[a]
             continue
         num = m[a] * w0
@@ -57,7 +58,7 @@ def mls(x, y, rho, m, kind, nbr, nn, h, kernel, period, rho_new, fallback):
     inv_h = 1.0 / h
     for a in prange(x.shape[0]):
         fallback[a] = 0
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             rho_new[a] = rho[a]
             continue
         va = m[a] / rho[a] * w0

@@ -33,6 +33,7 @@ import math
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_wf
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
 
 #: deck ``physics.shifting.kind`` values
@@ -53,7 +54,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
         near[a] = 0.0
         gcx[a] = gcy[a] = gwx[a] = gwy[a] = 0.0
         div_r[a] = 2.0       # boundary particles: never the surface
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             continue
         d_r = 0.0
         cx = 0.0
@@ -71,7 +72,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
                 continue
             _, f = kernel_wf(kernel, math.sqrt(r2) * inv_h, h)
             vf = m[b] / rho[b] * f
-            if kind[b] == 0:
+            if kind[b] == FLUID:
                 cx += vf * dx
                 cy += vf * dy
             else:
@@ -84,11 +85,11 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
         gwy[a] = wy
         div_r[a] = d_r
     for a in prange(n):      # near: on the free surface or within its support, marked from the few surface particles
-        if kind[a] == 0 and div_r[a] < threshold:
+        if kind[a] == FLUID and div_r[a] < threshold:
             near[a] = 1.0
             for k in range(nn[a]):
                 b = nbr[a, k]
-                if kind[b] == 0:
+                if kind[b] == FLUID:
                     dx = min_image(x[a] - x[b], period)
                     dy = y[a] - y[b]
                     if dx * dx + dy * dy < support2:
@@ -96,7 +97,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
     for a in prange(n):
         sx[a] = 0.0
         sy[a] = 0.0
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             continue
         d = coef * h * math.sqrt(u[a] * u[a] + v[a] * v[a]) * dt
         ax = -d * gcx[a]

@@ -6,8 +6,10 @@ SPS stress (Gotoh et al. 2001; Dalrymple & Rogers 2006), Favre-averaged, per uni
     tau_ij / rho = 2 nu_t (S_ij - S_kk delta_ij / 3) - (2/3) C_I Delta^2 |S|^2 delta_ij      [m^2/s^2]
     nu_t = (C_s Delta)^2 |S|,  |S| = sqrt(2 S_ij S_ij),  S_ij = (du_i/dx_j + du_j/dx_i) / 2
 with the SPH velocity gradient du_i/dx_j|_a = sum_b (m_b/rho_b) (u_b - u_a)_i (grad_a W_ab)_j,
-and the SPS acceleration  sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab  (in the RHS loop).
+and the SPS acceleration  sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab  (``sps_divergence``).
 C_s = 0.12 (Smagorinsky), C_I = 0.0066 (Blin et al.), Delta = dx (the paper) by default.
+
+The laminar term is in ``viscosity.py``.
 
 One neighbour pass, not two.  The acceleration of a needs tau_b of every
 neighbour, which needs every neighbour's velocity gradient first: done exactly,
@@ -31,7 +33,9 @@ import math
 
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kernels import kernel_f
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.neighbors import min_image
+from wcsph.engine.physics.gradients import velocity_gradient_add
 
 #: deck ``physics.viscosity.kind`` values handled here
 KINDS = ("laminar_sps",)
@@ -50,21 +54,30 @@ def tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2):
     return 2.0 * nt * (sxx - tr) - iso, 2.0 * nt * sxy, 2.0 * nt * (syy - tr) - iso, nt
 
 
+@njit(inline="always")
+def sps_divergence(mb, f, sxx, sxy, syy, dx, dy):
+    """m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab, given the pair sums ``s = tau_a/rho_a^2 + tau_b/rho_b^2``
+    (Dalrymple & Rogers 2006)  [m/s^2]."""
+    return mb * f * (sxx * dx + sxy * dy), mb * f * (sxy * dx + syy * dy)
+
+
 @njit(parallel=True)
-def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, period, txx, txy, tyy):
-    """tau / rho^2 (xx, xy, yy) of every particle from its SPH velocity gradient now (0 on boundaries)."""
+def strain(st, nl, prm, out):
+    """tau / rho^2 (xx, xy, yy) of every particle into ``out`` from its SPH velocity gradient now (0 on
+    boundaries); ``st``: ``state.Arrays``, ``nl``: (nbr, nn), ``prm``: ``params.Params``."""
+    x, y, u, v, rho, m, kind = st.x, st.y, st.u, st.v, st.rho, st.m, st.kind
+    nbr, nn = nl[0], nl[1]
+    txx, txy, tyy = out[0], out[1], out[2]
+    h, period, kernel, cs_delta2, ci_delta2 = prm.h, prm.period, prm.kernel, prm.cs_delta2, prm.ci_delta2
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
     for a in prange(x.shape[0]):
-        if kind[a] != 0:
+        if kind[a] != FLUID:
             txx[a] = 0.0
             txy[a] = 0.0
             tyy[a] = 0.0
             continue
-        dudx = 0.0
-        dudy = 0.0
-        dvdx = 0.0
-        dvdy = 0.0
+        dudx = dudy = dvdx = dvdy = 0.0
         for k in range(nn[a]):
             b = nbr[a, k]
             dx = min_image(x[a] - x[b], period)
@@ -73,12 +86,8 @@ def strain(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, cs_delta2, ci_delta2, p
             if r2 >= support2:
                 continue
             vb = m[b] / rho[b] * kernel_f(kernel, math.sqrt(r2) * inv_h, h)   # grad_a W_ab = f r_ab
-            du = u[b] - u[a]
-            dv = v[b] - v[a]
-            dudx += vb * du * dx
-            dudy += vb * du * dy
-            dvdx += vb * dv * dx
-            dvdy += vb * dv * dy
+            dudx, dudy, dvdx, dvdy = velocity_gradient_add(dudx, dudy, dvdx, dvdy, vb, u[b] - u[a], v[b] - v[a],
+                                                           dx, dy)
         t_xx, t_xy, t_yy, _ = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)
         inv_rho = 1.0 / rho[a]
         txx[a] = t_xx * inv_rho

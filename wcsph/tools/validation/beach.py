@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wcsph.engine.kinds import FLUID
+
 ROOT = Path(__file__).resolve().parents[3]
 DECK = ROOT / "decks" / "solitary_beach.toml"
 
@@ -35,7 +37,7 @@ def _frame_state(vtu):
     import meshio
 
     m = meshio.read(vtu)
-    fl = m.point_data["kind"] == 0
+    fl = m.point_data["kind"] == FLUID
     return m.points[fl, 0], m.points[fl, 1]
 
 
@@ -213,7 +215,7 @@ def jet_tip(run_dir, deck, res):
         if t < res["t_b"] - 1e-9:
             continue
         m = meshio.read(run_dir / f)
-        fl = m.point_data["kind"] == 0
+        fl = m.point_data["kind"] == FLUID
         x, y = m.points[fl, 0], m.points[fl, 1]
         u = m.point_data["velocity"][fl, 0]
         i = int(np.argmax(np.where(x > w.x0 + 0.5, y, -np.inf)))

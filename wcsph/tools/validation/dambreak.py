@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wcsph.engine.kinds import FLUID
+
 ROOT = Path(__file__).resolve().parents[3]
 DECK = ROOT / "decks" / "dam_break_martin_moyce.toml"
 RESOLUTIONS = {20: False, 33: False, 50: True, 100: False}  # a/dx -> the paper's (frames kept)
@@ -174,7 +176,7 @@ def _snapshots(run_dir, path):
     fig, axes = plt.subplots(2, 2, figsize=(8, 4.6), dpi=120, sharex=True, sharey=True)
     for ax, (t, f) in zip(axes.ravel(), picks):
         m = meshio.read(run_dir / f)
-        fl = m.point_data["kind"] == 0
+        fl = m.point_data["kind"] == FLUID
         sc = ax.scatter(m.points[fl, 0], m.points[fl, 1], c=m.point_data["pressure"][fl], s=0.3, cmap="viridis",
                         vmin=0, vmax=1200)
         w = ~fl

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wcsph.engine.kinds import FLUID
+
 ROOT = Path(__file__).resolve().parents[3]
 DECK = ROOT / "decks" / "solitary_piston.toml"
 
@@ -45,7 +47,7 @@ def surface_profile(vtu, deck, level, x_range, method="kernel"):
         vol = np.full(x.shape, dx * dx)
         eta = surface_along(x, y, vol, kind, xs, deck.particles.h_over_dx * dx, KERNELS[deck.physics.kernel.kind])
         return xs, eta - level
-    fl = kind == 0
+    fl = kind == FLUID
     x, y = m.points[fl, 0], m.points[fl, 1]
     order = np.argsort(x)
     x, y = x[order], y[order]

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from wcsph.deck.load import read_toml, validate
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.physics.eos import density_from_pressure
 from wcsph.engine.solver import Solver
 from wcsph.engine.state import FIELD_NAMES, State
@@ -91,7 +92,7 @@ def impose(scene, H, h0, bed, x_c, fill="rows"):
     particles stretched by (h0 + eta) / h0 (40 % taller spacing under an H0/h0 = 0.4 crest)."""
     s, d = scene.state, scene.derived
     f = {name: getattr(s, name).copy() for name in FIELD_NAMES}
-    fluid = f["kind"] == 0
+    fluid = f["kind"] == FLUID
     if fill == "rows":
         cols = np.unique(np.round(f["x"][fluid] / (1e-6 * d.dx))) * (1e-6 * d.dx)
         depth = h0 + H / np.cosh(rayleigh_k(H, h0) * (cols - x_c)) ** 2
@@ -103,7 +104,7 @@ def impose(scene, H, h0, bed, x_c, fill="rows"):
         f = {name: np.concatenate([new.get(name, np.zeros(xc_.size, f[name].dtype)), f[name][~fluid]])
              for name in FIELD_NAMES}
         f["id"] = np.arange(f["x"].size)
-        fluid = f["kind"] == 0
+        fluid = f["kind"] == FLUID
         vol_fluid = np.concatenate([dz * d.dx, np.zeros((~fluid).sum())])
     else:
         stretch = np.where(fluid, 1.0 + H / np.cosh(rayleigh_k(H, h0) * (f["x"] - x_c)) ** 2 / h0, 1.0)
@@ -194,7 +195,7 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
     while True:
         s = solver.state
         if not track or solver.t >= track[-1][0] + sample - 1e-12:
-            fl = s.kind == 0
+            fl = s.kind == FLUID
             eta = prof.of(s.x[fl], s.m[fl] / s.rho[fl]) - h0
             eta[prof.x < s.x[fl].min() + 2 * prof.hs] = np.nan   # the end wall or paddle: the kernel cut by it
             x_th = x_c0 + c_th * solver.t if start == "initial" else x_paddle + c_th * solver.t - d.wavemaker["lam"]
