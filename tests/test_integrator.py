@@ -1,8 +1,8 @@
-"""The predictor-corrector kernels: second order on an ODE, and the fused pass equals its parts."""
+"""The integrators' kernels: second order on an ODE, and the fused pass equals its parts."""
 import numpy as np
 import pytest
 
-from wcsph.engine.integrators import advance, extrapolate, finish, half_step
+from wcsph.engine.integrators import advance, extrapolate, finish, half_step, verlet
 
 
 def _pc_solve(dt, t_end=1.0):
@@ -49,3 +49,45 @@ def test_fused_advance_and_finish_match_the_generic_update():
     finish(*lvl, kind, False, rho0, B, gamma, c0, *fin)
     for q0, qh, q in zip(lvl, out[:5], fin[:5]):
         assert np.array_equal(q, 2 * qh - q0)
+
+
+def _verlet_solve(dt, every, t_end=1.0):
+    """x'' = -x for particles at x = 1 .. 1.3, through the Verlet kernel as the solver calls it (rates at n, the
+    corrective step at step 0 and every ``every``); densities ride along with a constant rate."""
+    n = 4
+    x = np.linspace(1.0, 1.3, n)
+    y, u, v = np.zeros(n), np.zeros(n), np.zeros(n)
+    rho = np.full(n, 1000.0)
+    u1, v1, rho1 = u.copy(), v.copy(), rho.copy()
+    kind = np.zeros(n, np.int8)
+    p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(int(round(t_end / dt))):
+        ax, ay, drho = -x.copy(), np.zeros(n), np.full(n, 2.0)
+        verlet(x, y, u, v, rho, u1, v1, rho1, u.copy(), v.copy(), ax, ay, drho, dt, k % every == 0, kind, True,
+               1000.0, 2e4, 7.0, 10.0, p, c, pr2)
+    return x, u, rho
+
+
+@pytest.mark.parametrize("every", [1, 40])
+def test_verlet_converges_and_tracks_a_linear_density(every):
+    """Every step corrective (every = 1) is first order, as it must be; with the leapfrog in between (every = 40,
+    DualSPHysics' default) the error falls faster; the density's constant rate is integrated exactly."""
+    x0 = np.linspace(1.0, 1.3, 4)
+    dts = [0.02, 0.01, 0.005, 0.0025]
+    errs = []
+    for dt in dts:
+        x, u, rho = _verlet_solve(dt, every)
+        errs.append(max(np.abs(x - x0 * np.cos(1.0)).max(), np.abs(u + x0 * np.sin(1.0)).max()))
+        assert np.allclose(rho, 1000.0 + 2.0, rtol=1e-12)
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    if every == 1:
+        assert np.all(orders > 0.9) and np.all(orders < 1.2), orders
+    else:
+        assert np.all(orders > 1.3), orders
+        assert errs[-1] < 0.1 * _first_order_error(dts[-1])
+
+
+def _first_order_error(dt):
+    x, u, _ = _verlet_solve(dt, 1)
+    x0 = np.linspace(1.0, 1.3, 4)
+    return max(np.abs(x - x0 * np.cos(1.0)).max(), np.abs(u + x0 * np.sin(1.0)).max())

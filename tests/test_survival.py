@@ -43,12 +43,14 @@ def _assert_valid_folder(out):
 
 
 # laminar + SPS carries its lagged stress from step to step, Antuono's diffusion its lagged density
-# gradient: the checkpoint must hold them; the gradient correction carries nothing (it is rebuilt each step)
+# gradient, Verlet its level n-1: the checkpoint must hold them; the gradient correction carries nothing (it is
+# rebuilt each step)
 @pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}'],
                                        ["--set", 'physics.density_diffusion.kind="antuono"'],
                                        ["--set", 'physics.shifting.kind="fickian"'],
-                                       ["--set", 'physics.gradient_correction.kind="kgc"']],
-                         ids=["artificial", "laminar_sps", "antuono", "shifting", "kgc"])
+                                       ["--set", 'physics.gradient_correction.kind="kgc"'],
+                                       ["--set", 'time.integrator="verlet"', "--set", "time.verlet_every=7"]],
+                         ids=["artificial", "laminar_sps", "antuono", "shifting", "kgc", "verlet"])
 def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     straight, split = tmp_path / "straight", tmp_path / "split"
     small = [*SMALL, *viscosity]

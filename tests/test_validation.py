@@ -46,9 +46,12 @@ def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
     assert np.abs(s.u[fl]).max() < 0.02 * (9.81 * H) ** 0.5
 
 
-def test_coarse_dam_break_against_martin_moyce(tmp_path):
-    # a/dx = 20 (the paper's resolution is a/dx = 50: `make validate`)
-    deck = load_deck(DECKS / "dam_break_martin_moyce.toml", ["particles.dx=0.00285", "output.enabled=false"])
+@pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
+def test_coarse_dam_break_against_martin_moyce(tmp_path, integrator):
+    # a/dx = 20 (the paper's resolution is a/dx = 50: `make validate`); Verlet (one RHS per step) meets the goal
+    # the predictor-corrector meets
+    deck = load_deck(DECKS / "dam_break_martin_moyce.toml", ["particles.dx=0.00285", "output.enabled=false",
+                                                             f'time.integrator="{integrator}"'])
     info = run(build(deck), tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     _, d = read_csv(tmp_path / "surge_front.csv")

@@ -90,7 +90,11 @@ class Time(Model):
     t_end: Pos = Field(description="physical end time [s]")
     cfl: Annotated[float, Strict(), Field(ge=1e-3, le=10.0)] = Field(0.2, description="CFL coefficient, 0.001 to 10")
     dt_criterion: Literal["monaghan", "courant"] = "monaghan"
-    integrator: Literal["predictor_corrector"] = "predictor_corrector"
+    integrator: Literal["predictor_corrector", "verlet"] = Field(
+        "predictor_corrector", description="predictor_corrector: two RHS evaluations per step (the paper, SPHysics "
+        "2D); verlet: one per step, with a first-order step every verlet_every (DualSPHysics)")
+    verlet_every: Annotated[int, Strict(), Field(ge=1, le=1000)] = Field(
+        40, description="verlet: the corrective step's interval in steps (DualSPHysics: 40)")
     dt_floor: Annotated[float, Strict(), Field(gt=0.0, lt=1.0)] = Field(
         1e-3, description="stop if dt < dt_floor * (first-step estimate)")
     max_steps: Annotated[int, Strict(), Field(ge=1)] = Field(50_000_000, description="hard cap on steps")

@@ -57,3 +57,4 @@ class Params(NamedTuple):
     shift_cap: float
     hinge_x: float      # the wavemaker's hinge (flap) or reference point (piston) [m]
     hinge_y: float
+    verlet_every: int   # Verlet: a first-order corrective step every this many steps

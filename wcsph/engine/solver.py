@@ -6,7 +6,8 @@ The step, in the order it runs:
   2. every N steps, the density filter (MLS or Shepard) on fluid particles;
   3. the passes the chosen terms need before the RHS: the correction matrix (gradient correction, once
      per step, which both evaluations reuse), the exact SPS stress, the exact density gradient;
-  4. the integrator (``integrators.py``): the predictor-corrector makes two RHS evaluations per step;
+  4. the integrator (``integrators.py``): the predictor-corrector makes two RHS evaluations per step,
+     Verlet one;
   5. in each ``[[damping]]`` zone the fluid velocity relaxed towards rest (``physics/damping.py``); with
      shifting, the fluid particles shifted down the gradient of particle concentration
      (``physics/shifting.py``), then wrapped if periodic.
@@ -19,7 +20,7 @@ the RHS for them), ``Params`` (every number) and the wavemaker's law, all derive
 import numpy as np
 
 from wcsph.engine.boundaries.wavemakers import place
-from wcsph.engine.integrators import advance, finish, wrap_x
+from wcsph.engine.integrators import advance, finish, verlet, wrap_x
 from wcsph.engine.neighbors import Grid, NeighborSearch, gather
 from wcsph.engine.physics import filters
 from wcsph.engine.physics.correction import correction_matrix
@@ -50,6 +51,7 @@ class Solver:
         self.exact_stress = t.sps and t.sps_stress == "exact"
         self.exact_gradient = t.diffusion == "antuono" and t.gradient == "exact"
         self.lag_gradient = t.diffusion == "antuono" and t.gradient == "lagged"
+        self.verlet = t.integrator == "verlet"
         xmin, xmax, ymin, ymax = d.domain
         grid = Grid.covering(xmin, xmax, ymin, ymax, p.cell, t.periodic)
         self.search = NeighborSearch(grid, self.state.n, p.cell, columns=p.columns)
@@ -230,7 +232,7 @@ class Solver:
         self._correct()
         self._rates()
         dt, which, who, umax = self._limit()
-        if self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
+        if not self.verlet and self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
             self.prepare()
             s.save_level()
             self._correct()                     # the particles were permuted
@@ -242,22 +244,32 @@ class Solver:
                                    f"below the floor {self.prm.dt_min:.3g} s = time.dt_floor x first dt; "
                                    f"limited by the {LIMITER_NAMES[which]} criterion", t_last_good=self.t)
         self.limiter_counts[LIMITER_NAMES[which]] += 1
-        half = 0.5 * dt
-        self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
-        self._place(self.t + half)               # the wavemaker follows its law exactly
-        self._rates()                            # RHS at n + 1/2
-        self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
-        self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
-        self._place(self.t + dt)
+        if self.verlet:
+            p = self.prm
+            verlet(s.x, s.y, s.u, s.v, s.rho, s.u1, s.v1, s.rho1, s.xu, s.xv, s.ax, s.ay, s.drho, dt,
+                   self.step_no % p.verlet_every == 0, s.kind, self.terms.clamp, p.rho0, p.B, p.gamma, p.c0,
+                   s.p, s.c, s.pr2)
+            self._place(self.t + dt)
+            motion = dt * umax + 0.5 * dt * dt * max_rate(s.ax, s.ay)   # the step's displacement, bounded
+            umax_half = umax
+        else:
+            half = 0.5 * dt
+            self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
+            self._place(self.t + half)               # the wavemaker follows its law exactly
+            self._rates()                            # RHS at n + 1/2
+            self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
+            self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
+            self._place(self.t + dt)
+            umax_half = max_rate(s.xu, s.xv)
+            motion = dt * umax_half
         for start, end, rate in self.damping:     # numerical beaches: fluid velocity relaxed to rest
             damp(s.x, s.u, s.v, s.kind, start, end, rate, dt)
-        umax_half = max_rate(s.xu, s.xv)
-        self.moved += dt * umax_half
+        self.moved += motion
         if self.terms.shifting:
             self._shift(dt)
         if self.period > 0.0:
             wrap_x(s.x, self.xmin, self.period)
-        self.expect = 1.5 * dt * max(umax, umax_half)
+        self.expect = 1.5 * motion if self.verlet else 1.5 * dt * max(umax, umax_half)
         self.dt = dt
         self.t += dt
         self.step_no += 1

@@ -30,7 +30,9 @@ FIELD_NAMES = tuple(name for name, _ in FIELDS)
 #: permuted with FIELDS and held by checkpoints, not written as output
 STRESS = ("txx", "txy", "tyy")
 GRADIENT = ("grx", "gry")
-CARRIED = STRESS + GRADIENT
+#: Verlet's level n-1 (velocity and density), ``integrators.verlet``
+PREVIOUS = ("u1", "v1", "rho1")
+CARRIED = STRESS + GRADIENT + PREVIOUS
 
 #: the scratch copies of level n that ``save_level`` makes (the predictor-corrector's, and a stop's last good state)
 LEVEL_N = ("x0", "y0", "u0", "v0", "rho_n")

@@ -48,5 +48,6 @@ def engine_records(deck, d):
         columns=neighbour_columns(deck), cfl=float(deck.time.cfl), dt_min=deck.time.dt_floor * d.dt0,
         filter_every=int(ph.density_filter.every), shift_A=float(sh.A), shift_threshold=float(sh.threshold),
         shift_cap=float(sh.cap),
+        verlet_every=int(deck.time.verlet_every),
         hinge_x=float(w.x0) if w is not None else 0.0, hinge_y=float(w.y[0]) if w is not None else 0.0)
     return terms, params
