@@ -110,8 +110,7 @@ class Solver:
         correction_matrix(s.arrays(), (ns.nbr, ns.nn), self.prm, self._kgc)
 
     def _nu_max(self):
-        if self.terms.viscosity != "laminar":
-            return 0.0
+        """The largest kinematic viscosity, for the viscous time-step limit (nu0 is 0 unless a model has one)."""
         return self.prm.nu0 + (float(self.state.nu_t.max()) if self.terms.sps else 0.0)
 
     def _advance(self, half_dt):

@@ -1,8 +1,11 @@
 """``make bench``: speed of the solver on the dam break, output off.
 
-For about 5k, 20k and 80k particles it reports particle-steps/s (one
-predictor-corrector step, two RHS evaluations, counted once; median of 3
-repeats, timed once the column flows, from t = 0.03 s), the cost per particle-step relative to the smallest case (linearity),
+For about 5k, 20k and 80k particles it reports particle-steps/s of the
+predictor-corrector (two RHS evaluations per step, counted once), of Verlet
+(one) and of the plain-loop probe (``probe.py``, one RHS and a rebuild per
+step), all three in one process in alternating blocks (medians of 3, timed
+once the column flows, from t = 0.03 s); at 20k and 80k the same on one thread;
+the cost per particle-step relative to the smallest case (linearity),
 the cold compile time (empty numba cache), the start-up time of ``wcsph run``
 with a warm cache, peak memory per particle, and the 20k case under the
 threading policies on a quiet machine and with one core taken by a foreign
@@ -29,24 +32,35 @@ T_START = 0.03  # [s] measure in the flowing column (T = 0.56), not in the still
 
 
 def _measure(dx, steps, repeats=3, sets=()):
-    """In this process: (n, median particle-steps/s, all rates), timed after t = T_START."""
+    """In this process: the predictor-corrector, Verlet and the plain-loop probe (``probe.py``) on the same
+    particles, in alternating blocks of ``steps`` so that a change of load hits all three alike.  Returns a dict
+    of medians (particle-steps/s) and every block's rate, timed after t = T_START."""
     import wcsph  # noqa: F401
     from wcsph.deck.load import load_deck
     from wcsph.engine.solver import Solver
     from wcsph.scene.build import build
+    from wcsph.tools.probe import probe
 
-    deck = load_deck(DECK, [f"particles.dx={dx}", "output.enabled=false", *sets])
-    solver = Solver(build(deck))
-    n = solver.state.n
-    while solver.t < T_START:  # a fluid at rest never takes the viscosity's branches: flow first
-        solver.step()
-    rates = []
+    solvers = {}
+    for integ in ("predictor_corrector", "verlet"):
+        deck = load_deck(DECK, [f"particles.dx={dx}", "output.enabled=false", f'time.integrator="{integ}"', *sets])
+        scene = build(deck)
+        solvers[integ] = sv = Solver(scene)
+        while sv.t < T_START:  # a fluid at rest never takes the viscosity's branches: flow first
+            sv.step()
+    n = solvers["predictor_corrector"].state.n
+    st, prm = solvers["predictor_corrector"].state, scene.params
+    rates = {"predictor_corrector": [], "verlet": [], "probe": []}
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            solver.step()
-        rates.append(n * steps / (time.perf_counter() - t0))
-    return n, statistics.median(rates), rates
+        for integ, sv in solvers.items():
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                sv.step()
+            rates[integ].append(n * steps / (time.perf_counter() - t0))
+        rates["probe"].append(probe(st, prm.h, scene.derived.domain, prm.rho0, prm.B, prm.c0, prm.gy, steps=steps,
+                                    repeats=1)[0])
+    med = {k: statistics.median(v) for k, v in rates.items()}
+    return n, med, rates
 
 
 def _child(args):
@@ -56,8 +70,11 @@ def _child(args):
     import numba
 
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    print(json.dumps(dict(n=n, median=med, rates=rates, peak_rss=peak, threads=numba.get_num_threads(),
-                          layer=numba.threading_layer())))
+    print(json.dumps(dict(n=n, median=med["predictor_corrector"], rates=rates["predictor_corrector"],
+                          verlet=med["verlet"], verlet_rates=rates["verlet"], probe=med["probe"],
+                          probe_rates=rates["probe"], probe_ratio_pc=med["predictor_corrector"] / (0.5 * med["probe"]),
+                          probe_ratio_verlet=med["verlet"] / med["probe"], peak_rss=peak,
+                          threads=numba.get_num_threads(), layer=numba.threading_layer())))
 
 
 def _run_child(dx, steps, env=None, repeats=3):
@@ -251,9 +268,16 @@ def main(argv=None):
         r = _run_child(dx, steps[name])
         r["bytes_per_particle"] = (r["peak_rss"] - base) / r["n"]
         res["sizes"][name] = r
-        print(f"{name:>4}: n = {r['n']:6d}  {r['median'] / 1e6:6.2f} M particle-steps/s (median of 3: "
-              f"{', '.join(f'{x / 1e6:.2f}' for x in r['rates'])})  peak {r['bytes_per_particle']:.0f} B/particle",
-              flush=True)
+        print(f"{name:>4}: n = {r['n']:6d}  predictor-corrector {r['median'] / 1e6:6.2f}, Verlet {r['verlet'] / 1e6:6.2f},"
+              f" probe {r['probe'] / 1e6:6.2f} (one RHS) M particle-steps/s; core / probe: PC "
+              f"{r['probe_ratio_pc']:.2f} (against probe / 2), Verlet {r['probe_ratio_verlet']:.2f}; peak "
+              f"{r['bytes_per_particle']:.0f} B/particle", flush=True)
+        if name in ("20k", "80k"):
+            one = _run_child(dx, steps[name], env=dict(os.environ, NUMBA_NUM_THREADS="1"))
+            res["one_thread_" + name] = {k: one[k] for k in ("n", "median", "verlet", "probe", "probe_ratio_pc",
+                                                             "probe_ratio_verlet", "threads")}
+            print(f"      one thread: PC {one['median'] / 1e6:.2f}, Verlet {one['verlet'] / 1e6:.2f}, probe "
+                  f"{one['probe'] / 1e6:.2f} M particle-steps/s", flush=True)
     small = res["sizes"]["5k"]["median"]
     for name, r in res["sizes"].items():
         r["cost_ratio_vs_5k"] = small / r["median"]
@@ -276,10 +300,11 @@ def main(argv=None):
             print(f"20k, {label:36s}: quiet {quiet / 1e6:5.2f}  loaded {loaded / 1e6:5.2f} M particle-steps/s "
                   f"(loaded/quiet {loaded / quiet:.2f})", flush=True)
     (args.out / "bench.json").write_text(json.dumps(res, indent=2))
-    lines = ["| case | particles | M particle-steps/s (median of 3) | cost per particle-step vs 5k | bytes/particle |",
-             "|---|---|---|---|---|"]
+    lines = ["| case | particles | PC M particle-steps/s | Verlet | probe (one RHS) | PC / (probe / 2) | "
+             "cost per particle-step vs 5k | bytes/particle |", "|---|---|---|---|---|---|---|---|"]
     for name, r in res["sizes"].items():
-        lines.append(f"| {name} | {r['n']:,} | {r['median'] / 1e6:.2f} | {r['cost_ratio_vs_5k']:.2f} | "
+        lines.append(f"| {name} | {r['n']:,} | {r['median'] / 1e6:.2f} | {r['verlet'] / 1e6:.2f} | "
+                     f"{r['probe'] / 1e6:.2f} | {r['probe_ratio_pc']:.2f} | {r['cost_ratio_vs_5k']:.2f} | "
                      f"{r['bytes_per_particle']:.0f} |")
     lines += ["", f"compile, empty cache: {res['compile_cold_s']:.1f} s; cache load: {res['warm_up_cached_s']:.2f} s; "
               f"`wcsph run` start-up, warm cache: {res['startup_warm_s']:.2f} s", ""]

@@ -7,7 +7,9 @@ from wcsph.tools.docsgen import DOCS
 
 OUT = DOCS / "performance.md"
 DATA = DOCS / "performance"
-GOAL_MPS = 3e6  # the speed goal of the project's issues, particle-steps/s at 20k particles
+GOAL_MPS = 5e6  # issue 24's goal: predictor-corrector particle-steps/s at 20k and 80k particles, 2 quiet cores
+GOAL_ONE = 2.5e6  # the same on one core
+GOAL_PROBE = 0.8  # and at least this fraction of the plain-loop probe's PC-equivalent rate
 
 
 def _j(path):
@@ -23,12 +25,17 @@ def _m(v):
 
 
 def _sizes(b):
-    out = ["| case | particles | M particle-steps/s (median of 3) | cost per particle-step vs 5k | bytes/particle |",
-           "|---|---|---|---|---|"]
-    for name, r in b["sizes"].items():
-        rates = f" ({', '.join(_m(x) for x in r['rates'])})" if r.get("rates") else ""
-        out.append(f"| {name} | {r['n']:,} | {_m(r['median'])}{rates} | {r['cost_ratio_vs_5k']:.2f} | "
-                   f"{r['bytes_per_particle']:.0f} |")
+    out = ["| case | threads | particles | predictor-corrector, M particle-steps/s | Verlet | probe (one RHS a step) "
+           "| PC / (probe / 2) | cost per particle-step vs 5k | bytes/particle |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    rows = [(name, 2, r) for name, r in b["sizes"].items()]
+    rows += [(k.split("_")[-1], 1, r) for k, r in b.items() if k.startswith("one_thread_")]
+    for name, threads, r in rows:
+        extra = (f"{_m(r['verlet'])} | {_m(r['probe'])} | {r['probe_ratio_pc']:.2f}" if "verlet" in r
+                 else "- | - | -")
+        cost = f"{r['cost_ratio_vs_5k']:.2f}" if "cost_ratio_vs_5k" in r else "-"
+        mem = f"{r['bytes_per_particle']:.0f}" if "bytes_per_particle" in r else "-"
+        out.append(f"| {name} | {r.get('threads', threads)} | {r['n']:,} | {_m(r['median'])} | {extra} | {cost} | {mem} |")
     out += ["", f"Compile with an empty numba cache: {b['compile_cold_s']:.1f} s; loading the cache: "
             f"{b['warm_up_cached_s']:.2f} s; `wcsph run` start-up with a warm cache: {b['startup_warm_s']:.2f} s.", ""]
     if b.get("policies"):
@@ -60,21 +67,24 @@ def _head_to_head():
     h = _j(DOCS / "validation" / "pysph_head_to_head.json")
     if not h:
         return []
-    m, ratio = h["median_s"], h["pysph_over_wcsph"]
-    return ["## wcsph against PySPH 1.0b2, alone on the machine (`make bench-pysph`)", "",
-            f"The dam break at dx = {h['dx']:g} m (the paper's a/50), each code on {h['threads']} thread, "
-            f"{h['repeats']} alternating runs, median solve times: PySPH {m['pysph']:.1f} s, wcsph "
-            f"{m['wcsph_cfl0.2']:.1f} s at the paper's CFL 0.2 and {m['wcsph_cfl0.4']:.1f} s at CFL 0.4. "
-            f"Per particle-step wcsph is {h['per_particle_step_wcsph_over_pysph']:.2f} times as fast as PySPH, "
-            f"but PySPH's adaptive step takes {h['steps']['pysph']:,} steps against wcsph's "
-            f"{h['steps']['wcsph_cfl0.2']:,} at CFL 0.2, so PySPH's run is {1 / ratio['wcsph_cfl0.2']:.2f} times "
-            f"as fast as wcsph's there; at CFL 0.4 ({h['steps']['wcsph_cfl0.4']:,} steps, surge-front RMS "
-            f"{_pc(h['surge_front_rms']['wcsph_cfl0.4'])} against {_pc(h['surge_front_rms']['wcsph_cfl0.2'])} at "
-            f"0.2 and PySPH's {_pc(h['surge_front_rms']['pysph'])}) wcsph's run is {ratio['wcsph_cfl0.4']:.2f} "
-            "times as fast as PySPH's. The project's goal of 5 times PySPH's speed at equal resolution is "
-            + ("met." if min(ratio.values()) >= 5 else "not met.")
+    m, steps, rms = h["median_s"], h["steps"], h["surge_front_rms"]
+    out = ["## wcsph against PySPH 1.0b2, alone on the machine (`make bench-pysph`)", "",
+           f"The dam break at dx = {h['dx']:g} m (the paper's a/50), each code on {h['threads']} thread, "
+           f"{h['repeats']} alternating runs, median solve times (compilation excluded), both scored by the same "
+           "surge-front function against Martin & Moyce.", "",
+           "| run | steps | solve time [s] | time / PySPH's | surge-front RMS |", "|---|---|---|---|---|"]
+    for label in m:
+        out.append(f"| {label} | {steps[label]:,} | {m[label]:.1f} | {m[label] / m['pysph']:.2f} | "
+                   f"{_pc(rms[label])} |")
+    ok = [k for k in m if k != "pysph" and m[k] <= 0.5 * m["pysph"] and rms[k] <= rms["pysph"]]
+    fast = [k for k in m if k != "pysph" and m[k] <= 0.5 * m["pysph"]]
+    out += ["", "The goal, the paper's dam break in at most half PySPH's time at an error no worse than PySPH's, is "
+            + (f"met by {', '.join(ok)}." if ok else "not met: " + (
+                f"{', '.join(fast)} take at most half PySPH's time, at a larger error." if fast else
+                "no wcsph run takes half PySPH's time."))
             + " [The validation report](validation.md#wcsph-and-pysph-alone-on-the-machine-make-bench-pysph) "
-            "has the same table, and the Pareto charts compare the two at equal error.", ""]
+            "has PySPH's set-up, and the Pareto charts compare the two at equal error.", ""]
+    return out
 
 
 def render():
@@ -89,11 +99,18 @@ def render():
            "one run only." + (f" This run: {b['date']}." if b and b.get("date") else ""), ""]
     if b:
         out += [f"Source: {b['_source']}" if b.get("_source") else "", "", *_sizes(b)]
-        r20 = b["sizes"].get("20k")
-        if r20:
-            out += [f"The project's goal is {GOAL_MPS / 1e6:g} M particle-steps/s at 20k particles on this machine: "
-                    + ("met" if r20["median"] >= GOAL_MPS else "not met") + f" ({_m(r20['median'])} M in this run).",
-                    ""]
+        r20, r80, one = b["sizes"].get("20k"), b["sizes"].get("80k"), b.get("one_thread_20k")
+        if r20 and r80:
+            met = r20["median"] >= GOAL_MPS and r80["median"] >= GOAL_MPS
+            out += [f"The goal is {GOAL_MPS / 1e6:g} M predictor-corrector particle-steps/s at 20k and 80k particles "
+                    f"on 2 cores: " + ("met" if met else "not met") + f" ({_m(r20['median'])} and "
+                    f"{_m(r80['median'])} M in this run)."
+                    + (f" On one core the goal is {GOAL_ONE / 1e6:g} M: {_m(one['median'])} M." if one else "")
+                    + (f" Against the plain-loop probe run in the same process (`wcsph/tools/probe.py`, its rate "
+                       f"halved for the predictor-corrector's two evaluations) the goal is {GOAL_PROBE:g}: "
+                       f"{r20['probe_ratio_pc']:.2f} at 20k." if "probe_ratio_pc" in r20 else "")
+                    + (f" Verlet, one evaluation a step, runs {_m(r20['verlet'])} M particle-steps/s at 20k."
+                       if "verlet" in r20 else ""), ""]
     out += ["## What the options cost", "",
             "Each model runs in the same process as the first, in alternating blocks of steps, so a change of load "
             "hits every model alike; the ratio of median block times is reported.", ""]
@@ -113,6 +130,9 @@ def render():
             "- Particles are counting-sorted by cell, so each stencil row of three cells is one contiguous range.",
             "- A Verlet neighbour list with a 0.4 h skin is rebuilt only when particles may have moved half the "
             "skin, and it serves both RHS evaluations of a step.",
+            "- The RHS is compiled for the terms a deck switches on (`rates_for`): a term that is off costs neither "
+            "a branch nor an argument.",
+            "- `time.integrator = \"verlet\"` makes one RHS evaluation a step instead of two.",
             "- The gather-form RHS is one fused loop in which each particle writes only its own entries: race-free "
             "and bit-identical for any thread count (tested).",
             "- The predictor, corrector and EOS are fused into one pass.", "",

@@ -6,7 +6,8 @@ The Pareto chart runs every point once, with other points beside it on the
 machine.  This runs only the two codes, one after the other, each on one
 thread, ``--repeats`` times in turn, and reports the median solve time (no
 compilation) of each and their ratio: wcsph with the paper's settings (CFL
-0.2) and at CFL 0.4, PySPH with its own adaptive step.  Both are scored by the
+0.2) and at CFL 0.4, each with the predictor-corrector and with Verlet, PySPH
+with its own adaptive step.  Both are scored by the
 same surge-front function.  Writes ``docs/validation/pysph_head_to_head.json``.
 """
 import argparse
@@ -25,10 +26,16 @@ ROOT = Path(__file__).resolve().parents[3]
 DECK = ROOT / "decks" / "dam_break_martin_moyce.toml"
 
 
-def wcsph_once(dx, cfl, folder):
+#: wcsph's runs: label -> (CFL, integrator)
+RUNS = {"wcsph_cfl0.2": (0.2, "predictor_corrector"), "wcsph_cfl0.4": (0.4, "predictor_corrector"),
+        "wcsph_verlet_cfl0.2": (0.2, "verlet"), "wcsph_verlet_cfl0.4": (0.4, "verlet")}
+
+
+def wcsph_once(dx, cfl, folder, integrator="predictor_corrector"):
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     cmd = [sys.executable, "-m", "wcsph.cli", "run", str(DECK), "--variant", "paper", "--set", f"particles.dx={dx!r}",
-           "--set", f"time.cfl={cfl!r}", "--set", "output.enabled=false", "--out", str(folder), "--force", "--quiet"]
+           "--set", f"time.cfl={cfl!r}", "--set", f'time.integrator="{integrator}"', "--set", "output.enabled=false",
+           "--out", str(folder), "--force", "--quiet"]
     subprocess.run(cmd, env=env, check=True, capture_output=True, text=True)
     from wcsph.tools.compare import compare
 
@@ -43,15 +50,15 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "validation" / "pysph_head_to_head.json")
     args = ap.parse_args(argv)
-    times = {"wcsph_cfl0.2": [], "wcsph_cfl0.4": [], "pysph": []}
+    times = {**{k: [] for k in RUNS}, "pysph": []}
     steps, errors = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for i in range(args.repeats):
-            for cfl in (0.2, 0.4):
-                t, n, e = wcsph_once(args.dx, cfl, tmp / f"w{cfl}")
-                times[f"wcsph_cfl{cfl}"].append(t)
-                steps[f"wcsph_cfl{cfl}"], errors[f"wcsph_cfl{cfl}"] = n, e
+            for label, (cfl, integrator) in RUNS.items():
+                t, n, e = wcsph_once(args.dx, cfl, tmp / label, integrator)
+                times[label].append(t)
+                steps[label], errors[label] = n, e
             row = pysph_point(args.pysph_python, args.dx, str(tmp / f"p{i}"))
             if row["status"] != "done":
                 print(f"PySPH's run {i + 1} ({args.pysph_python}, dx = {args.dx:g} m) did not finish: "
@@ -63,7 +70,7 @@ def main(argv=None):
     med = {k: statistics.median(v) for k, v in times.items()}
     res = {"dx": args.dx, "repeats": args.repeats, "threads": 1, "times_s": times, "median_s": med, "steps": steps,
            "surge_front_rms": errors,
-           "pysph_over_wcsph": {k: med["pysph"] / med[k] for k in ("wcsph_cfl0.2", "wcsph_cfl0.4")},
+           "pysph_over_wcsph": {k: med["pysph"] / med[k] for k in RUNS},
            "per_particle_step_wcsph_over_pysph": med["pysph"] / steps["pysph"] / (med["wcsph_cfl0.2"]
                                                                                  / steps["wcsph_cfl0.2"])}
     atomic.write_json(args.out, res)
