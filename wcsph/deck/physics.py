@@ -53,7 +53,15 @@ class LaminarSPS(Model):
     eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
 
 
-Viscosity = Annotated[Union[Artificial, NoViscosity, LaminarSPS], Field(discriminator="kind")]
+class Morris(Model):
+    """Morris et al. (1997) laminar viscosity: the form PySPH and many codes use (no turbulence model)."""
+
+    kind: Literal["morris"]
+    nu0: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(1e-6, description="kinematic viscosity [m^2/s]")
+    eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
+
+
+Viscosity = Annotated[Union[Artificial, NoViscosity, LaminarSPS, Morris], Field(discriminator="kind")]
 
 
 class XSPH(Model):

@@ -35,7 +35,7 @@ from wcsph.engine.physics.diffusion import PSI, diffusion, psi_antuono, psi_four
 from wcsph.engine.physics.gradients import difference_add, moment_add, solve_gradient, velocity_gradient_add
 from wcsph.engine.physics.pressure import pressure, pressure_corrected
 from wcsph.engine.physics.sps import sps_divergence, tau
-from wcsph.engine.physics.viscosity import artificial, laminar, mu_ab
+from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 from wcsph.engine.physics.xsph import xsph_weight
 
 
@@ -52,11 +52,12 @@ def rates_for(terms):
     """The compiled RHS for ``terms`` (a ``params.Terms``; only the fields that shape the loop count)."""
     return _make(KERNELS[terms.kernel], terms.viscosity == "artificial", terms.viscosity == "laminar",
                  terms.viscosity == "laminar" and terms.sps, terms.xsph, PSI[terms.diffusion],
-                 terms.diffusion == "antuono" and terms.gradient == "lagged", terms.kgc, terms.periodic)
+                 terms.diffusion == "antuono" and terms.gradient == "lagged", terms.kgc, terms.periodic,
+                 terms.viscosity == "morris")
 
 
 @functools.lru_cache(maxsize=None)
-def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC):
+def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
     def rates(st, nl, prm, out):
         """The RHS of every particle: reads ``st``, ``nl``, ``prm``, writes ``out`` (one thread launch)."""
         _loop(*st, *nl, prm, *out)
@@ -138,6 +139,10 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC):
                 fy -= py
                 if LAM:
                     lam = laminar(nu0, mb, f, r2, inv_rho_ab, inv_r2e)
+                    fx += lam * dux
+                    fy += lam * duy
+                if MORRIS:
+                    lam = morris(nu0, mb, f, r2, rhoa, rb, inv_r2e)
                     fx += lam * dux
                     fy += lam * duy
                 if SPS:
