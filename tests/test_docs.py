@@ -284,11 +284,15 @@ def test_performance_page_follows_its_json(tmp_path, monkeypatch):
     bench = json.loads((tmp_path / "performance" / "bench.json").read_text())
     page = performance.render()
     assert f"{bench['sizes']['20k']['median'] / 1e6:.2f}" in page
-    bench["sizes"]["20k"]["median"] = 3.456e6
+    for size in ("20k", "80k"):
+        bench["sizes"][size]["median"] = 5.456e6
     (tmp_path / "performance" / "bench.json").write_text(json.dumps(bench))
     monkeypatch.setattr(performance, "DATA", tmp_path / "performance")
     page = performance.render()
-    assert "| 20k | 22,007 | 3.46 |" in page and "20k particles on this machine: met (3.46 M" in page
+    assert "| 20k | 2 | 22,007 | 5.46 |" in page and "on 2 cores: met (5.46 and 5.46 M" in page
+    bench["sizes"]["80k"]["median"] = 4.9e6
+    (tmp_path / "performance" / "bench.json").write_text(json.dumps(bench))
+    assert "on 2 cores: not met (5.46 and 4.90 M" in performance.render()
 
 
 def test_the_deck_and_target_tables_come_from_the_files():
