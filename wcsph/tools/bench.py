@@ -77,6 +77,28 @@ def _child(args):
                           threads=numba.get_num_threads(), layer=numba.threading_layer())))
 
 
+def _memory_child(args):
+    """Peak RSS of one predictor-corrector solver running ``args.steps`` steps (the timing child holds three)."""
+    import resource
+
+    import wcsph  # noqa: F401
+    from wcsph.deck.load import load_deck
+    from wcsph.engine.solver import Solver
+    from wcsph.scene.build import build
+
+    deck = load_deck(DECK, [f"particles.dx={args.dx}", "output.enabled=false", 'time.integrator="predictor_corrector"'])
+    sv = Solver(build(deck))
+    for _ in range(args.steps):
+        sv.step()
+    print(json.dumps(dict(n=sv.state.n, peak_rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)))
+
+
+def _peak(dx, steps=20):
+    cmd = [sys.executable, "-m", "wcsph.tools.bench", "--memory-child", "--dx", str(dx), "--steps", str(steps)]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True, timeout=1200)
+    return json.loads(out.stdout.strip().splitlines()[-1])["peak_rss"]
+
+
 def _run_child(dx, steps, env=None, repeats=3):
     cmd = [sys.executable, "-m", "wcsph.tools.bench", "--child", "--dx", str(dx), "--steps", str(steps),
            "--repeats", str(repeats)]
@@ -86,7 +108,7 @@ def _run_child(dx, steps, env=None, repeats=3):
 
 def _baseline_rss():
     """Peak RSS of the same measurement on a tiny scene: interpreter, libraries and kernels."""
-    return _run_child(A / 8, 5, repeats=1)["peak_rss"]
+    return _peak(A / 8, 5)
 
 
 def _compile_cold():
@@ -236,6 +258,7 @@ def long_run(steps, out):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--memory-child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--dx", type=float, default=SIZES["20k"])
     ap.add_argument("--steps", type=int, default=100)
     ap.add_argument("--repeats", type=int, default=3)
@@ -247,6 +270,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.child:
         return _child(args)
+    if args.memory_child:
+        return _memory_child(args)
     if args.viscosity:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "viscosity.json").write_text(json.dumps(viscosity_cost(), indent=2))
@@ -266,13 +291,13 @@ def main(argv=None):
     steps = {"5k": 400, "20k": 100, "80k": 25}
     for name, dx in SIZES.items():
         r = _run_child(dx, steps[name])
-        r["bytes_per_particle"] = (r["peak_rss"] - base) / r["n"]
+        r["bytes_per_particle"] = (_peak(dx) - base) / r["n"]
         res["sizes"][name] = r
         print(f"{name:>4}: n = {r['n']:6d}  predictor-corrector {r['median'] / 1e6:6.2f}, Verlet {r['verlet'] / 1e6:6.2f},"
               f" probe {r['probe'] / 1e6:6.2f} (one RHS) M particle-steps/s; core / probe: PC "
               f"{r['probe_ratio_pc']:.2f} (against probe / 2), Verlet {r['probe_ratio_verlet']:.2f}; peak "
               f"{r['bytes_per_particle']:.0f} B/particle", flush=True)
-        if name in ("20k", "80k"):
+        if name == "20k":   # (at 80k one thread needs minutes just to reach T_START)
             one = _run_child(dx, steps[name], env=dict(os.environ, NUMBA_NUM_THREADS="1"))
             res["one_thread_" + name] = {k: one[k] for k in ("n", "median", "verlet", "probe", "probe_ratio_pc",
                                                              "probe_ratio_verlet", "threads")}

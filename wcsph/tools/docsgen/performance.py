@@ -80,7 +80,8 @@ def _head_to_head():
     fast = [k for k in m if k != "pysph" and m[k] <= 0.5 * m["pysph"]]
     out += ["", "The goal, the paper's dam break in at most half PySPH's time at an error no worse than PySPH's, is "
             + (f"met by {', '.join(ok)}." if ok else "not met: " + (
-                f"{', '.join(fast)} take at most half PySPH's time, at a larger error." if fast else
+                ", ".join(f"{k} takes {m[k] / m['pysph']:.2f} of PySPH's time at {_pc(rms[k])}" for k in fast)
+                + f" against PySPH's {_pc(rms['pysph'])}." if fast else
                 "no wcsph run takes half PySPH's time."))
             + " [The validation report](validation.md#wcsph-and-pysph-alone-on-the-machine-make-bench-pysph) "
             "has PySPH's set-up, and the Pareto charts compare the two at equal error.", ""]

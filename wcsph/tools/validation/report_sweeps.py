@@ -107,15 +107,15 @@ def _head_to_head():
     h = _load("pysph_head_to_head.json")
     if not h:
         return []
-    m, n, e = h["median_s"], h["steps"], h["surge_front_rms"]
+    m, n, e, r = h["median_s"], h["steps"], h["surge_front_rms"], h["pysph_over_wcsph"]
+    names = {"wcsph_cfl0.2": "wcsph, predictor-corrector, CFL 0.2 (the paper's)",
+             "wcsph_cfl0.4": "wcsph, predictor-corrector, CFL 0.4",
+             "wcsph_verlet_cfl0.2": "wcsph, Verlet, CFL 0.2", "wcsph_verlet_cfl0.4": "wcsph, Verlet, CFL 0.4"}
+    rows = [f"| {label} | {m[k]:.2f} s | {n[k]} | {_pct(e[k])} | {r[k]:.2f} |" for k, label in names.items() if k in m]
     return ["## wcsph and PySPH alone on the machine (`make bench-pysph`)", "",
             f"The dam break at dx = {h['dx']:g} m, each code on one thread, {h['repeats']} alternating runs, "
             "median solve time:", "",
-            "| code | solve time | steps | surge front RMS | PySPH / this |", "|---|---|---|---|---|",
-            f"| wcsph, CFL 0.2 (the paper's) | {m['wcsph_cfl0.2']:.2f} s | {n['wcsph_cfl0.2']} | "
-            f"{_pct(e['wcsph_cfl0.2'])} | {h['pysph_over_wcsph']['wcsph_cfl0.2']:.2f} |",
-            f"| wcsph, CFL 0.4 | {m['wcsph_cfl0.4']:.2f} s | {n['wcsph_cfl0.4']} | {_pct(e['wcsph_cfl0.4'])} | "
-            f"{h['pysph_over_wcsph']['wcsph_cfl0.4']:.2f} |",
+            "| code | solve time | steps | surge front RMS | PySPH / this |", "|---|---|---|---|---|", *rows,
             f"| PySPH 1.0b2 WCSPH | {m['pysph']:.2f} s | {n['pysph']} | {_pct(e['pysph'])} | 1 |", "",
             f"Per particle-step wcsph is {h['per_particle_step_wcsph_over_pysph']:.2f} times as fast as PySPH.", ""]
 
