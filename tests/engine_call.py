@@ -17,7 +17,7 @@ def params(h, kernel="cubic_spline", c0=12.0, **kw):
                 gy=0.0, eta2=0.01 * h * h, alpha=0.0, nu0=0.0, cs_delta2=0.0, ci_delta2=0.0, eps=0.0, ddt=0.0,
                 ddt_hydro=0.0, kgc_lo=0.5, kgc_hi=0.9, period=0.0, xmin=0.0, cell=2.2 * h, skin=0.2 * h,
                 columns=64, cfl=0.2, dt_min=0.0, filter_every=30, shift_A=2.0, shift_threshold=1.5, shift_cap=0.1,
-                hinge_x=0.0, hinge_y=0.0, verlet_every=40)
+                hinge_x=0.0, hinge_y=0.0, verlet_every=40, riemann_eta=3.0, riemann_hydro=0.0)
     base.update(kw)
     return Params(**{k: (int(v) if k in ("kernel", "columns", "filter_every", "verlet_every") else float(v))
                      for k, v in base.items()})

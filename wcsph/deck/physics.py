@@ -108,6 +108,21 @@ class GradientCorrection(Model):
         "surface) below lo: no correction; above hi: full; linear between")
 
 
+class Riemann(Model):
+    """Riemann-solver SPH (``wcsph/engine/physics/riemann.py``; Zhang, Hu & Adams 2017, SPHinXsys): the dissipation
+    of a linearised Riemann problem between each pair, in continuity (a density diffusion) and momentum (an
+    artificial viscosity quadratic in the approach speed). It replaces the artificial viscosity and the
+    delta-SPH diffusion, so those must be off."""
+
+    kind: Literal["none", "acoustic"] = "none"
+    limiter: Annotated[float, Strict(), Field(ge=0.0, le=1e3)] = Field(
+        3.0, description="eta of the low-dissipation limiter beta = min(eta max(U_L - U_R, 0) / c, 1) on the "
+        "momentum dissipation (Zhang et al.: 3; 0: none; large: the plain acoustic solver's beta = 1)")
+    hydrostatic: Bool = Field(
+        True, description="true: the continuity dissipation acts on the pressure less its hydrostatic part, so "
+        "still water stays hydrostatic; false: on the whole pressure difference (still water sags)")
+
+
 class Physics(Model):
     gravity: Pair = Field([0.0, -9.81], description="[gx, gy] [m/s^2]")
     kernel: Kernel = Kernel()
@@ -118,3 +133,4 @@ class Physics(Model):
     density_diffusion: DensityDiffusion = DensityDiffusion()
     shifting: Shifting = Shifting()
     gradient_correction: GradientCorrection = GradientCorrection()
+    riemann: Riemann = Riemann()

@@ -17,6 +17,7 @@ class Terms(NamedTuple):
     diffusion: str = "none"            # none | molteni | fourtakas | antuono (physics.density_diffusion)
     gradient: str = "lagged"           # antuono's renormalised density gradient: lagged | exact
     kgc: bool = False                  # kernel gradient correction of the pressure term
+    riemann: bool = False              # Riemann-solver dissipation in continuity and momentum (physics.riemann)
     periodic: bool = False             # domain periodic in x
     filter: str = "none"               # none | shepard | mls (density filter every filter_every steps)
     shifting: bool = False             # Fickian particle shifting after each step
@@ -58,3 +59,5 @@ class Params(NamedTuple):
     hinge_x: float      # the wavemaker's hinge (flap) or reference point (piston) [m]
     hinge_y: float
     verlet_every: int   # Verlet: a first-order corrective step every this many steps
+    riemann_eta: float  # the Riemann solver's low-dissipation limiter eta (physics.riemann.limiter)
+    riemann_hydro: float  # rho0 (the hydrostatic pressure difference left out of its continuity part) or 0

@@ -34,6 +34,7 @@ from wcsph.engine.physics.continuity import continuity
 from wcsph.engine.physics.diffusion import PSI, diffusion, psi_antuono, psi_fourtakas, psi_molteni
 from wcsph.engine.physics.gradients import difference_add, moment_add, solve_gradient, velocity_gradient_add
 from wcsph.engine.physics.pressure import pressure, pressure_corrected
+from wcsph.engine.physics.riemann import riemann_continuity, riemann_dissipation
 from wcsph.engine.physics.sps import sps_divergence, tau
 from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 from wcsph.engine.physics.xsph import xsph_weight
@@ -53,11 +54,11 @@ def rates_for(terms):
     return _make(KERNELS[terms.kernel], terms.viscosity == "artificial", terms.viscosity == "laminar",
                  terms.viscosity == "laminar" and terms.sps, terms.xsph, PSI[terms.diffusion],
                  terms.diffusion == "antuono" and terms.gradient == "lagged", terms.kgc, terms.periodic,
-                 terms.viscosity == "morris")
+                 terms.viscosity == "morris", terms.riemann)
 
 
 @functools.lru_cache(maxsize=None)
-def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
+def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN):
     def rates(st, nl, prm, out):
         """The RHS of every particle: reads ``st``, ``nl``, ``prm``, writes ``out`` (one thread launch)."""
         _loop(*st, *nl, prm, *out)
@@ -74,6 +75,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
         inv_h = 1.0 / h
         hgx = ddt_hydro * gx
         hgy = ddt_hydro * gy
+        r_eta, r_gx, r_gy = prm.riemann_eta, prm.riemann_hydro * gx, prm.riemann_hydro * gy
         for a in prange(x.shape[0]):
             xa = x[a]
             ya = y[a]
@@ -81,6 +83,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
             va = v[a]
             rhoa = rho[a]
             fluid = kind[a] == FLUID
+            pa = pr2[a] * rhoa * rhoa if RIEMANN else 0.0
             mxx = 0.0
             mxy = 0.0
             myy = 0.0
@@ -103,12 +106,20 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
                 r2 = dx * dx + dy * dy
                 if r2 >= support2:
                     continue
-                w, f = kernel_wf(KERNEL, math.sqrt(r2) * inv_h, h)   # W_ab and grad_a W_ab = f r_ab
+                r = math.sqrt(r2)
+                w, f = kernel_wf(KERNEL, r * inv_h, h)   # W_ab and grad_a W_ab = f r_ab
                 dux = ua - u[b]
                 duy = va - v[b]
                 vdotr = dux * dx + duy * dy
                 mb = m[b]
                 d_rho += continuity(mb, vdotr, f)
+                if RIEMANN:
+                    rb = rho[b]
+                    cmean = 0.5 * (c[a] + c[b])
+                    rc = 0.5 * (rhoa + rb) * cmean
+                    if fluid and kind[b] == FLUID:
+                        dp = pa - pr2[b] * rb * rb - (r_gx * dx + r_gy * dy)
+                        d_rho += riemann_continuity(mb, rhoa, rb, dp, rc, r, f)
                 if DDT and fluid and kind[b] == FLUID:   # fluid pairs: boundary densities are not hydrostatic
                     if DDT == 1:
                         psi = psi_molteni(rhoa, rho[b])
@@ -130,11 +141,13 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS):
                 inv_rho_ab = 2.0 / (rhoa + rb)
                 coef = pr2[a] + pr2[b]
                 pi_ab = artificial(alpha, mu, c[a], c[b], inv_rho_ab) if ART else 0.0
+                if RIEMANN:
+                    pi_ab += riemann_dissipation(r_eta, vdotr, r, rc, cmean, rhoa, rb)
                 if KGC:
                     px, py = pressure_corrected(mb, coef, pi_ab, f, dx, dy, 0.5 * (lxx[a] + lxx[b]),
                                                 0.5 * (lxy[a] + lxy[b]), 0.5 * (lyy[a] + lyy[b]))
                 else:
-                    px, py = pressure(mb, coef + pi_ab if ART else coef, f, dx, dy)
+                    px, py = pressure(mb, coef + pi_ab if ART or RIEMANN else coef, f, dx, dy)
                 fx -= px
                 fy -= py
                 if LAM:

@@ -20,7 +20,7 @@ def neighbour_columns(deck):
 
 def engine_records(deck, d):
     ph = deck.physics
-    visc, dd, sh, gc = ph.viscosity, ph.density_diffusion, ph.shifting, ph.gradient_correction
+    visc, dd, sh, gc, rs = ph.viscosity, ph.density_diffusion, ph.shifting, ph.gradient_correction, ph.riemann
     laminar = visc.kind == "laminar_sps"
     sps = laminar and visc.sps
     cs_delta2 = ci_delta2 = 0.0
@@ -34,12 +34,14 @@ def engine_records(deck, d):
     terms = Terms(
         kernel=ph.kernel.kind, viscosity=TERM[visc.kind], sps=sps,
         sps_stress=visc.stress if sps else "lagged", xsph=ph.xsph.epsilon > 0.0, diffusion=dd.kind,
-        gradient=dd.gradient if dd.kind == "antuono" else "lagged", kgc=gc.kind == "kgc", periodic=periodic,
+        gradient=dd.gradient if dd.kind == "antuono" else "lagged", kgc=gc.kind == "kgc", riemann=rs.kind != "none",
+        periodic=periodic,
         filter=ph.density_filter.kind, shifting=sh.kind == "fickian", clamp=deck.boundaries.clamp_density,
         criterion=deck.time.dt_criterion, integrator=deck.time.integrator)
     params = Params(
         h=d.h, kernel=KERNELS[ph.kernel.kind], rho0=d.rho0, B=d.B, gamma=d.gamma, c0=d.c0, gx=d.gx, gy=d.gy,
-        eta2=d.eta2, alpha=float(getattr(visc, "alpha", 0.0)), nu0=float(getattr(visc, "nu0", 0.0)), cs_delta2=cs_delta2, ci_delta2=ci_delta2,
+        eta2=d.eta2, alpha=float(getattr(visc, "alpha", 0.0)), nu0=float(getattr(visc, "nu0", 0.0)),
+        cs_delta2=cs_delta2, ci_delta2=ci_delta2,
         eps=float(ph.xsph.epsilon),
         ddt=2.0 * dd.delta * d.h * d.c0 if dd.kind != "none" else 0.0,
         ddt_hydro=d.rho0 / d.c0 ** 2 if dd.kind == "fourtakas" else 0.0,
@@ -49,5 +51,6 @@ def engine_records(deck, d):
         filter_every=int(ph.density_filter.every), shift_A=float(sh.A), shift_threshold=float(sh.threshold),
         shift_cap=float(sh.cap),
         verlet_every=int(deck.time.verlet_every),
+        riemann_eta=float(rs.limiter), riemann_hydro=d.rho0 if rs.hydrostatic else 0.0,
         hinge_x=float(w.x0) if w is not None else 0.0, hinge_y=float(w.y[0]) if w is not None else 0.0)
     return terms, params

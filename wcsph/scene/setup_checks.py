@@ -111,6 +111,17 @@ def physical(deck, d):
                          "or set physics.eos.v_max (v_max = sqrt(|g| H) would make c0 vanish)"))
     elif g > 0 and not G_USUAL[0] <= g <= G_USUAL[1]:
         warnings.append(f"physics.gravity: |g| = {g:.4g} m/s^2 is far from Earth's 9.81 (the deck's units are SI)")
+    rs, ph = deck.physics.riemann, deck.physics
+    if rs.kind != "none" and ph.viscosity.kind == "artificial":
+        problems.append(("physics.viscosity.kind", "artificial", "must be \"none\", \"laminar_sps\" or \"morris\" "
+                         "with physics.riemann: the Riemann solver's momentum dissipation replaces it"))
+    if rs.kind != "none" and ph.density_diffusion.kind != "none":
+        problems.append(("physics.density_diffusion.kind", ph.density_diffusion.kind, "must be \"none\" with "
+                         "physics.riemann: the Riemann solver's continuity dissipation replaces it"))
+    if rs.kind != "none" and deck.time.integrator == "verlet":
+        problems.append(("time.integrator", "verlet", "must be \"predictor_corrector\" with physics.riemann: Verlet's "
+                         "leapfrog step is unstable for the Riemann solver's density diffusion (it blows up in "
+                         "tens of steps on the dam break)"))
     eos = deck.physics.eos
     src = "physics.eos.v_max" if eos.v_max is not None else "physics.eos.coef"
     if problems:
