@@ -230,3 +230,29 @@ def test_resumed_run_keeps_the_health_samples_before_its_checkpoint(tmp_path):
     assert b["samples"] == a["samples"] > 3
     assert b["pressure_noise_mean"] == pytest.approx(a["pressure_noise_mean"], rel=1e-9)
     assert b["pressure_noise_max"] == pytest.approx(a["pressure_noise_max"], rel=1e-9)
+
+
+def test_frames_at_chosen_times_come_at_the_first_step_after_each_and_survive_a_resume(tmp_path):
+    times = [0.0123, 0.031, 0.0311, 0.035]
+    small = ["--set", "particles.dx=0.0057", "--set", "output.every=0.01", "--set", "checkpoint.every_frames=1",
+             "--set", f"output.times={times}"]
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    assert wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--out", str(straight), "--quiet").returncode == 0
+    assert wcsph("run", DAM, *small, "--set", "time.t_end=0.02", "--out", str(split), "--quiet").returncode == 0
+    r = wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--resume", str(split), "--quiet")
+    assert r.returncode == 0, r.stderr
+    got = [t for t, _ in _pvd(straight)]
+    assert got == [t for t, _ in _pvd(split)]              # the resumed run writes the same frames
+    dt = json.loads((straight / "run.json").read_text())
+    dt_max = 0.04 / dt["steps"] * 3                         # a few mean steps: the first step at or after each
+    for t in times[:2] + times[3:]:
+        after = [g for g in got if g >= t - 1e-12]
+        assert after and after[0] - t < dt_max, (t, got)
+    assert len([g for g in got if 0.031 <= g < 0.0311 + dt_max]) == 1   # two times within one step: one frame
+    regular = [g for g in got if abs(g / 0.01 - round(g / 0.01)) * 0.01 < dt_max]
+    assert len(got) == len(regular) + 3 and len(regular) >= 5
+    _assert_valid_folder(split)
+    r = wcsph("check", DAM, "--set", "output.times=[0.5]")
+    assert r.returncode == 0 and "output.times: 1 of them after time.t_end" in r.stderr + r.stdout
+    r = wcsph("check", DAM, "--set", "output.times=[-0.5]")
+    assert r.returncode == 2 and "output.times" in r.stderr + r.stdout and "Traceback" not in r.stderr

@@ -102,6 +102,9 @@ class Time(Model):
 
 class Output(Model):
     every: Pos = Field(description="physical time between frames [s]")
+    times: Annotated[list[Pos], Field(max_length=10_000)] = Field(
+        [], description="frames also at these times [s] (each at the first step at or after it), besides every "
+        "output.every; the health checks keep the output.every schedule")
     enabled: Bool = Field(True, description="false: no VTU frames (benchmarks)")
 
 

@@ -93,6 +93,8 @@ class Run:
         self.frames = 0
         self.step_wall = 0.0
         self.next_frame = self.deck.output.every
+        self.times = sorted(set(self.deck.output.times))   # frames at chosen times, besides the schedule
+        self.next_time = 0                                  # the index of the next of them
         self.stop_signal = None
         self.outflow = None
 
@@ -111,9 +113,13 @@ class Run:
         self.pvd.add(solver.t if t is None else t, name)
         self.frames += 1
 
+    def _past_times(self, t):
+        while self.next_time < len(self.times) and self.times[self.next_time] <= t + 1e-12:
+            self.next_time += 1
+
     def _checkpoint(self, solver, gauges):
         arrays, scalars = solver.snapshot()
-        meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame,
+        meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame, next_time=self.next_time,
                     gauges={g.gauge.name: g.next_t for g in gauges}, pvd=self.pvd.entries,
                     step_wall=self.step_wall, resolved=resolved(self.deck, self.d),
                     health=dict(noise=[float(v) for v in self.health.noise], leaked=list(self.health.leaked)),
@@ -168,6 +174,7 @@ class Run:
         self.health.noise, self.health.leaked = list(past.get("noise", [])), list(past.get("leaked", []))
         self.frames = meta["frames"]
         self.next_frame = meta["next_frame"]
+        self.next_time = meta.get("next_time", sum(t <= meta["solver"]["t"] + 1e-12 for t in self.times))
         self.step_wall = meta["step_wall"]
         self.pvd = PVDWriter(self.out / "particles.pvd", [tuple(e) for e in meta["pvd"]])
         self.pvd.write()  # frames written after the checkpoint (before a crash) are dropped
@@ -276,6 +283,7 @@ class Run:
                     self._frame(solver)
                     while self.next_frame <= solver.t + 1e-12:
                         self.next_frame += every
+                    self._past_times(solver.t)
                     mps = d.n_particles * (solver.step_no - self.first_step) / self.step_wall / 1e6
                     limiter = max(solver.limiter_counts, key=solver.limiter_counts.get)
                     rep.frame(self.frames - 1 if deck.output.enabled else None, solver.t, solver.step_no, dt,
@@ -285,6 +293,9 @@ class Run:
                         self._checkpoint(solver, gauges)
                         frames_since_ck = 0
                     self._info(solver, "running")
+                elif self.next_time < len(self.times) and solver.t >= self.times[self.next_time] - 1e-12:
+                    self._frame(solver)                   # a chosen time's frame, between the schedule's
+                    self._past_times(solver.t)
                 if self.stop_signal is not None:
                     raise Interrupted(self.stop_signal)
         except InstabilityError as exc:

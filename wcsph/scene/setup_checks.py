@@ -173,6 +173,10 @@ def schedules(deck, d):
         if every < dt0:
             warnings.append(f"output.every = {every:g} s is below the first time step dt0 = {dt0:.4g} s: a frame "
                             "comes at most once a step")
+    late = [t for t in deck.output.times if t > t_end]
+    if late:
+        warnings.append(f"output.times: {len(late)} of them after time.t_end = {t_end:g} s (first {min(late):g} s): "
+                        "written only by a --resume past them")
     for i, g in enumerate(deck.gauges):
         if g.every < floor:
             problems.append((f"gauges[{i}].every", g.every, f"must be at least {floor:.4g} s, a tenth of the first "
