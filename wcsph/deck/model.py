@@ -44,7 +44,7 @@ class StillWater(Model):
     x: Span = Field(description="[x0, x1]: from the paddle face to the far end [m]")
     level: Float = Field(description="still-water level y [m]; filled with the whole number of dx rows nearest to it "
                                      "above the bed (a warning where those miss it by over 1 % of dx)")
-    hydrostatic: Bool = True
+    hydrostatic: Bool = Field(True, description="initial density from rho0 g (level - y) through inverse Tait")
     fill: Literal["bed", "lattice"] = Field(
         "bed", description='"bed": each lattice column holds the whole number of particles nearest its depth, evenly '
         'spread from dx/2 off the bed (dx/2 over a sloping one) to the surface, so it holds its depth exactly; '
@@ -89,7 +89,9 @@ class Boundaries(Model):
 class Time(Model):
     t_end: Pos = Field(description="physical end time [s]")
     cfl: Annotated[float, Strict(), Field(ge=1e-3, le=10.0)] = Field(0.2, description="CFL coefficient, 0.001 to 10")
-    dt_criterion: Literal["monaghan", "courant"] = "monaghan"
+    dt_criterion: Literal["monaghan", "courant"] = Field(
+        "monaghan", description="monaghan: CFL min(sqrt(h/|f|), h/(c + max|mu|)) (the paper, SPHysics); courant: CFL "
+        "h/(c + |u|)")
     integrator: Literal["predictor_corrector", "verlet"] = Field(
         "predictor_corrector", description="predictor_corrector: two RHS evaluations per step (the paper, SPHysics "
         "2D); verlet: one per step, with a first-order step every verlet_every (DualSPHysics)")
@@ -174,7 +176,8 @@ class MotionFile(_Paddle):
 
     kind: Literal["file"]
     path: Text = Field(description="CSV file, relative to the deck")
-    motion: Literal["piston", "flap"] = "piston"
+    motion: Literal["piston", "flap"] = Field("piston", description="piston: the file's x moves the paddle; flap: "
+                                              "its theta turns it about (x0, y[0])")
 
 
 Wavemaker = Annotated[Union[PistonSolitary, PistonRegular, FlapRegular, MotionFile], Field(discriminator="kind")]
@@ -183,8 +186,8 @@ Wavemaker = Annotated[Union[PistonSolitary, PistonRegular, FlapRegular, MotionFi
 class Domain(Model):
     """The box particles must stay in; ``periodic_x`` wraps x around (period x1 - x0)."""
 
-    x: Span
-    y: Span
+    x: Span = Field(description="[x0, x1] [m]")
+    y: Span = Field(description="[y0, y1] [m]")
     periodic_x: Bool = Field(False, description="periodic in x: walls must tile the period exactly")
 
 
@@ -313,8 +316,8 @@ Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReferen
 
 
 class Deck(Model):
-    name: Name
-    description: Text = ""
+    name: Name = Field(description="the run's name: the default output folder is runs/<name>/")
+    description: Text = Field("", description="one line on what the deck is (for its reader; resolved.toml keeps it)")
     particles: Particles
     fluid: Annotated[list[Fluid], Field(min_length=1)]
     boundaries: Boundaries

@@ -19,7 +19,7 @@ class Tait(Model):
     """Tait EOS; c0 = coef * v_max, v_max = sqrt(|g| H_ref) unless given."""
 
     kind: Literal["tait"] = "tait"
-    gamma: Annotated[float, Strict(), Field(ge=1.0, le=15.0)] = 7.0
+    gamma: Annotated[float, Strict(), Field(ge=1.0, le=15.0)] = Field(7.0, description="Tait exponent (water: 7)")
     coef: Annotated[float, Strict(), Field(gt=0.0, le=100.0)] = Field(10.0, description="c0 / v_max (paper: 10 to 40)")
     v_max: Optional[Pos] = Field(None, description="[m/s]; default sqrt(|g| * fluid height)")
 

@@ -139,8 +139,10 @@ def score(run_dir, deck):
 
 
 def _against_sgn(xc, hc, gradual, H_toe, H0, h0, slope, x_toe):
-    """The crest track against the SGN equations' (wcsph/tools/validation/sgn.py), both anchored at the toe,
-    and how far the SGN crest itself strays from Green's law where h >= h0/2."""
+    """The crest track against the SGN equations' (wcsph/tools/validation/sgn.py): both anchored at the toe
+    (``sgn_max_rel_dev_gradual``), and as SGN computes it from the wavemaker's theoretical wave of height H0,
+    unscaled (``sgn_theory_max_rel_dev``: where h >= h0/2, and over the slope as far as SGN goes, to 0.45 h0 or
+    the breaking point); and how far the SGN crest itself strays from Green's law where h >= h0/2."""
     from wcsph.tools.validation.sgn import crest_along_slope
 
     xg, Hg = crest_along_slope(H0, h0, slope, x_toe)
@@ -149,7 +151,13 @@ def _against_sgn(xc, hc, gradual, H_toe, H0, h0, slope, x_toe):
     on = (xg > x_toe + 0.1) & (dg >= 0.5 * h0)
     green_g = np.interp(x_toe, xg, Hg) * (dg[on] / h0) ** -0.25
     keep = slice(None, None, max(1, xg.size // 200))
+    theory = np.interp(xc, xg, Hg)
+    reach = xc <= xg.max()
     return dict(sgn_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / ref[gradual] - 1))) if gradual.any()
+                else float("nan"),
+                sgn_theory_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / theory[gradual] - 1)))
+                if gradual.any() else float("nan"),
+                sgn_theory_max_rel_dev=float(np.max(np.abs(hc[reach] / theory[reach] - 1))) if reach.any()
                 else float("nan"),
                 sgn_green_max_rel_dev_gradual=float(np.max(np.abs(Hg[on] / green_g - 1))),
                 sgn=dict(x=xg[keep].tolist(), H=(Hg[keep] / np.interp(x_toe, xg, Hg) * H_toe).tolist()))

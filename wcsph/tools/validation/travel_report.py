@@ -57,7 +57,8 @@ def charts(out_dir):
     at h0/10 beside the shipped physics (opt_*, init_H0.2_d10)."""
     out = Path(out_dir)
     return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
-            chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10")]
+            chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10"),
+            pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_"))]
 
 
 def _at(r, d, key):
@@ -70,16 +71,47 @@ def _f(v, fmt="{:.3f}"):
     return "" if v is None or v != v else fmt.format(v)
 
 
-def table(results, distances=(10, 20, 30, 40)):
+def worst_crest(r, to=50.0):
+    """max |crest / H0 - 1| over the stations up to ``to`` h0 of travel (paddle runs: from the paddle)."""
+    errs = [abs(s["crest"] - 1.0) for s in r["stations"] if _x(r, s) <= to + 1e-9]
+    return max(errs) if errs else None
+
+
+def pareto(out_dir, path=None, only=None):
+    """Each run's worst crest error to 50 h0 against its work (particle-steps): the flat bed's error-cost chart
+    (work rather than wall time: the runs shared the machine with others, unevenly)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for name, r in load(out_dir):
+        e = worst_crest(r)
+        if e is None or (only is not None and not only(name)):
+            continue
+        work = r["n_particles"] * r["steps"] / 1e6
+        ax.plot(work, e, "o" if r["start"] == "initial" else "s", ms=5)
+        ax.annotate(name, (work, e), fontsize=6, xytext=(3, 2), textcoords="offset points")
+    ax.axhline(0.02, color="0.5", lw=0.8, ls="--")
+    ax.set(xscale="log", xlabel="work [M particle-steps]", ylabel="worst |crest / H0 - 1| to 50 h0",
+           title="Solitary wave over a flat bed: crest error against cost (goal 2 %, dashed)")
+    fig.tight_layout()
+    path = Path(path) if path else Path(out_dir) / "crest_pareto.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def table(results, distances=(10, 20, 30, 40, 50)):
     head = ("| run | start | H0/h0 | h0/dx | options | " + " | ".join(f"crest at {d} h0" for d in distances)
-            + " | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |")
+            + " | worst crest error to 50 h0 | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |")
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for name, r in results:
         cel = sorted(s["celerity"] for s in r["stations"] if s["celerity"] == s["celerity"])
         rows.append(f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
                     f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
                     + " | ".join(_f(_at(r, d, "crest")) for d in distances)
-                    + f" | {_f(_at(r, 40, 'volume'))} | {_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
+                    + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | {_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
                     f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
                     + (" (stopped)" if r.get("stopped") else "") + " |")
     return "\n".join(rows)
