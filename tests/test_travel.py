@@ -181,3 +181,19 @@ def test_coarse_shoaling_follows_sgn_with_the_shipped_gradient_correction(tmp_pa
     for name in ("g1", "g2", "g3"):
         assert abs(by[name]["kernel"]["crest_vs_sgn"]) < 0.08, (name, by[name]["kernel"])
     assert by["g1"]["crest_sgn_over_h0"] > 1.25 * deck.wavemaker.height / deck.wavemaker.depth   # it shoals
+
+
+@pytest.mark.parametrize("start", ["initial", "paddle"])
+def test_a_longer_flume_moves_the_water_bed_and_far_wall_and_keeps_the_start(start):
+    """--length 70: the water and the bed end 70 h0 from the paddle, under the far wall; the initial start's wall
+    at the paddle's place stays (replacing the walls by --set instead would drop it)."""
+    deck, h0, H, x0 = flume_deck(DECK, 0.2, start, ["particles.dx=0.04"], length=70.0)
+    far = x0 + 70.0 * h0
+    assert max(f.x[1] for f in deck.fluid) == pytest.approx(far)
+    pts = np.array(deck.boundaries.walls[0].points)
+    assert pts[:, 0].max() == pytest.approx(far) and np.sum(np.isclose(pts[:, 0], far)) == 2   # bed end, far wall
+    if start == "initial":
+        assert pts[0].tolist() == [x0, pts[0][1]] and pts[1].tolist() == [x0, 0.0]     # the wall at the paddle
+        scene = build(deck, DECK.parent)
+        fl = scene.state.kind == 0
+        assert scene.state.x[fl].min() > x0 and scene.state.x[fl].max() < far

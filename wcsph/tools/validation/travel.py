@@ -51,12 +51,21 @@ def rayleigh_k(H, h0):
     return math.sqrt(3.0 * H / (4.0 * h0 * h0 * (h0 + H)))
 
 
-def flume_deck(path, height, start, sets=()):
-    """The deck's data, the wave height set to ``height`` h0; ``initial``: the paddle replaced by a wall at x0,
-    and v_max fixed at sqrt(g (h0 + H0)) so that c0 is the paddle run's."""
+def flume_deck(path, height, start, sets=(), length=None):
+    """The deck's data, the wave height set to ``height`` h0; ``length``: the flume (the water, the bed and the
+    far wall) ended ``length`` h0 from the paddle instead; ``initial``: the paddle replaced by a wall at x0, and
+    v_max fixed at sqrt(g (h0 + H0)) so that c0 is the paddle run's.  (``sets`` are applied last: a set that
+    replaces the walls replaces the wall put at x0 too.)"""
     data = read_toml(path)
     w = data["wavemaker"]
     h0 = float(w["depth"])
+    if length is not None:
+        far = max(float(f["x"][1]) for f in data["fluid"])
+        new = float(w["x0"]) + length * h0
+        for f in data["fluid"]:
+            f["x"][1] = new if float(f["x"][1]) == far else f["x"][1]
+        for wall in data["boundaries"]["walls"]:
+            wall["points"] = [[new if float(p[0]) == far else p[0], p[1]] for p in wall["points"]]
     if height is not None:
         w["height"] = height * h0
     if start == "initial":
@@ -167,9 +176,10 @@ def _crest(x, e):
     return x[i], e[i]
 
 
-def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS, fill="rows"):
+def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS, fill="rows",
+        length=None):
     sets = list(sets) + ([f"particles.dx={dx}"] if dx is not None else [])
-    deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets)
+    deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets, length)
     k = rayleigh_k(H, h0)
     scene = build(deck, Path(deck_path).parent)
     d = scene.derived
@@ -239,7 +249,7 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
                          celerity_own=cel / math.sqrt(d.g * (h0 + at[2])), volume=float(at[3] * k / (2.0 * H)),
                          shelf_over_h0=float(at[4] / h0)))
     return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None,
-                height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx,
+                height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx, length_over_h0=(x_far - x_paddle) / h0,
                 sets=[s for s in sets if not s.startswith("particles.dx=")], k=k, celerity_theory=c_th,
                 crest_theory_smoothed=H_seen / H, smoothing_hs=prof.hs, n_particles=int(solver.state.n),
                 steps=int(solver.step_no), t_end=float(solver.t), wall_s=wall, stopped=stop, stations=rows,
@@ -287,6 +297,8 @@ def main(argv=None):
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--sample", type=float, default=0.02, help="sampling interval [s]")
     ap.add_argument("--fill", choices=("rows", "stretch"), default="rows", help="how --start initial fills the wave")
+    ap.add_argument("--length", type=float, default=None, help="the flume's length in h0 (default: the deck's; "
+                    "the far wall reflects the wave's front into its last 10 h0)")
     ap.add_argument("--tag", default=None, help="the JSON's name (default from the options)")
     ap.add_argument("--out", default=str(OUT))
     ap.add_argument("--chart", action="store_true", help="only chart and tabulate the JSON already in --out "
@@ -297,7 +309,8 @@ def main(argv=None):
         print(*charts(args.out), render(args.out))
         return
     try:
-        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill)
+        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill,
+                  length=args.length)
     except DeckError as e:
         sys.exit(f"deck error: {e}")
     res["goals"] = goals(res)

@@ -53,11 +53,13 @@ def chart(out_dir, path=None, only=None):
 
 
 def charts(out_dir):
-    """The two charts docs/waves.md shows: generation and resolution (runs init_*, paddle_*), and the options
-    at h0/10 beside the shipped physics (opt_*, init_H0.2_d10)."""
+    """The charts docs/waves.md shows: generation and resolution (runs init_*, paddle_*), the options at h0/10
+    beside the shipped physics (opt_*, init_H0.2_d10), the cures in a flume 70 h0 long (cure_*), and every run's
+    worst crest error against its cost."""
     out = Path(out_dir)
     return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
             chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10"),
+            chart(out, out / "crest_cures.png", lambda n: n.startswith("cure_")),
             pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_"))]
 
 
