@@ -106,3 +106,19 @@ def test_what_it_replaces_or_cannot_run_with_is_refused(bad, key):
     res = subprocess.run([sys.executable, "-m", "wcsph.cli", "check", "decks/dam_break_martin_moyce.toml",
                           *sum((["--set", s] for s in (*RIEMANN, bad)), [])], capture_output=True, text=True)
     assert res.returncode == 2 and key in res.stderr + res.stdout and "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("kind", ["molteni", "fourtakas", "antuono"])
+def test_verlet_with_delta_sph_is_refused_and_the_predictor_corrector_runs_it(kind):
+    """Verlet's leapfrog step amplifies a diffusion's shortest modes: with each delta-SPH form the dam break at a/10
+    blew up within 120 steps, so the pair is refused; the same deck with the predictor-corrector runs."""
+    sets = ["particles.dx=0.0057", f'physics.density_diffusion.kind="{kind}"']
+    with pytest.raises(DeckError, match="time.integrator"):
+        build(load_deck("decks/dam_break_martin_moyce.toml", [*sets, 'time.integrator="verlet"']))
+    from wcsph.engine.solver import Solver
+    solver = Solver(build(load_deck("decks/dam_break_martin_moyce.toml",
+                                    [*sets, 'time.integrator="predictor_corrector"', "output.enabled=false"])))
+    while solver.step_no < 150:
+        solver.step()
+    fl = solver.state.kind == 0
+    assert 0.98 < solver.state.rho[fl].min() / 1000.0 and solver.state.rho[fl].max() / 1000.0 < 1.05

@@ -46,7 +46,8 @@ def _assert_valid_folder(out):
 # gradient, Verlet its level n-1: the checkpoint must hold them; the gradient correction carries nothing (it is
 # rebuilt each step)
 @pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}'],
-                                       ["--set", 'physics.density_diffusion.kind="antuono"'],
+                                       ["--set", 'physics.density_diffusion.kind="antuono"', "--set",
+                                        'time.integrator="predictor_corrector"'],
                                        ["--set", 'physics.shifting.kind="fickian"'],
                                        ["--set", 'physics.gradient_correction.kind="kgc"'],
                                        ["--set", 'time.integrator="verlet"', "--set", "time.verlet_every=7"]],

@@ -96,7 +96,8 @@ def test_each_set_of_terms_compiles_once():
 
 def test_resolved_toml_holds_every_number_the_kernels_get(tmp_path):
     deck = load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", 'physics.viscosity={kind="laminar_sps"}',
-                                                           'physics.density_diffusion.kind="antuono"'])
+                                                           'physics.density_diffusion.kind="antuono"',
+                                                           'time.integrator="predictor_corrector"'])
     scene = build(deck)
     solver = Solver(scene)
     text = tomli_w.dumps(resolved(scene.deck, scene.derived))

@@ -263,6 +263,8 @@ class Solver:
             motion = dt * umax_half
         for start, end, rate in self.damping:     # numerical beaches: fluid velocity relaxed to rest
             damp(s.x, s.u, s.v, s.kind, start, end, rate, dt)
+            if self.verlet:                       # both levels: u^{n+1} = u^{n-1} + 2 dt a would bring it back
+                damp(s.x, s.u1, s.v1, s.kind, start, end, rate, dt)
         self.moved += motion
         if self.terms.shifting:
             self._shift(dt)

@@ -118,10 +118,11 @@ def physical(deck, d):
     if rs.kind != "none" and ph.density_diffusion.kind != "none":
         problems.append(("physics.density_diffusion.kind", ph.density_diffusion.kind, "must be \"none\" with "
                          "physics.riemann: the Riemann solver's continuity dissipation replaces it"))
-    if rs.kind != "none" and deck.time.integrator == "verlet":
-        problems.append(("time.integrator", "verlet", "must be \"predictor_corrector\" with physics.riemann: Verlet's "
-                         "leapfrog step is unstable for the Riemann solver's density diffusion (it blows up in "
-                         "tens of steps on the dam break)"))
+    if deck.time.integrator == "verlet" and (rs.kind != "none" or ph.density_diffusion.kind != "none"):
+        what = "physics.riemann" if rs.kind != "none" else f"physics.density_diffusion.kind = {ph.density_diffusion.kind!r}"
+        problems.append(("time.integrator", "verlet", f"must be \"predictor_corrector\" with {what}: Verlet's "
+                         "leapfrog step is unstable for a density diffusion (the dam break at a/10 blew up within "
+                         "120 steps with each delta-SPH form, and within 30 with the Riemann solver)"))
     eos = deck.physics.eos
     src = "physics.eos.v_max" if eos.v_max is not None else "physics.eos.coef"
     if problems:
