@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal, Optional, Union
 
 from pydantic import Field, Strict
 
+from wcsph.deck.loads import Force, WallPressure, WallPressureReference  # the load gauges
 from wcsph.deck.physics import Physics  # the [physics] table
 from wcsph.deck.types import Bool, Ends, Float, Fraction, Model, Name, NonNeg, Pair, Pos, Span, Text
 
@@ -276,7 +277,8 @@ class Runup(Model):
     level: Optional[Float] = None
 
 
-Gauge = Annotated[Union[SurgeFront, Elevation, Profile, Probe, Crest, Runup], Field(discriminator="kind")]
+Gauge = Annotated[Union[SurgeFront, Elevation, Profile, Probe, Crest, Runup, WallPressure, Force],
+                  Field(discriminator="kind")]
 
 
 # --- reference data a run is scored against (wcsph compare) --------------------------------------
@@ -311,7 +313,8 @@ class BreakingReference(Model):
     kind: Literal["breaking"]
 
 
-Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference, BreakingReference],
+Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference, BreakingReference,
+                            WallPressureReference],
                       Field(discriminator="kind")]
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from wcsph.engine._jit import njit
 from wcsph.engine.kernels import KERNELS, kernel_w
 from wcsph.engine.kinds import FLUID
+from wcsph.driver.loads import Force, WallPressure
 from wcsph.engine.surface import bed_under, column_surface, connected_surface, crest_near, mass_depth, surface_along
 from wcsph.io.rows import open_rows
 
@@ -299,7 +300,7 @@ class Profile:
 
 
 GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "profile": Profile, "probe": Probe, "crest": Crest,
-          "runup": Runup}
+          "runup": Runup, "wall_pressure": WallPressure, "force": Force}
 
 
 def still_level(deck):
@@ -324,13 +325,13 @@ class GaugeFile:
                            resume_t, fill=getattr(gauge, "fill", None))
 
     def due(self, t):
-        return t >= self.next_t - 1e-12
+        return self.gauge.every is None or t >= self.next_t - 1e-12
 
     def write(self, t, state):
         row = self.gauge.sample(t, state)
         self.f.write(",".join(f"{v:.9g}" for v in row) + "\n")  # NaN prints as nan
         self.f.flush()
-        while self.next_t <= t + 1e-12:
+        while self.gauge.every is not None and self.next_t <= t + 1e-12:
             self.next_t += self.gauge.every
 
     def close(self):
@@ -345,7 +346,7 @@ def make_gauges(deck, derived, out_dir, resume_t=None, next_t=None, initial=None
     out = []
     for spec in deck.gauges:
         kw = {}
-        if spec.kind in ("elevation", "profile"):
+        if spec.kind in ("elevation", "profile", "force"):
             kw["initial"] = initial
         if spec.kind == "surge_front":
             kw["walls"] = walls

@@ -216,7 +216,8 @@ class Run:
         layer, threads = _jit.threading_info()
         self.info = dict(base_info(deck, d, text, threads, layer), warnings=list(self.scene.warnings))
         # the state at t = 0, before the solver sorts it or a checkpoint overwrites it: mass gauges measure from it
-        self.initial = SimpleNamespace(**{k: getattr(self.scene.state, k).copy() for k in ("x", "y", "kind", "m", "rho")})
+        self.initial = SimpleNamespace(**{k: getattr(self.scene.state, k).copy()
+                                          for k in ("x", "y", "kind", "m", "rho", "id")})
         solver = Solver(self.scene)
         self.health = Health(self.scene)
         gauges = self._start_resumed(solver) if self.resume else self._start_fresh(solver)

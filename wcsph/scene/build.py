@@ -267,7 +267,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     if deck.output.every > deck.time.t_end:
         problems.append(("output.every", deck.output.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     for i, gauge in enumerate(deck.gauges):
-        if gauge.every > deck.time.t_end:
+        if gauge.every is not None and gauge.every > deck.time.t_end:
             problems.append((f"gauges[{i}].every", gauge.every, f"must be <= time.t_end = {deck.time.t_end:g} s"))
     has_level = any(isinstance(f, StillWater) for f in deck.fluid)
     for i, gauge in enumerate(deck.gauges):

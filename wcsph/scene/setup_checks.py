@@ -9,7 +9,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from wcsph.errors import DeckError
+from wcsph.errors import MISSING, DeckError
+from wcsph.scene import wall_gauges
 
 #: a run may write at most this many frames (VTU files); a warning above WARN_FRAMES
 MAX_FRAMES = 100_000
@@ -178,6 +179,11 @@ def schedules(deck, d):
         warnings.append(f"output.times: {len(late)} of them after time.t_end = {t_end:g} s (first {min(late):g} s): "
                         "written only by a --resume past them")
     for i, g in enumerate(deck.gauges):
+        if g.every is None:  # every step (the load gauges): rows as the steps
+            if d.steps_estimate > MAX_ROWS:
+                problems.append((f"gauges[{i}].every", MISSING, f"every step would write about {d.steps_estimate:.4g} "
+                                 f"rows; at most {MAX_ROWS:,}: set it to at least {t_end / MAX_ROWS:.4g} s"))
+            continue
         if g.every < floor:
             problems.append((f"gauges[{i}].every", g.every, f"must be at least {floor:.4g} s, a tenth of the first "
                              f"time step dt0 = {dt0:.4g} s (a gauge samples at most once a step)"))
@@ -219,4 +225,4 @@ def gauge_positions(deck, d, lines, labels):
         elif g.kind == "crest" and g.x is not None and (g.x[1] < x0 or g.x[0] > x1):
             problems.append((f"gauges[{i}].x", list(g.x), f"the crest window must overlap the domain x "
                              f"{x0:.4g}..{x1:.4g} m"))
-    return problems
+    return problems + wall_gauges.check(deck, d)

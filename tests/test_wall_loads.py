@@ -1,0 +1,153 @@
+"""Wall gauges (issue 25): pressure sensors on a wall's face and the force on a wall segment.
+
+Still water in a closed tank, with the shipped dam-break physics (dynamic boundaries, artificial viscosity,
+the MLS filter), dx = 1 cm, 1 s: the still level h is the filled depth, 0.2 m (20 rows of dx).  Every sensor
+must read hydrostatics, rho0 g (h - z), within 1 % (the mean over 0.6..1 s: two periods of the +-1 % sloshing
+the start leaves; with dynamic boundaries the sensors 5 dx above the floor creep up, +1.4 % at 1.5 s, which
+mDBC is to cure: docs/guide/loads.md), and the force on a side
+wall the hydrostatic thrust rho0 g h^2 / 2 within 1 %; the loads on the floor and both walls together carry
+the water's weight.  Bad positions are refused naming the key.  The compare scoring is checked on synthetic
+signals against the Buchner (2002) CSV's own numbers.
+"""
+import subprocess
+
+import numpy as np
+import pytest
+
+from tests.conftest import WCSPH
+from wcsph.deck.load import validate
+from wcsph.driver.progress import Reporter
+from wcsph.driver.simulation import run
+from wcsph.errors import DeckError
+from wcsph.scene.build import build
+from wcsph.tools.reference import read_csv
+
+L, LEVEL, TOP, RHO_G = 0.4, 0.2, 0.3, 1000.0 * 9.81
+SIDE_Z = (0.05, 0.10, 0.15)
+
+
+def _tank(gauges, t_end=1.0, dx=0.01):
+    return {"name": "still", "particles": {"dx": dx, "h_over_dx": 1.3},
+            "fluid": [{"kind": "still_water", "x": [0.0, L], "level": LEVEL}],
+            "boundaries": {"layers": 2, "layout": "staggered",
+                           "walls": [{"kind": "tank", "x": [0.0, L], "y": [0.0, TOP]}]},
+            "physics": {"viscosity": {"kind": "artificial", "alpha": 0.3},
+                        "density_filter": {"kind": "mls", "every": 30}},
+            "time": {"t_end": t_end, "cfl": 0.2}, "output": {"every": t_end, "enabled": False}, "gauges": gauges}
+
+
+SENSORS = ([{"kind": "wall_pressure", "name": f"right_{z:g}", "at": [L, z]} for z in SIDE_Z]
+           + [{"kind": "wall_pressure", "name": f"left_{z:g}", "at": [0.0, z], "every": 0.005} for z in SIDE_Z]
+           + [{"kind": "wall_pressure", "name": "floor", "at": [0.2, 0.0]},
+              {"kind": "wall_pressure", "name": "panel", "segment": [[L, 0.05], [L, 0.15]]}])
+FORCES = [{"kind": "force", "name": "f_right", "segment": [[L, 0.0], [L, TOP]]},
+          {"kind": "force", "name": "f_left", "segment": [[0.0, TOP], [0.0, 0.0]], "every": 0.005},
+          {"kind": "force", "name": "f_floor", "segment": [[0.0, 0.0], [L, 0.0]]}]
+#: the depth below the still level each sensor's hydrostatic pressure is of (the panel's mean: its middle's)
+DEPTH = {**{f"{s}_{z:g}": LEVEL - z for s in ("right", "left") for z in SIDE_Z}, "floor": LEVEL, "panel": LEVEL - 0.1}
+
+
+@pytest.fixture(scope="module")
+def still(tmp_path_factory):
+    out = tmp_path_factory.mktemp("still")
+    info = run(build(validate(_tank(SENSORS + FORCES)), out), out, Reporter("quiet"))
+    assert info["status"] == "done" and info["health"]["class"] == "stable"
+
+    def late(name, col):
+        _, g = read_csv(out / f"{name}.csv")
+        return float(np.mean(g[col][g["t"] > 0.6]))
+    return late
+
+
+@pytest.mark.parametrize("name", list(DEPTH))
+def test_every_wall_sensor_reads_hydrostatic_pressure_in_still_water(still, name):
+    assert still(name, "p") / (RHO_G * DEPTH[name]) == pytest.approx(1.0, abs=0.01)
+    assert still(name, "wet") == 1.0
+
+
+def test_force_on_a_side_wall_is_the_hydrostatic_thrust(still):
+    thrust = RHO_G * LEVEL ** 2 / 2       # h = LEVEL, the still level above the floor
+    assert still("f_right", "fx") / thrust == pytest.approx(1.0, abs=0.01)
+    assert still("f_right", "fn") / thrust == pytest.approx(1.0, abs=0.01)
+    assert still("f_left", "fx") / thrust == pytest.approx(-1.0, abs=0.01)
+
+
+def test_floor_and_walls_carry_the_weight(still):
+    weight = RHO_G * LEVEL * L
+    down = still("f_floor", "fy") + still("f_right", "fy") + still("f_left", "fy")
+    assert -down / weight == pytest.approx(1.0, abs=0.01)
+
+
+def test_a_dry_sensor_reads_nan(tmp_path):
+    gauges = [{"kind": "wall_pressure", "name": "dry", "at": [L, 0.28]},
+              {"kind": "wall_pressure", "name": "wet", "at": [L, 0.1]}]
+    run(build(validate(_tank(gauges, t_end=0.02, dx=0.02)), tmp_path), tmp_path, Reporter("quiet"))
+    _, dry = read_csv(tmp_path / "dry.csv")
+    _, wet = read_csv(tmp_path / "wet.csv")
+    assert np.isnan(dry["p"]).all() and (dry["wet"] == 0).all()
+    assert np.isfinite(wet["p"]).all() and len(wet["t"]) > 5   # every step: more rows than the run's one frame
+
+
+BAD = [
+    ({"kind": "wall_pressure", "name": "s", "at": [0.2, 0.1]}, "gauges[0].at", "must lie on a wall face"),
+    ({"kind": "wall_pressure", "name": "s", "at": [0.41, 0.1]}, "gauges[0].at", "must lie on a wall face"),
+    ({"kind": "wall_pressure", "name": "s"}, "gauges[0].at", "give one of at"),
+    ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "segment": [[L, 0.0], [L, 0.1]]}, "gauges[0].at",
+     "give one of at"),
+    ({"kind": "wall_pressure", "name": "s", "segment": [[L, 0.1], [0.2, 0.0]]}, "gauges[0].segment",
+     "along one wall face"),
+    ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "offset": 0.1}, "gauges[0].offset", "at most 2h"),
+    ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "spacing": 0.01}, "gauges[0].spacing", "only used"),
+    ({"kind": "force", "name": "f", "segment": [[0.1, 0.1], [0.3, 0.1]]}, "gauges[0].segment", "along one wall"),
+    ({"kind": "force", "name": "f"}, "gauges[0].segment", "give one of segment"),
+    ({"kind": "force", "name": "f", "paddle": True}, "gauges[0].paddle", "no [wavemaker]"),
+]
+
+
+@pytest.mark.parametrize("gauge,key,fragment", BAD, ids=[b[1] + ":" + b[2] for b in BAD])
+def test_bad_positions_are_refused_naming_the_key(gauge, key, fragment):
+    with pytest.raises(DeckError) as e:
+        build(validate(_tank([gauge], dx=0.02)))
+    msg = e.value.render()
+    assert any(line.startswith(key) for line in msg.splitlines()) and fragment in msg, msg
+
+
+def test_a_sensor_off_the_wall_exits_2_without_traceback(tmp_path):
+    import tomli_w
+
+    deck = tmp_path / "bad.toml"
+    deck.write_text(tomli_w.dumps(_tank([BAD[0][0]], dx=0.02)))
+    r = subprocess.run([*WCSPH, "check", str(deck)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "gauges[0].at = [0.2, 0.1]" in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+# --- the compare scoring, on synthetic signals ----------------------------------------------------------
+def _ref(**kw):
+    from wcsph.deck.loads import WallPressureReference
+
+    return WallPressureReference(kind="wall_pressure", file="buchner_2002_dambreak2d_wall_pressure.csv",
+                                 height=1.0, gauge="p", **kw)
+
+
+def test_scoring_the_data_against_itself_meets_every_goal():
+    from wcsph.tools.validation.wall_pressure import score_signal
+
+    _, d = read_csv("buchner_2002_dambreak2d_wall_pressure.csv")
+    order = np.argsort(d["T"], kind="stable")
+    T, P = d["T"][order], d["P"][order]
+    s = score_signal(T / np.sqrt(9.81), P * RHO_G, _ref(bin=1e-6), 1000.0, 9.81)  # bins finer than the points
+    assert s["impact_error"] == pytest.approx(0.0, abs=1e-5) and s["plateau_error"] == pytest.approx(0.0, abs=1e-5)
+    assert s["impact_met"] == s["plateau_met"] == "yes" and s["peak_ratio"] == pytest.approx(1.0)
+
+
+def test_scoring_a_late_low_step():
+    """A step to P = 0.5 at T = 2.6 against the data: its impact (P = 0.25 first at T ~ 2.51) is late by
+    ~0.09 in T (goal missed), its plateau 0.5 against the data's mean over 3.0..5.2 (~0.55)."""
+    from wcsph.tools.validation.wall_pressure import score_signal
+
+    T = np.arange(0.0, 6.0, 1e-3)
+    P = np.where(T >= 2.6, 0.5, 0.0)
+    s = score_signal(T / np.sqrt(9.81), P * RHO_G, _ref(), 1000.0, 9.81)
+    assert s["impact_T"] == pytest.approx(2.6, abs=0.02) and s["impact_met"] == "no"
+    assert 2.49 < s["impact_T_data"] < 2.53 and 0.5 < s["plateau_data"] < 0.6
+    assert s["plateau"] == pytest.approx(0.5) and s["plateau_error"] == pytest.approx(0.5 / s["plateau_data"] - 1)
