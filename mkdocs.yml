@@ -80,6 +80,7 @@ nav:
       - A deck, key by key: guide/decks.md
       - Runs, checks and health: guide/runs.md
       - Sweeps on Dask: guide/sweeps.md
+      - Loads, wall pressure and forces: guide/loads.md
       - Extending the solver: guide/extending.md
   - Reference:
       - Deck keys: reference/deck.md

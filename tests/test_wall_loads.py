@@ -151,3 +151,20 @@ def test_scoring_a_late_low_step():
     assert s["impact_T"] == pytest.approx(2.6, abs=0.02) and s["impact_met"] == "no"
     assert 2.49 < s["impact_T_data"] < 2.53 and 0.5 < s["plateau_data"] < 0.6
     assert s["plateau"] == pytest.approx(0.5) and s["plateau_error"] == pytest.approx(0.5 / s["plateau_data"] - 1)
+
+
+def test_a_paddle_at_rest_carries_the_hydrostatic_thrust_and_no_power(tmp_path):
+    """A piston whose motion starts after the run: a wall at x0 = 0 with still water of level h = 0.2 m at
+    x > 0, dx = 2 cm; its force is -rho g h^2 / 2 (the water pushes it to -x), its power 0.  Within 6 %, not
+    1 %: the paddle's particles stop at the bed, whose particles (the bed runs on under the paddle) hold the
+    water in the corner (measured -0.954 at dx = 2 cm, where the face's bottom dx carries about 2 dx / h = 20 %
+    of the thrust); a tank's side wall shares its corner and reads within 1 %."""
+    data = _tank([{"kind": "force", "name": "paddle", "paddle": True}], dx=0.02)
+    data["boundaries"]["walls"] = [{"kind": "polyline", "points": [[-0.1, 0.0], [L, 0.0], [L, TOP]]}]
+    data["wavemaker"] = {"kind": "piston_regular", "x0": 0.0, "y": [0.0, TOP], "height": 0.01, "period": 1.0,
+                         "depth": LEVEL, "start": 5.0}
+    run(build(validate(data), tmp_path), tmp_path, Reporter("quiet"))
+    _, g = read_csv(tmp_path / "paddle.csv")
+    late = g["t"] > 0.6
+    assert np.mean(g["fx"][late]) / (RHO_G * LEVEL ** 2 / 2) == pytest.approx(-1.0, abs=0.06)
+    assert np.all(g["power"] == 0.0)

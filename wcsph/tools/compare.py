@@ -5,6 +5,7 @@ The deck's ``[reference]`` table says what to compare (``kind``):
   solitary     crest height, celerity and profile of a piston-made solitary wave against sech^2
   wave_height  wave heights and periods at a gauge against a regular wavemaker's target
   breaking     breaking point, breaker type and Green's law shoaling of a solitary wave on a beach
+  wall_pressure  a wall sensor's impact time, plateau and peak against an experiment, with the goals
 The numbers are printed and written to ``RUN/metrics.json`` (atomically).
 """
 import json
@@ -101,6 +102,10 @@ def _score(run_dir, deck, ref):
         from wcsph.scene.build import derive
 
         metrics = _solitary(run_dir, deck, ref, derive(deck))
+    elif ref.kind == "wall_pressure":
+        from wcsph.tools.validation.wall_pressure import score
+
+        metrics = score(run_dir, deck, ref)
     elif ref.kind == "breaking":
         from wcsph.tools.validation.beach import score
 
