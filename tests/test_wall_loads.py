@@ -7,7 +7,8 @@ the start leaves; with dynamic boundaries the sensors 5 dx above the floor creep
 mDBC is to cure: docs/guide/loads.md), and the force on a side
 wall the hydrostatic thrust rho0 g h^2 / 2 within 1 %; the loads on the floor and both walls together carry
 the water's weight.  Bad positions are refused naming the key.  The compare scoring is checked on synthetic
-signals against the Buchner (2002) CSV's own numbers.
+signals against the Buchner (2002) CSV's own numbers.  mDBC (3 lattice layers: walls as thick as 2h) holds
+the same still water to the same bounds, and its ghost-node fit is exact for a linear density field.
 """
 import subprocess
 
@@ -26,10 +27,15 @@ L, LEVEL, TOP, RHO_G = 0.4, 0.2, 0.3, 1000.0 * 9.81
 SIDE_Z = (0.05, 0.10, 0.15)
 
 
-def _tank(gauges, t_end=1.0, dx=0.01):
+#: the boundary tables: DBC as the decks ship it, and mDBC with walls as thick as the kernel's support
+WALLS = {"dbc": {"kind": "dbc", "layers": 2, "layout": "staggered"},
+         "mdbc": {"kind": "mdbc", "layers": 3, "layout": "lattice"}}
+
+
+def _tank(gauges, t_end=1.0, dx=0.01, boundary="dbc"):
     return {"name": "still", "particles": {"dx": dx, "h_over_dx": 1.3},
             "fluid": [{"kind": "still_water", "x": [0.0, L], "level": LEVEL}],
-            "boundaries": {"layers": 2, "layout": "staggered",
+            "boundaries": {**WALLS[boundary],
                            "walls": [{"kind": "tank", "x": [0.0, L], "y": [0.0, TOP]}]},
             "physics": {"viscosity": {"kind": "artificial", "alpha": 0.3},
                         "density_filter": {"kind": "mls", "every": 30}},
@@ -47,10 +53,10 @@ FORCES = [{"kind": "force", "name": "f_right", "segment": [[L, 0.0], [L, TOP]]},
 DEPTH = {**{f"{s}_{z:g}": LEVEL - z for s in ("right", "left") for z in SIDE_Z}, "floor": LEVEL, "panel": LEVEL - 0.1}
 
 
-@pytest.fixture(scope="module")
-def still(tmp_path_factory):
+@pytest.fixture(scope="module", params=list(WALLS))
+def still(tmp_path_factory, request):
     out = tmp_path_factory.mktemp("still")
-    info = run(build(validate(_tank(SENSORS + FORCES)), out), out, Reporter("quiet"))
+    info = run(build(validate(_tank(SENSORS + FORCES, boundary=request.param)), out), out, Reporter("quiet"))
     assert info["status"] == "done" and info["health"]["class"] == "stable"
 
     def late(name, col):
@@ -168,3 +174,42 @@ def test_a_paddle_at_rest_carries_the_hydrostatic_thrust_and_no_power(tmp_path):
     late = g["t"] > 0.6
     assert np.mean(g["fx"][late]) / (RHO_G * LEVEL ** 2 / 2) == pytest.approx(-1.0, abs=0.06)
     assert np.all(g["power"] == 0.0)
+
+
+def test_mdbc_fit_is_exact_for_a_linear_density_field_and_falls_back_to_shepard():
+    """Fluid on a lattice above a flat wall at y = 0 with rho = rho0 (1 + a y + b x): each wall particle's ghost
+    node fit, extrapolated to the particle, gives the field's value there (first-order consistency); with a
+    single fluid particle in reach the matrix is singular and the Shepard mean, that particle's density, is
+    used."""
+    from wcsph.engine.boundaries.mdbc import ghost_density
+    from wcsph.engine.kernels import KERNELS
+    from wcsph.engine.kinds import FLUID, WALL
+
+    dx, h, rho0, a, b = 0.01, 0.013, 1000.0, -0.5, 0.2
+    fx, fy = np.meshgrid(np.arange(-10, 11) * dx, (np.arange(8) + 0.5) * dx)
+    wx = np.arange(-3, 4) * dx + 0.5 * dx
+    wy = np.full(wx.shape, -0.5 * dx)
+    x, y = np.r_[fx.ravel(), wx, 0.0], np.r_[fy.ravel(), wy, -0.5 * dx + 1.0]
+    kind = np.r_[np.full(fx.size, FLUID), np.full(wx.size + 1, WALL)].astype(np.int8)
+    rho = np.where(kind == FLUID, rho0 * (1 + a * y + b * x), rho0)
+    lone = x.size - 1                           # a wall particle far away, with one fluid particle near its ghost
+    x, y, rho, kind = np.r_[x, 0.0], np.r_[y, 1.0 + 0.6 * dx], np.r_[rho, 1003.0], np.r_[kind, FLUID].astype(np.int8)
+    m = np.where(kind == FLUID, rho * dx * dx, rho0 * dx * dx)
+    pid = np.arange(x.size)
+    ox, oy = np.full(x.size, np.nan), np.full(x.size, np.nan)
+    ox[kind == WALL], oy[kind == WALL] = 0.0, 2.0 * 0.5 * dx     # mirror through y = 0 (and y = 1 for the lone one)
+    p, c, pr2 = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
+    shepard, dry = ghost_density(x, y, rho, m, kind, pid, ox, oy, h, KERNELS["cubic_spline"], rho0, 1e5, 7.0, 30.0,
+                                 False, p, c, pr2)
+    walls = np.nonzero(kind == WALL)[0][:-1]
+    assert np.allclose(rho[walls], rho0 * (1 + a * y[walls] + b * x[walls]), rtol=1e-9)
+    assert (shepard, dry) == (1, 0) and rho[lone] == pytest.approx(1003.0)
+    assert p[walls[0]] == pytest.approx(1e5 * ((rho[walls[0]] / rho0) ** 7 - 1))
+
+
+def test_mdbc_refuses_walls_thinner_than_the_kernel(tmp_path):
+    data = _tank([], boundary="mdbc")
+    data["boundaries"]["layers"] = 2
+    with pytest.raises(DeckError) as e:
+        build(validate(data))
+    assert "boundaries.layers = 2" in e.value.render() and "at least 3 lattice layers" in e.value.render()

@@ -77,8 +77,12 @@ Wall = Annotated[Union[Tank, Polyline], Field(discriminator="kind")]
 
 
 class Boundaries(Model):
-    """Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007)."""
+    """Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007), or modified ones (mDBC)."""
 
+    kind: Literal["dbc", "mdbc"] = Field(
+        "dbc", description='"dbc": wall densities from the continuity equation (Crespo et al. 2007, the paper); '
+        '"mdbc": from the fluid at each wall particle\'s ghost node, its mirror image through the face, by a '
+        'first-order corrected kernel fit (English et al. 2022); the paddle keeps dbc')
     layers: Annotated[int, Strict(), Field(ge=1, le=6)] = Field(2, description="number of particle layers")
     layout: Literal["staggered", "lattice"] = Field(
         "staggered", description="staggered: layers dx/2 apart, shifted dx/2 (the paper); lattice: dx apart")

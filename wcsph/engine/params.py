@@ -24,6 +24,7 @@ class Terms(NamedTuple):
     clamp: bool = True                 # boundary densities clamped to >= rho0
     criterion: str = "monaghan"        # monaghan | courant (time.dt_criterion)
     integrator: str = "predictor_corrector"
+    boundary: str = "dbc"              # dbc | mdbc (boundaries.kind): wall densities by continuity or from ghost nodes
 
 
 class Params(NamedTuple):

@@ -24,6 +24,7 @@ from wcsph.engine.integrators import advance, finish, verlet, wrap_x
 from wcsph.engine.neighbors import Grid, NeighborSearch, gather
 from wcsph.engine.physics import filters
 from wcsph.engine.physics.correction import correction_matrix
+from wcsph.engine.boundaries.mdbc import ghost_density
 from wcsph.engine.physics.damping import damp
 from wcsph.engine.physics.diffusion import density_gradient
 from wcsph.engine.physics.eos import tait
@@ -72,6 +73,7 @@ class Solver:
         self.yb = np.empty(n)
         self.filter_fallbacks = 0
         self.damping = scene.damping
+        self.ghosts = getattr(scene, "ghosts", ()) if t.boundary == "mdbc" else ()
 
     def _place(self, t):
         """Paddle particles where the wavemaker law puts them at time t."""
@@ -85,8 +87,16 @@ class Solver:
         s, p = self.state, self.prm
         tait(s.rho, p.rho0, p.B, p.gamma, p.c0, s.p, s.c, s.pr2)
 
+    def _walls(self):
+        """mDBC: the wall particles' densities (and p, c, p / rho^2) from their ghost nodes."""
+        if self.ghosts:
+            s, p = self.state, self.prm
+            ghost_density(s.x, s.y, s.rho, s.m, s.kind, s.id, self.ghosts[0], self.ghosts[1], p.h, p.kernel,
+                          p.rho0, p.B, p.gamma, p.c0, self.terms.clamp, s.p, s.c, s.pr2)
+
     def _rates(self):
         """One evaluation of the RHS at the current state, with the passes its terms need before it."""
+        self._walls()
         s, ns, p = self.state, self.search, self.prm
         nl = (ns.nbr, ns.nn)
         if self.exact_stress:
@@ -269,6 +279,7 @@ class Solver:
         if self.period > 0.0:
             wrap_x(s.x, self.xmin, self.period)
         self.expect = 1.5 * motion if self.verlet else 1.5 * dt * max(umax, umax_half)
+        self._walls()                             # mDBC: the end state's wall densities, for frames and gauges
         self.dt = dt
         self.t += dt
         self.step_no += 1

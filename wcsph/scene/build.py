@@ -23,6 +23,8 @@ from wcsph.errors import DeckError
 from wcsph.io.rows import REMOVED
 from wcsph.scene import geometry, setup_checks
 from wcsph.scene.gauge_setup import check_mass_gauges
+from wcsph.scene import ghosts
+from wcsph.scene.ghosts import ghost_offsets
 from wcsph.scene.geometry_checks import check_particles, overlap_problems
 from wcsph.scene.paddle_checks import check_wavemaker
 from wcsph.scene.params import engine_records
@@ -225,7 +227,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
             seg = np.linalg.norm(np.diff(np.asarray(w.points, float), axis=0), axis=1)
             if np.any(seg < dx):
                 problems.append((f"boundaries.walls[{i}].points", w.points, f"segments must be at least dx = {dx:g} m long"))
-    problems += setup_checks.wall_shapes(deck)
+    problems += setup_checks.wall_shapes(deck) + ghosts.check(deck)
     tanks = [w for w in deck.boundaries.walls if isinstance(w, Tank)]
     xmin, xmax, ymin, ymax = d.domain
     tol = 1e-9 + 1e-6 * dx
@@ -320,6 +322,7 @@ class Scene:
     terms: object = None       # engine/params.Terms: which terms the RHS holds
     params: object = None      # engine/params.Params: every number the kernels get
     damping: tuple = ()        # (x start, x end, rate) of each [[damping]] zone
+    ghosts: tuple = ()         # mDBC: (o_x, o_y) by particle id, each wall particle's ghost node (scene/ghosts.py)
 
     @property
     def law(self):
@@ -375,7 +378,8 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     check_mass_gauges(deck, d, state)
     terms, params = engine_records(deck, d)
     damping = tuple((z.x[0], z.x[1], z.rate) for z in deck.damping)
-    return Scene(deck, d, state, warnings, str(deck_dir), terms, params, damping)
+    ghosts = ghost_offsets(state, walls) if deck.boundaries.kind == "mdbc" else ()
+    return Scene(deck, d, state, warnings, str(deck_dir), terms, params, damping, ghosts)
 
 
 def resolved(deck: Deck, d: Derived) -> dict:

@@ -37,7 +37,7 @@ def engine_records(deck, d):
         gradient=dd.gradient if dd.kind == "antuono" else "lagged", kgc=gc.kind == "kgc", riemann=rs.kind != "none",
         periodic=periodic,
         filter=ph.density_filter.kind, shifting=sh.kind == "fickian", clamp=deck.boundaries.clamp_density,
-        criterion=deck.time.dt_criterion, integrator=deck.time.integrator)
+        criterion=deck.time.dt_criterion, integrator=deck.time.integrator, boundary=deck.boundaries.kind)
     params = Params(
         h=d.h, kernel=KERNELS[ph.kernel.kind], rho0=d.rho0, B=d.B, gamma=d.gamma, c0=d.c0, gx=d.gx, gy=d.gy,
         eta2=d.eta2, alpha=float(getattr(visc, "alpha", 0.0)), nu0=float(getattr(visc, "nu0", 0.0)),
