@@ -213,3 +213,43 @@ def test_mdbc_refuses_walls_thinner_than_the_kernel(tmp_path):
     with pytest.raises(DeckError) as e:
         build(validate(data))
     assert "boundaries.layers = 2" in e.value.render() and "at least 3 lattice layers" in e.value.render()
+
+
+@pytest.mark.parametrize("physics", [
+    {"viscosity": {"kind": "artificial", "alpha": 0.3}},
+    {"viscosity": {"kind": "laminar_sps", "nu0": 1e-3, "stress": "exact"}},   # lagged: the gauge sees the next one
+    {"viscosity": {"kind": "morris", "nu0": 1e-3}},
+    {"viscosity": {"kind": "none"}, "riemann": {"kind": "acoustic"}}], ids=["artificial", "sps", "morris", "riemann"])
+def test_the_walls_forces_sum_to_minus_the_fluids_momentum_change_from_them(physics):
+    """Fluid-fluid pair forces cancel (the momentum equation is antisymmetric), so the force gauges on every face
+    of the tank together must equal minus sum_a m_a (a_a - g) of the RHS itself, on a stirred state."""
+    from types import SimpleNamespace
+
+    from wcsph.driver.loads import Force
+    from wcsph.engine.kinds import FLUID
+    from wcsph.engine.solver import Solver
+
+    data = _tank([], dx=0.02)
+    data["physics"] = {**physics, "density_filter": {"kind": "none"}}
+    deck = validate(data)
+    scene = build(deck)
+    s = scene.state
+    init = SimpleNamespace(**{k: getattr(s, k).copy() for k in ("x", "y", "kind", "id")})
+    rng = np.random.default_rng(1)
+    fl = s.kind == FLUID
+    s.u[fl], s.v[fl] = rng.normal(0, 0.3, fl.sum()), rng.normal(0, 0.3, fl.sum())
+    s.rho[fl] *= 1 + rng.normal(0, 2e-3, fl.sum())
+    solver = Solver(scene)
+    solver.prepare()
+    solver._rates()
+    s = solver.state
+    faces = [[[0.0, TOP], [0.0, 0.0]], [[0.0, 0.0], [L, 0.0]], [[L, 0.0], [L, TOP]]]
+    total = np.zeros(2)
+    for seg in faces:
+        spec = validate({**data, "gauges": [{"kind": "force", "name": "f", "segment": seg}]}).gauges[0]
+        total += Force(spec, scene.derived, deck, initial=init).sample(0.0, s)[1:3]
+    fl = s.kind == FLUID
+    g = scene.derived
+    expect = -np.array([np.sum(s.m[fl] * (s.ax[fl] - g.gx)), np.sum(s.m[fl] * (s.ay[fl] - g.gy))])
+    scale = RHO_G * LEVEL * L
+    assert total / scale == pytest.approx(expect / scale, abs=1e-9)

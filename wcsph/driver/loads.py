@@ -9,9 +9,9 @@ NaN (dry) where the fluid's kernel completeness sum_i W m_i / rho_i at r_o is be
 reads the mean over its points, a dry one counting 0 (atmospheric), NaN only when all are dry.
 
 ``Force``: minus the sum over the fluid of the pair forces that the gauge's boundary particles b exert on it in
-the momentum equation (``engine/rhs.py``: pressure with Pi_ab, laminar or Morris viscosity, SPS), weighted by
-the share of b in the segment (``scene.wall_gauges.behind``), per unit width [N/m]; and the power
-sum_b F_b . u_b [W/m] of the paddle.  Evaluated on the state at the end of the step.
+the momentum equation (``engine/rhs.py``: pressure with Pi_ab or the Riemann solver's dissipation, laminar or
+Morris viscosity, SPS), weighted by the share of b in the segment (``scene.wall_gauges.behind``), per unit width
+[N/m]; and the power sum_b F_b . u_b [W/m] of the paddle.  Evaluated on the state at the end of the step.
 """
 import math
 
@@ -22,6 +22,7 @@ from wcsph.engine.kernels import KERNELS, kernel_w, kernel_wf
 from wcsph.engine.kinds import FLUID, PADDLE, WALL
 from wcsph.engine.neighbors import min_image
 from wcsph.engine.physics.pressure import pressure
+from wcsph.engine.physics.riemann import riemann_dissipation
 from wcsph.engine.physics.sps import sps_divergence
 from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 
@@ -79,8 +80,9 @@ class WallPressure:
 
 @njit
 def pair_forces(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, weight, h, kernel, alpha, nu0, eta2, period,
-                art, lam, mor, sps, xlo, xhi, ylo, yhi):
-    """(Fx, Fy, power) on the weighted boundary particles from the fluid (the RHS's pair terms, negated)."""
+                art, lam, mor, sps, riem, r_eta, xlo, xhi, ylo, yhi):
+    """(Fx, Fy, power) on the weighted boundary particles from the fluid (the RHS's pair terms, negated: pressure
+    with Pi_ab or the Riemann solver's dissipation, laminar, Morris, SPS)."""
     bs = np.nonzero(weight > 0.0)[0]
     support2 = 4.0 * h * h
     inv_h = 1.0 / h
@@ -107,6 +109,10 @@ def pair_forces(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, weight, h, kern
             coef = pr2[a] + pr2[b]
             if art:
                 coef += artificial(alpha, mu_ab(h, vdotr, inv_r2e), c[a], c[b], inv_rho_ab)
+            if riem:
+                cmean = 0.5 * (c[a] + c[b])
+                coef += riemann_dissipation(r_eta, vdotr, math.sqrt(r2), 0.5 * (rho[a] + rho[b]) * cmean, cmean,
+                                            rho[a], rho[b])
             px, py = pressure(mb, coef, f, dx, dy)
             ax = -px
             ay = -py
@@ -140,7 +146,7 @@ class Force:
         terms, prm = engine_records(deck, derived)
         self.prm, self.h = prm, derived.h
         self.flags = (terms.viscosity == "artificial", terms.viscosity == "laminar", terms.viscosity == "morris",
-                      bool(terms.sps))
+                      bool(terms.sps), bool(terms.riemann), prm.riemann_eta)
         if initial is None:
             raise ValueError("a force gauge needs the scene's initial state")
         by_id = np.zeros(int(initial.id.max()) + 1)
