@@ -253,3 +253,27 @@ def test_the_walls_forces_sum_to_minus_the_fluids_momentum_change_from_them(phys
     expect = -np.array([np.sum(s.m[fl] * (s.ax[fl] - g.gx)), np.sum(s.m[fl] * (s.ay[fl] - g.gy))])
     scale = RHO_G * LEVEL * L
     assert total / scale == pytest.approx(expect / scale, abs=1e-9)
+
+
+def test_compare_scores_a_buchner_run_folder_and_prints_the_goals(tmp_path):
+    """``wcsph compare`` on a run folder of the Buchner deck whose sensor recorded the data themselves (a
+    synthetic run): every goal met, the scores and goals printed and in metrics.json."""
+    import json
+    import shutil
+
+    from tests.conftest import DECKS
+
+    shutil.copy(DECKS / "dam_break_buchner_wall_pressure.toml", tmp_path / "resolved.toml")
+    (tmp_path / "run.json").write_text(json.dumps({"status": "done", "t": 1.92}))
+    _, d = read_csv("buchner_2002_dambreak2d_wall_pressure.csv")
+    T = np.arange(0.0, 6.0, 0.001)
+    order = np.argsort(d["T"], kind="stable")
+    P = np.interp(T, d["T"][order], d["P"][order])
+    rows = "\n".join(f"{t / np.sqrt(9.81):.9g},{p * RHO_G:.9g},1" for t, p in zip(T, P))
+    (tmp_path / "p_wall.csv").write_text("# synthetic\nt,p,wet\n" + rows + "\n")
+    r = subprocess.run([*WCSPH, "compare", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    for word in ("impact_met: yes", "plateau_met: yes", "impact_goal: 0.05", "plateau_goal: 0.1", "peak_ratio"):
+        assert word in r.stdout, r.stdout
+    m = json.loads((tmp_path / "metrics.json").read_text())["metrics"]
+    assert abs(m["plateau_error"]) < 0.01   # the impact moves by up to a bin (0.02) and the scatter at the rise
