@@ -11,6 +11,7 @@ from wcsph.engine._jit import njit
 from wcsph.engine.kernels import KERNELS, kernel_w
 from wcsph.engine.kinds import FLUID
 from wcsph.driver.loads import Force, WallPressure
+from wcsph.driver.sampling import _probe_at
 from wcsph.engine.surface import bed_under, column_surface, connected_surface, crest_near, mass_depth, surface_along
 from wcsph.io.rows import open_rows
 
@@ -84,32 +85,6 @@ def _top_in_window(x, y, kind, x_lo, x_hi):
             best = y[i]
             bx = x[i]
     return bx, best
-
-
-@njit
-def _probe_at(x, y, kind, p, u, v, m, rho, xp, yp, h, kernel):
-    """Shepard-interpolated (p, u, v) of the fluid at (xp, yp), NaN where no fluid is within 2h, and the
-    sample's support: the kernel sum of the fluid's volume m/rho (1 inside the fluid, about 1/2 on a wall
-    face or the free surface, 0 dry)."""
-    sw = 0.0
-    sp = 0.0
-    su = 0.0
-    sv = 0.0
-    vol = 0.0
-    for i in range(x.shape[0]):
-        if kind[i] != FLUID:
-            continue
-        r = np.hypot(x[i] - xp, y[i] - yp) / h
-        if r < 2.0:
-            w = kernel_w(kernel, r, h)
-            sw += w
-            sp += w * p[i]
-            su += w * u[i]
-            sv += w * v[i]
-            vol += w * m[i] / rho[i]
-    if sw == 0.0:
-        return np.nan, np.nan, np.nan, 0.0
-    return sp / sw, su / sw, sv / sw, vol
 
 
 def _theory(derived, deck):

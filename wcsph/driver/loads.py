@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from wcsph.driver.sampling import _probe_at
 from wcsph.engine._jit import njit
 from wcsph.engine.kernels import KERNELS, kernel_w, kernel_wf
 from wcsph.engine.kinds import FLUID, PADDLE, WALL
@@ -27,24 +28,12 @@ from wcsph.engine.physics.sps import sps_divergence
 from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 
 
-@njit
 def wall_sample(x, y, kind, p, m, rho, xo, yo, xs, ys, h, kernel, rho0, gx, gy, dry_below):
     """(p at the sensor (xs, ys) from the fluid around the sample point (xo, yo), its kernel completeness)."""
-    sw = 0.0
-    sp = 0.0
-    vol = 0.0
-    for i in range(x.shape[0]):
-        if kind[i] != FLUID:
-            continue
-        r = math.hypot(x[i] - xo, y[i] - yo) / h
-        if r < 2.0:
-            w = kernel_w(kernel, r, h)
-            sw += w
-            sp += w * (p[i] + rho0 * (gx * (xs - x[i]) + gy * (ys - y[i])))
-            vol += w * m[i] / rho[i]
-    if vol < dry_below or sw == 0.0:
+    ps, _, _, vol = _probe_at(x, y, kind, p, p, p, m, rho, xo, yo, h, kernel, xs, ys, rho0 * gx, rho0 * gy)
+    if vol < dry_below or not ps == ps:
         return np.nan, vol
-    return sp / sw, vol
+    return ps, vol
 
 
 class WallPressure:
