@@ -59,7 +59,8 @@ def charts(out_dir):
     out = Path(out_dir)
     return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
             chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10"),
-            chart(out, out / "crest_cures.png", lambda n: n.startswith("cure_")),
+            chart(out, out / "crest_cures.png",
+                  lambda n: n.startswith("cure_") or n in ("init_H0.2_d10", "opt_kgc_xsph0_H0.2_d10")),
             pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_"))]
 
 
