@@ -64,6 +64,27 @@ def sorted_search(fields, h, hi=0.25, columns=64):
     return fields, ns
 
 
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """One local Dask cluster for the whole test run (2 single-threaded worker processes, as `wcsph sweep` makes
+    on 2 cores): the sweep tests pass its address as --scheduler instead of each starting its own."""
+    import logging
+
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as cluster:
+        yield cluster
+
+
 def env_threads(n):
     env = dict(os.environ, NUMBA_NUM_THREADS=str(n))
     return env
+
+
+def pytest_terminal_summary(terminalreporter):
+    """How many RHS kernels (distinct sets of switched-on terms) this run made: each is a numba compile when
+    the cache is cold, so a tier that needs fewer starts faster."""
+    from wcsph.engine.rhs import compiled
+
+    terminalreporter.write_line(f"RHS kernels made in this process: {len(compiled())} (one per distinct set of terms)")

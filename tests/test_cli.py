@@ -1,4 +1,6 @@
-"""The command line as a user drives it: files, ParaView/pyvista readability, exit codes, messages."""
+"""The command line as a user drives it: files, ParaView/pyvista readability, exit codes, messages.
+
+In this process (``tests/cli_call.py``); the one-thread run of the bit-identity test is a real ``wcsph`` process."""
 import json
 import subprocess
 import xml.etree.ElementTree as ET
@@ -7,13 +9,15 @@ import meshio
 import numpy as np
 import pytest
 
+from tests.cli_call import wcsph
 from tests.conftest import DECKS, WCSPH, env_threads
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 SMALL = ["--set", "particles.dx=0.0057", "--set", "time.t_end=0.03", "--set", "output.every=0.01"]
 
 
-def wcsph(*args, env=None, cwd=None):
+def wcsph_process(*args, env=None, cwd=None):
+    """``wcsph ARGS`` as its own process (where the process is what is tested: its thread count)."""
     return subprocess.run([*WCSPH, *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=600)
 
 
@@ -73,7 +77,7 @@ def test_resolved_deck_runs_again_to_the_same_result(small_run, tmp_path):
 
 def test_bit_identical_with_one_and_two_threads(small_run, tmp_path):
     out, _ = small_run
-    r = wcsph("run", DAM, *SMALL, "--out", str(tmp_path / "t1"), "--quiet", env=env_threads(1))
+    r = wcsph_process("run", DAM, *SMALL, "--out", str(tmp_path / "t1"), "--quiet", env=env_threads(1))
     assert r.returncode == 0, r.stderr
     assert json.loads((tmp_path / "t1" / "run.json").read_text())["threads"] == 1
     assert json.loads((out / "run.json").read_text())["threads"] == 2

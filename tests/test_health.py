@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from tests import twins
+from tests.cli_call import wcsph
 from tests.conftest import DECKS, perturbed_lattice, sorted_search
-from tests.test_cli import wcsph
 from wcsph.driver.health import noise_terms
 from wcsph.engine.kernels import KERNELS
 from wcsph.scene import geometry
@@ -84,6 +84,7 @@ def test_cfl_far_above_one_ends_with_exit_3(tmp_path):
     assert info["status"] == "failed" and info["health"]["class"] == "blown_up"
 
 
+@pytest.mark.slow
 def test_no_viscosity_no_filter_ends_with_exit_3_on_pressure_noise(tmp_path):
     r = wcsph("run", DAM, *COARSE, "--set", "physics.viscosity.alpha=0.0", "--set", 'physics.density_filter.kind="none"',
               "--set", "physics.xsph.epsilon=0.0", "--out", str(tmp_path), "--quiet")
@@ -102,6 +103,7 @@ def test_a_lower_noise_limit_classes_the_default_deck_noisy(tmp_path):
     assert json.loads((tmp_path / "run.json").read_text())["health"]["class"] == "noisy"
 
 
+@pytest.mark.slow
 def test_too_low_a_sound_speed_leaks_and_a_zero_leak_limit_stops_it_at_once(tmp_path):
     # c0 = 3 v_max: the fluid is soft enough for particles to be pushed through the wall at impact;
     # a leaked particle then leaves the domain (exit 3), and the run is classed by its cause (the density

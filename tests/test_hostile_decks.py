@@ -6,13 +6,13 @@ any particle is allocated or any file written; nothing is evaluated as code.
 import copy
 import math
 import os
-import subprocess
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tests.conftest import DECKS, WCSPH
+from tests.cli_call import wcsph
+from tests.conftest import DECKS
 from wcsph.deck.load import read_toml, validate
 from wcsph.errors import DeckError
 from wcsph.scene.build import build
@@ -146,7 +146,7 @@ def test_corpus_through_the_cli_exits_2_without_traceback_or_files(tmp_path):
         deck = tmp_path / "bad.toml"
         deck.write_text(text)
         out = tmp_path / "out"
-        r = subprocess.run([*WCSPH, "run", str(deck), "--out", str(out)], capture_output=True, text=True, timeout=120)
+        r = wcsph("run", str(deck), "--out", str(out))
         assert r.returncode == 2, (name, r.stderr)
         assert key in r.stderr and "Traceback" not in r.stderr, (name, r.stderr)
         assert not out.exists(), name

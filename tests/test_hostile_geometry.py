@@ -7,14 +7,14 @@ DeckError naming a key.
 """
 import copy
 import os
-import subprocess
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tests.conftest import DECKS, WCSPH
+from tests.cli_call import wcsph
+from tests.conftest import DECKS
 from tests.test_scene_checks import _clean
 from wcsph.deck.load import read_toml, validate
 from wcsph.errors import DeckError
@@ -165,15 +165,14 @@ def test_corpus_through_the_cli_exits_2_naming_the_key_and_writes_nothing(tmp_pa
         deck = tmp_path / "hostile.toml"   # (no base deck names a file relative to itself)
         deck.write_text(tomli_w.dumps(data))
         out = tmp_path / "out"
-        r = subprocess.run([*WCSPH, "run", str(deck), *args, "--out", str(out)], capture_output=True, text=True,
-                           timeout=120)
+        r = wcsph("run", str(deck), *args, "--out", str(out))
         assert r.returncode == code, (name, r.stderr)
         assert key in r.stderr and "Traceback" not in r.stderr, (name, r.stderr)
         assert not out.exists(), name
 
 
 def _cli(tmp_path, *args, cwd=None):
-    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, cwd=cwd or tmp_path, timeout=120)
+    return wcsph(*args, cwd=cwd or tmp_path)
 
 
 MM = str(DECKS / "dam_break_martin_moyce.toml")

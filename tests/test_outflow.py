@@ -1,7 +1,6 @@
 """checks.out_of_domain = "remove": fluid that leaves the domain is taken out, listed and accounted for,
 the run goes on (and resumes bit for bit); the default still stops on the first such particle."""
 import json
-import subprocess
 import xml.etree.ElementTree as ET
 
 import meshio
@@ -9,7 +8,7 @@ import numpy as np
 import pytest
 import tomli_w
 
-from tests.conftest import WCSPH
+from tests.cli_call import wcsph
 from wcsph.deck.load import load_deck, read_toml
 from wcsph.io import checkpoint
 from wcsph.tools.reference import read_csv
@@ -30,10 +29,6 @@ SPILL = {
 }
 
 
-def wcsph(*args):
-    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, timeout=600)
-
-
 def _deck(tmp_path, **checks):
     data = json.loads(json.dumps(SPILL))
     data["checks"].update(checks)
@@ -46,6 +41,7 @@ def _frames(out):
     return [d.get("file") for d in ET.parse(out / "particles.pvd").getroot().iter("DataSet")]
 
 
+@pytest.mark.slow
 def test_fluid_leaving_the_domain_is_removed_listed_and_accounted_for(tmp_path):
     out = tmp_path / "run"
     r = wcsph("run", str(_deck(tmp_path)), "--out", str(out), "--progress", "plain")  # (--quiet: no warnings)
@@ -87,6 +83,7 @@ def test_the_default_stops_at_the_first_fluid_particle_outside(tmp_path):
     assert not (out / "removed.csv").exists()
 
 
+@pytest.mark.slow
 def test_a_run_resumed_after_removals_is_bit_identical_to_a_straight_run(tmp_path):
     deck = str(_deck(tmp_path))
     straight, split = tmp_path / "straight", tmp_path / "split"
@@ -137,6 +134,7 @@ def test_after_a_removal_the_neighbour_list_is_every_pair_within_the_radius(tmp_
     assert np.all(np.isfinite(s.x))
 
 
+@pytest.mark.slow
 def test_removed_particles_that_went_through_a_wall_still_count_against_leak_stop(tmp_path):
     """The soft dam break of test_health leaks through the bed; removing what falls out of the domain does not
     hide the leak: the removed count as through a wall, and over checks.leak_stop the run stops (exit 3)."""
@@ -153,6 +151,7 @@ def test_removed_particles_that_went_through_a_wall_still_count_against_leak_sto
     assert health["leaked_max"] > 0.01 * json.loads((tmp_path / "run.json").read_text())["n_fluid"]
 
 
+@pytest.mark.slow
 def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(tmp_path):
     """c0 = 3 v_max: the dam break's foot sinks into the bed below 0.8 rho0 at t ~ 0.1 s.  By default that stops
     the run, naming the cause (the fluid outruns c0 / 3.3: raise physics.eos.coef), not removal, which would hide
@@ -187,6 +186,7 @@ def test_fluid_leaving_the_density_band_is_removed_with_its_mass_accounted_for(t
     assert ck["m"][ck["kind"] == 0].sum() + health["removed_mass"] == pytest.approx(m0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_resuming_a_removed_csv_from_before_out_of_band_gets_the_column_filled(tmp_path):
     """A removed.csv written before the out_of_band column (nine columns): on resume its header and units
     become this version's and its rows get out_of_band = 0 (they left the domain), so every row has ten."""

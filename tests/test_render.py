@@ -1,27 +1,25 @@
 """``wcsph render``: PNG snapshots of a run, nearest-frame choice, file naming, exit codes."""
-import subprocess
-import sys
 from pathlib import Path
 
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from tests.conftest import ROOT, WCSPH
+from tests import cli_call
+from tests.conftest import ROOT
 
 SMALL = ["--set", "particles.dx=0.0057", "--set", "time.t_end=0.03", "--set", "output.every=0.01"]
 
 
 def wcsph(*args):
-    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    return cli_call.wcsph(*args, cwd=ROOT)
 
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     """A tiny dam break: 4 frames at t ~ 0, 0.01, 0.02, 0.03 s."""
     out = tmp_path_factory.mktemp("render") / "dam"
-    r = subprocess.run([sys.executable, "-m", "wcsph.cli", "run", "decks/dam_break_martin_moyce.toml", *SMALL,
-                        "--out", str(out), "--quiet"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    r = wcsph("run", "decks/dam_break_martin_moyce.toml", *SMALL, "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
     assert (out / "particles.pvd").is_file()
     return out

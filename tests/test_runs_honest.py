@@ -1,6 +1,8 @@
-"""Runs that cannot lie (issue 23): one run per folder, honest scores, and the command line's small promises."""
+"""Runs that cannot lie (issue 23): one run per folder, honest scores, and the command line's small promises.
+
+Two runs at once and a lock held by another process are real processes; the rest runs ``wcsph`` in this process
+(``tests/cli_call.py``)."""
 import json
-import os
 import subprocess
 import sys
 import time
@@ -8,15 +10,11 @@ import time
 import numpy as np
 import pytest
 
+from tests.cli_call import wcsph
 from tests.conftest import DECKS, WCSPH, env_threads
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 SMALL = ["--set", "particles.dx=0.0057", "--set", "time.t_end=0.03", "--set", "output.every=0.01"]
-
-
-def wcsph(*args, env=None, timeout=600):
-    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, env=env or env_threads(1),
-                          timeout=timeout)
 
 
 def _together(out, env, extra=()):
@@ -52,6 +50,7 @@ def _winner_and_loser(res):
     return loser
 
 
+@pytest.mark.slow
 def test_two_runs_started_together_into_one_folder_one_runs_one_exits_2(tmp_path):
     out = tmp_path / "run"
     loser = _winner_and_loser(_together(out, env_threads(1)))
@@ -81,6 +80,7 @@ def _hold(folder):
     return p
 
 
+@pytest.mark.slow
 def test_a_run_resume_or_sweep_point_into_a_held_folder_exits_2_at_once_naming_the_pid(tmp_path):
     from wcsph.tools.sweep.execute import run_point
 
@@ -180,8 +180,7 @@ def test_a_cut_last_line_is_not_malformed(tmp_path):
 
 # --- the command line's small promises -----------------------------------------------------------------------
 def test_an_empty_out_is_refused(tmp_path):
-    r = subprocess.run([*WCSPH, "run", DAM, *SMALL, "--out", ""], capture_output=True, text=True, cwd=tmp_path,
-                       env=env_threads(1))
+    r = wcsph("run", DAM, *SMALL, "--out", "", cwd=tmp_path)
     assert r.returncode == 2 and "--out '': an empty folder name" in r.stderr
     assert list(tmp_path.iterdir()) == []
 
@@ -203,12 +202,13 @@ def test_a_truncated_checkpoint_is_named(tmp_path):
     assert "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("address,fragment", [("not a url::", "not a scheduler address"),
                                               ("tcp://127.0.0.1:1", "cannot connect to a Dask scheduler")])
 def test_a_bad_scheduler_exits_2_naming_it(tmp_path, address, fragment):
     sweep = tmp_path / "s.toml"
     sweep.write_text(f'name = "s"\ndeck = "{DAM}"\n[grid]\n"particles.dx" = [0.0057]\n')
-    r = wcsph("sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", address, timeout=120)
+    r = wcsph("sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", address)
     assert r.returncode == 2 and "--scheduler" in r.stderr and fragment in r.stderr, r.stderr
 
 

@@ -1,10 +1,10 @@
-"""Runs that survive: resume is bit-identical, kill -9 leaves valid files, signals checkpoint, full disks fail cleanly."""
+"""Runs that survive: resume is bit-identical, kill -9 leaves valid files, signals checkpoint, full disks fail
+cleanly.  Signals and kill -9 go to real ``wcsph`` processes; the rest runs in this process (tests/cli_call.py)."""
 import json
 import os
 import random
 import signal
 import subprocess
-import sys
 import time
 import xml.etree.ElementTree as ET
 
@@ -12,16 +12,13 @@ import meshio
 import numpy as np
 import pytest
 
+from tests.cli_call import wcsph
 from tests.conftest import DECKS, WCSPH
 from wcsph.io import checkpoint
 from wcsph.tools.reference import read_csv
 
 DAM = str(DECKS / "dam_break_martin_moyce.toml")
 SMALL = ["--set", "particles.dx=0.0057", "--set", "output.every=0.005", "--set", "checkpoint.every_frames=1"]
-
-
-def wcsph(*args, **kw):
-    return subprocess.run([*WCSPH, *args], capture_output=True, text=True, timeout=600, **kw)
 
 
 def _pvd(out):
@@ -45,6 +42,7 @@ def _assert_valid_folder(out):
 # laminar + SPS carries its lagged stress from step to step, Antuono's diffusion its lagged density
 # gradient, Verlet its level n-1: the checkpoint must hold them; the gradient correction carries nothing (it is
 # rebuilt each step)
+@pytest.mark.slow
 @pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}'],
                                        ["--set", 'physics.density_diffusion.kind="antuono"', "--set",
                                         'time.integrator="predictor_corrector"'],
@@ -81,6 +79,7 @@ def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     _assert_valid_folder(split)
 
 
+@pytest.mark.slow
 def test_resume_refuses_a_changed_deck(tmp_path):
     out = tmp_path / "run"
     assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.01", "--out", str(out), "--quiet").returncode == 0
@@ -94,6 +93,7 @@ def test_resume_refuses_a_changed_deck(tmp_path):
     assert r.returncode == 2 and "no checkpoint.npz" in r.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_signal_finishes_the_step_and_checkpoints(tmp_path, sig):
     out = tmp_path / "run"
@@ -114,6 +114,7 @@ def test_signal_finishes_the_step_and_checkpoints(tmp_path, sig):
     _assert_valid_folder(out)
 
 
+@pytest.mark.slow
 def test_kill_9_at_random_moments_leaves_valid_files_and_resumes(tmp_path):
     rng = random.Random(1234)
     for trial in range(3):
@@ -153,6 +154,7 @@ def test_unwritable_folder_is_a_clear_error(tmp_path):
     assert r.returncode == 5 and "cannot" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_full_disk_is_a_clear_error_and_the_checkpoint_survives(tmp_path):
     mnt = tmp_path / "small"
     mnt.mkdir()
@@ -182,6 +184,7 @@ def test_atomic_files_get_the_usual_permissions(tmp_path):
     assert (tmp_path / "a.txt").stat().st_mode & 0o777 == 0o666 & ~umask
 
 
+@pytest.mark.slow
 def test_resume_accepts_a_checkpoint_from_before_a_new_deck_key_at_its_default(tmp_path):
     """A checkpoint written before checks.out_of_domain existed resumes while the key holds its default
     ("stop", what the older version did); set to anything else it is a change and refused."""
@@ -199,6 +202,7 @@ def test_resume_accepts_a_checkpoint_from_before_a_new_deck_key_at_its_default(t
     assert json.loads((out / "run.json").read_text())["t"] >= 0.02 - 1e-9
 
 
+@pytest.mark.slow
 def test_max_steps_stops_with_its_own_code_and_resumes(tmp_path):
     """time.max_steps is a stop, not a blow-up: exit 6, a checkpoint, and --resume with more steps goes on."""
     out = tmp_path / "run"
@@ -212,6 +216,7 @@ def test_max_steps_stops_with_its_own_code_and_resumes(tmp_path):
     assert json.loads((out / "run.json").read_text())["status"] == "done"
 
 
+@pytest.mark.slow
 def test_resume_refuses_a_t_end_already_reached_and_keeps_the_run(tmp_path):
     out = tmp_path / "run"
     assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--out", str(out), "--quiet").returncode == 0
@@ -222,6 +227,7 @@ def test_resume_refuses_a_t_end_already_reached_and_keeps_the_run(tmp_path):
         assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+@pytest.mark.slow
 def test_resumed_run_keeps_the_health_samples_before_its_checkpoint(tmp_path):
     straight, split = tmp_path / "straight", tmp_path / "split"
     assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.03", "--out", str(straight), "--quiet").returncode == 0

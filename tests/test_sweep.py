@@ -1,11 +1,12 @@
-"""``wcsph sweep``: the plan a sweep file makes, and a real sweep on a 2-worker local Dask cluster."""
+"""``wcsph sweep``: the plan a sweep file makes, and real sweeps on the test run's one Dask cluster (conftest's
+``dask_cluster``, 2 workers; each point still runs ``wcsph run`` in its own process, as a sweep does)."""
 import csv
 import json
 
 import pytest
 
+from tests.cli_call import wcsph
 from tests.conftest import DECKS
-from tests.test_cli import wcsph
 from wcsph.deck.load import parse_value
 from wcsph.errors import DeckError
 from wcsph.tools.sweep.plan import label_of, literal, load_plan
@@ -24,6 +25,11 @@ label = "ok"
 label = "cfl5"
 "time.cfl" = 5.0
 """
+
+
+def _on(cluster):
+    """The command-line options that run a sweep on ``cluster``."""
+    return ["--scheduler", cluster.scheduler_address]
 
 
 def _write(tmp_path, text=SWEEP):
@@ -63,10 +69,11 @@ def test_unknown_sweep_keys_are_named(tmp_path):
     assert r.returncode == 2 and "runn" in r.stderr
 
 
-def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path):
+@pytest.mark.slow
+def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path, dask_cluster):
     out = tmp_path / "out"
     path = _write(tmp_path)
-    r = wcsph("sweep", str(path), "--out", str(out), "--workers", "2")
+    r = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert r.returncode == 0, r.stderr
     rows = list(csv.DictReader((out / "table.csv").open()))
     assert len(rows) == 4
@@ -84,7 +91,7 @@ def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path):
     stamps = {p: p.stat().st_mtime_ns for p in out.glob("points/*/point.json")}
     assert len(stamps) == 4
 
-    r2 = wcsph("sweep", str(path), "--out", str(out), "--workers", "2")
+    r2 = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert r2.returncode == 0, r2.stderr
     assert "4 done before, 0 to run" in r2.stdout
     assert {p: p.stat().st_mtime_ns for p in out.glob("points/*/point.json")} == stamps
@@ -92,7 +99,7 @@ def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path):
 
     # one more grid value: only the new points run
     path.write_text(SWEEP.replace("[0.0057, 0.00475]", "[0.0057, 0.00475, 0.0095]"))
-    r3 = wcsph("sweep", str(path), "--out", str(out), "--workers", "2")
+    r3 = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert r3.returncode == 0, r3.stderr
     assert "4 done before, 2 to run" in r3.stdout
     assert len(list(csv.DictReader((out / "table.csv").open()))) == 6
@@ -110,41 +117,42 @@ def test_several_grids_make_the_union_of_their_points(tmp_path):
     assert sum(1 for p in plan.points if set(p.overrides) == {"physics.eos.coef"}) == 3
 
 
-def test_a_changed_base_deck_runs_its_points_again(tmp_path):
+@pytest.mark.slow
+def test_a_changed_base_deck_runs_its_points_again(tmp_path, dask_cluster):
     deck = tmp_path / "deck.toml"
     deck.write_text((DECKS / "dam_break_martin_moyce.toml").read_text())
     text = SWEEP.replace(str(DECKS / "dam_break_martin_moyce.toml"), str(deck)).split("[[cases]]")[0]
     text = text.replace("[0.0057, 0.00475]", "[0.0057]")
     path = _write(tmp_path, text)
     out = tmp_path / "out"
-    assert wcsph("sweep", str(path), "--out", str(out), "--workers", "1").returncode == 0
-    again = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    assert wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster)).returncode == 0
+    again = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert "1 done before, 0 to run" in again.stdout
     deck.write_text("# a comment does not change what runs\n" + deck.read_text())
-    assert "1 done before, 0 to run" in wcsph("sweep", str(path), "--out", str(out), "--workers", "1").stdout
+    assert "1 done before, 0 to run" in wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster)).stdout
     deck.write_text(deck.read_text().replace("alpha = 0.3", "alpha = 0.5"))
-    changed = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    changed = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert changed.returncode == 0 and "0 done before, 1 to run" in changed.stdout
 
 
-def test_sweep_on_an_existing_scheduler(tmp_path):
-    from dask.distributed import LocalCluster
-
-    text = SWEEP.split("[[cases]]")[0].replace("[0.0057, 0.00475]", "[0.0057]")
+@pytest.mark.slow
+def test_sweep_on_an_existing_scheduler(tmp_path, dask_cluster):
+    text = SWEEP.split("[[cases]]")[0].replace("[0.0057, 0.00475]", "[0.0057]").replace('"tiny"', '"elsewhere"')
     path = _write(tmp_path, text)
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
-        r = wcsph("sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler", cluster.scheduler_address)
-        assert r.returncode == 0, r.stderr
-        assert "point-tiny" in cluster.scheduler.task_prefixes  # the point ran as a task of that cluster
+    assert "point-elsewhere" not in dask_cluster.scheduler.task_prefixes
+    r = wcsph("sweep", str(path), "--out", str(tmp_path / "out"), *_on(dask_cluster))
+    assert r.returncode == 0, r.stderr
+    assert "point-elsewhere" in dask_cluster.scheduler.task_prefixes  # the point ran as a task of that cluster
     rows = list(csv.DictReader((tmp_path / "out" / "table.csv").open()))
     assert [row["status"] for row in rows] == ["done"]
 
 
-def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(tmp_path):
+@pytest.mark.slow
+def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(tmp_path, dask_cluster):
     text = SWEEP.split("[[cases]]")[0]
     path = _write(tmp_path, text)
     out = tmp_path / "out"
-    assert wcsph("sweep", str(path), "--out", str(out), "--workers", "2").returncode == 0
+    assert wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster)).returncode == 0
     points = sorted(out.glob("points/*/point.json"))
     assert len(points) == 2
     first = json.loads(points[0].read_text())
@@ -153,7 +161,7 @@ def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(t
     first["code_sha"] = "0" * 16                        # as if an older solver had run it
     points[0].write_text(json.dumps(first))
     stamp = points[0].stat().st_mtime_ns
-    again = wcsph("sweep", str(path), "--out", str(out), "--workers", "1")
+    again = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
     assert again.returncode == 0, again.stderr
     assert "2 done before, 0 to run" in again.stdout
     assert "warning: 1 of the 2 points done before were run by other solver code" in again.stdout
@@ -162,7 +170,7 @@ def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(t
     assert rows[first["point"]]["stale"] == "1" and rows[first["point"]]["code_sha"] == "0" * 16
     assert [r["stale"] for p, r in rows.items() if p != first["point"]] == [""]
     assert points[0].stat().st_mtime_ns == stamp        # reused, not rerun
-    fresh = wcsph("sweep", str(path), "--out", str(out), "--workers", "1", "--rerun-stale")
+    fresh = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster), "--rerun-stale")
     assert fresh.returncode == 0, fresh.stderr
     assert "1 done before, 1 to run" in fresh.stdout and "warning" not in fresh.stdout
     assert json.loads(points[0].read_text())["code_sha"] == ran

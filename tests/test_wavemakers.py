@@ -1,15 +1,14 @@
 """Wavemakers and wave geometry: laws, strict motion files, paddle placement, sweep checks, a solitary wave."""
-import copy
 import math
-import subprocess
 
 import numpy as np
 import pytest
-from wcsph.engine.boundaries.wavemakers import FromFile, make_law, place
 
-from tests.conftest import DECKS, WCSPH
+from tests.cli_call import wcsph
+from tests.conftest import DECKS
 from wcsph.deck.load import load_deck, read_toml, validate
 from wcsph.engine.boundaries import waves
+from wcsph.engine.boundaries.wavemakers import FromFile, make_law, place
 from wcsph.errors import DeckError
 from wcsph.scene import geometry
 from wcsph.scene.build import build, resolved
@@ -46,8 +45,7 @@ def test_missing_motion_file_exits_2_naming_the_key(tmp_path):
     import tomli_w
 
     (tmp_path / "deck.toml").write_text(tomli_w.dumps(data))
-    r = subprocess.run([*WCSPH, "run", str(tmp_path / "deck.toml"), "--out", str(tmp_path / "out")],
-                       capture_output=True, text=True, timeout=120)
+    r = wcsph("run", str(tmp_path / "deck.toml"), "--out", str(tmp_path / "out"))
     assert r.returncode == 2 and "wavemaker.path" in r.stderr and "motion file not found" in r.stderr
     assert "Traceback" not in r.stderr and not (tmp_path / "out").exists()
 
@@ -202,6 +200,7 @@ def test_still_water_fills_above_a_sloping_bed():
 COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": ((0.90, 1.03), (0.97, 1.03), 0.09)}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("form", sorted(COARSE_BOUNDS))
 def test_coarse_solitary_wave(tmp_path, form):
     """dx = h0/10 (the shipped deck: h0/15, `make validate`)."""
