@@ -1,8 +1,8 @@
 """Deck variants: ``[variants.NAME]`` overrides chosen with ``--variant NAME``, before any ``--set``."""
 import pytest
 
+from tests.cli_call import wcsph
 from tests.conftest import DECKS
-from tests.test_cli import wcsph
 from wcsph.deck.load import load_deck, read_toml
 from wcsph.errors import DeckError
 
@@ -42,7 +42,38 @@ def test_check_shows_the_variant(tmp_path):
     assert "0.0057 m" in r.stdout
 
 
-@pytest.mark.parametrize("deck", SHIPPED, ids=lambda p: p.stem)
-def test_every_shipped_variant_is_a_valid_deck(deck):
-    for name in read_toml(deck).get("variants", {}):
-        load_deck(deck, variant=name)
+def _leaves(value, prefix):
+    """{key.path: value} of every leaf under ``prefix`` (an inline table sets the keys it names)."""
+    if isinstance(value, dict):
+        return {k: v for key, sub in value.items() for k, v in _leaves(sub, f"{prefix}.{key}").items()}
+    return {prefix: value}
+
+
+def _at(data, path):
+    for part in path.split("."):
+        data = data[part]
+    return data
+
+
+VARIANTS = [(deck, name) for deck in SHIPPED for name in read_toml(deck).get("variants", {})]
+
+
+@pytest.mark.parametrize("deck,name", VARIANTS, ids=[f"{d.stem}-{n}" for d, n in VARIANTS])
+def test_every_shipped_variant_sets_its_keys_and_nothing_else(deck, name):
+    """The resolved deck of ``--variant NAME`` holds each value the variant sets, each of them a change from the
+    shipped deck, and every other key as shipped; h follows the variant's dx."""
+    from wcsph.scene.build import derive, resolved
+
+    table = read_toml(deck)["variants"][name]
+    base, var = load_deck(deck), load_deck(deck, variant=name)
+    got = resolved(var, derive(var, deck.parent))
+    was = resolved(base, derive(base, deck.parent))
+    sets = {k: v for key, value in table.items() for k, v in _leaves(value, key).items()}
+    assert sets
+    for key, value in sets.items():
+        assert _at(got, key) == value, (key, _at(got, key), value)
+    assert any(_at(was, key) != value for key, value in sets.items()), "the variant changes nothing"
+    new, old = _leaves(got, "deck"), _leaves(was, "deck")
+    changed = {k for k in set(new) | set(old) if not k.startswith("deck.derived.") and new.get(k) != old.get(k)}
+    assert all(k.startswith(tuple(f"deck.{key}" for key in table)) for k in changed), sorted(changed)
+    assert got["derived"]["h"] == pytest.approx(got["particles"]["h_over_dx"] * got["particles"]["dx"])
