@@ -9,7 +9,8 @@ PYTHON ?= python3
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (defined here, before any target names it)
 PYSPH_VENV ?= .pysph-venv
 
-.PHONY: venv run test docs docs-serve lint bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper validate-waves pareto stability schema clean
+.PHONY: venv run test test-fast test-validation docs docs-serve lint \
+        bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper validate-waves pareto stability schema clean
 
 ## the core install: what `wcsph run` needs (pyproject's [project] dependencies)
 $(CORE): pyproject.toml
@@ -34,9 +35,17 @@ venv: $(STAMP)
 run: $(CORE)
 	$(WCSPH) run decks/dam_break_martin_moyce.toml --force
 
-## the test suite (about 10 minutes on 2 quiet cores, numba compile included; longer under load)
+## the test suite, what .ci/run runs: every test but the validation-grade runs (pyproject's pytest markers)
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+## the unit tier for the edit loop: no scene beyond a few steps, no process, no sweep
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m "not slow and not validation"
+
+## the validation-grade runs taken out of make test (the flap to 24 s, the beach at 2 cm, the coarse shoaling)
+test-validation: $(STAMP)
+	$(PY) -m pytest -q -m validation
 
 ## the docs site into site/: the generated pages (deck, CLI, outputs, performance, validation report, README's
 ## table) are written first from the code and the committed JSON, then MkDocs builds with warnings as errors
@@ -71,11 +80,13 @@ bench-diffusion: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.tools.bench --long 100000
 
-## validation (cases 1 and 2 with --variant paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes
-## on 2 cores) and as shipped at d/20, case 4 at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the
-## Pareto charts, wcsph against PySPH alone, and the stability map (sweep points already run are skipped): CSV,
-## PNG, JSON under docs/validation/ and docs/validation.md (about 100 minutes; 165 the first time)
+## validation: the validation-grade tests (make test-validation, ~7 minutes), then cases 1 and 2 with --variant
+## paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes on 2 cores) and as shipped at d/20, case 4
+## at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the Pareto charts, wcsph against PySPH alone, and
+## the stability map (sweep points already run are skipped): CSV, PNG, JSON under docs/validation/ and
+## docs/validation.md (about 100 minutes; 165 the first time)
 validate: $(STAMP) $(PYSPH_VENV)/.installed
+	$(MAKE) test-validation
 	$(PY) -m wcsph.tools.validation.dambreak
 	$(PY) -m wcsph.tools.validation.solitary
 	$(PY) -m wcsph.tools.validation.flap

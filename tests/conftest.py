@@ -65,6 +65,19 @@ def sorted_search(fields, h, hi=0.25, columns=64):
 
 
 @pytest.fixture(scope="session")
+def flap_run(tmp_path_factory):
+    """The flap deck at d/8 to 15 s, frames every second, two elevation gauges with a theory column: run once for
+    the examples' tests (tests/test_examples.py) and the flap's physics check in make test (test_validation.py)."""
+    from tests import cli_call
+
+    out = tmp_path_factory.mktemp("flap") / "flap"
+    r = cli_call.wcsph("run", DECKS / "flap_waves.toml", "--set", "particles.dx=0.5", "--set", "time.t_end=15.0",
+              "--set", "output.every=1.0", "--out", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+@pytest.fixture(scope="session")
 def dask_cluster():
     """One local Dask cluster for the whole test run (2 single-threaded worker processes, as `wcsph sweep` makes
     on 2 cores): the sweep tests pass its address as --scheduler instead of each starting its own."""

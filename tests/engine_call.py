@@ -1,6 +1,7 @@
 """Calling the engine's grouped kernels from the tests: a ``Params`` record with test defaults, the kernels'
 ``Arrays`` view of a dict of particle fields, and the compiled RHS for a set of terms."""
 import numpy as np
+import pytest
 
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.params import Params, Terms
@@ -9,6 +10,10 @@ from wcsph.engine.rhs import rates_for
 from wcsph.engine.state import Arrays, Rates
 
 RHO0, GAMMA = 1000.0, 7.0
+
+#: the kernels a twin of the RHS is checked on: each kernel compiles an RHS of its own for each set of terms, so
+#: the fast tier (make test-fast) checks the shipped cubic spline and make test every kernel
+RHS_KERNELS = [k if k == "cubic_spline" else pytest.param(k, marks=pytest.mark.slow) for k in sorted(KERNELS)]
 
 
 def params(h, kernel="cubic_spline", c0=12.0, **kw):
@@ -30,7 +35,10 @@ def arrays(f, prm, txx=None, txy=None, tyy=None, grx=None, gry=None, kgc=None):
     tait(f["rho"], prm.rho0, prm.B, prm.gamma, prm.c0, p, c, pr2)
     zero = np.zeros(n)
     lxx, lxy, lyy = kgc if kgc is not None else (np.ones(1), np.zeros(1), np.ones(1))
-    pick = (lambda a: zero if a is None else np.asarray(a, float))
+
+    def pick(a):
+        return zero if a is None else np.asarray(a, float)
+
     return Arrays(f["x"], f["y"], f["u"], f["v"], f["rho"], pr2, c, f["m"], f["kind"], pick(txx), pick(txy),
                   pick(tyy), pick(grx), pick(gry), lxx, lxy, lyy), p
 
@@ -48,4 +56,4 @@ def call_rates(f, ns, terms, prm, **carried):
     return res
 
 
-__all__ = ["Terms", "params", "arrays", "call_rates"]
+__all__ = ["Terms", "params", "arrays", "call_rates", "RHS_KERNELS"]

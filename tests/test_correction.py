@@ -5,7 +5,7 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from tests.engine_call import arrays, params
+from tests.engine_call import RHS_KERNELS, arrays, params
 from tests.test_physics_twins import C0, DX, GAMMA, RHO0, B, _numba_rates
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.physics.correction import correction_matrix
@@ -65,7 +65,7 @@ def test_corrected_gradient_is_exact_on_a_linear_field_inside(kernel):
     assert np.abs(sy[inside] / -9.81e4 - 1.0).max() > 0.01
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_corrected_rates_match_twin_and_touch_only_the_pressure_term(kernel):
     h = 1.3 * DX
     f, ns = _setup(h, seed=6)
@@ -83,7 +83,7 @@ def test_corrected_rates_match_twin_and_touch_only_the_pressure_term(kernel):
         assert np.array_equal(got[key], plain[key]), key
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_corrected_pressure_term_conserves_momentum(kernel):
     # the pair average (L_a + L_b)/2 keeps every pair's forces equal and opposite
     h = 1.3 * DX

@@ -12,6 +12,7 @@ from wcsph.scene.build import build
 from wcsph.tools.reference import read_csv
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("column,tank,dx,t_end", [
     ((0.6, 0.3), 1.61, 0.015, 1.2),     # the SPHERIC / Lobovsky laboratory dam break
     ((0.1, 0.4), 0.8, 0.01, 1.0),       # a tall column

@@ -24,7 +24,8 @@ def _still_tank(tmp_path, diffusion, gradient="lagged"):
             "boundaries": {"layers": 2, "layout": "staggered",
                            "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]}]},
             "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6},
-                        "density_filter": {"kind": "none"}, "density_diffusion": {"kind": diffusion, "gradient": gradient}},
+                        "density_filter": {"kind": "none"},
+                        "density_diffusion": {"kind": diffusion, "gradient": gradient}},
             "time": {"t_end": T_END, "cfl": 0.2}, "output": {"every": 1.0, "enabled": False},
             "gauges": [{"kind": "probe", "name": "mid", "x": 0.3, "y": PROBE_Y, "every": 0.01}]}
     deck = validate(data)
@@ -35,6 +36,7 @@ def _still_tank(tmp_path, diffusion, gradient="lagged"):
     return np.mean(g["p"][late]) / (1000.0 * 9.81 * (DEPTH - PROBE_Y))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("diffusion,gradient,lo,hi", [
     ("fourtakas", "lagged", 0.98, 1.02), ("antuono", "lagged", 0.98, 1.02), ("antuono", "exact", 0.98, 1.02),
     ("molteni", "lagged", 0.0, 0.97)])

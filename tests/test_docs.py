@@ -78,8 +78,8 @@ def test_generator_reads_the_model_that_the_cli_prints(cli_schema):
 
 def test_every_default_and_bound_of_the_schema_is_on_its_row(cli_schema):
     rows = {}
-    for path, kind, _, table in deckref.sections(cli_schema):
-        for full, typ, default, bounds, _, _ in table:
+    for _path, _kind, _, table in deckref.sections(cli_schema):
+        for full, _typ, default, bounds, _, _ in table:
             rows.setdefault(full, []).append((default, bounds))
     checked = 0
     for d in cli_schema["$defs"].values():
@@ -205,6 +205,7 @@ def test_every_nav_page_exists_or_is_generated():
     assert missing == []
 
 
+@pytest.mark.slow
 def test_site_builds_strictly(tmp_path):
     """The whole site, generated pages included, in a scratch copy (the tree's own files are left alone)."""
     pytest.importorskip("mkdocs")

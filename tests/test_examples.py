@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import DECKS, ROOT, WCSPH
+from tests.conftest import DECKS, ROOT
 from wcsph.tools.reference import read_csv
 
 EXAMPLES = ROOT / "examples"
@@ -24,17 +24,7 @@ def _load(name):
     return module
 
 
-@pytest.fixture(scope="module")
-def flap_run(tmp_path_factory):
-    """The flap deck at d/8 for 6 s: two elevation gauges with a theory column, frames every second."""
-    out = tmp_path_factory.mktemp("examples") / "flap"
-    r = subprocess.run([*WCSPH, "run", FLAP, "--set", "particles.dx=0.5", "--set", "time.t_end=6.0",
-                        "--set", "output.every=1.0", "--out", str(out), "--quiet"],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stderr
-    return out
-
-
+@pytest.mark.slow
 def test_plot_gauges_reads_what_the_gauges_wrote_and_scores_the_theory_column(flap_run):
     pg = _load("plot_gauges")
     files = pg.gauges(flap_run)
@@ -56,13 +46,14 @@ def test_plot_gauges_reads_what_the_gauges_wrote_and_scores_the_theory_column(fl
     assert png.stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_probe_pyvista_reads_the_hydrostatic_start_and_every_frame(flap_run):
     pv = _load("probe_pyvista")
     pv.main([str(flap_run), "--point", "8.0", "1.0", "--point", "30.0", "9.0"])
     with open(flap_run / "probes_pyvista.csv") as f:
         rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
     assert rows[0] == ["t", "p(8,1)", "p(30,9)"]
-    assert len(rows) == 1 + 7                                        # frames at t = 0, 1, ..., 6 s
+    assert len(rows) == 1 + 16                                       # frames at t = 0, 1, ..., 15 s
     t0, p0, dry = rows[1]
     assert float(t0) == 0.0
     assert float(p0) == pytest.approx(1000.0 * 9.81 * (4.0 - 1.0), rel=0.01)   # still water at the start
@@ -71,6 +62,7 @@ def test_probe_pyvista_reads_the_hydrostatic_start_and_every_frame(flap_run):
     assert "probes_pyvista" not in [p.stem for p in pg.gauges(flap_run)]   # not a gauge of the run
 
 
+@pytest.mark.slow
 def test_resolution_study_runs_scores_and_summarises(tmp_path):
     env = dict(os.environ, WCSPH=str(Path(sys.executable).parent / "wcsph"), JOBS="2")
     out = tmp_path / "study"
@@ -97,6 +89,7 @@ def test_resolution_study_runs_scores_and_summarises(tmp_path):
     assert "time.cfl" in r.stderr
 
 
+@pytest.mark.slow
 def test_progressive_wave_travels_at_the_linear_phase_speed():
     """d/10, two periods: the Airy start has the amplitude asked for, the wave travels within 3 % of linear
     theory's phase speed, and it loses amplitude (it cannot gain any: nothing drives it)."""
@@ -109,6 +102,7 @@ def test_progressive_wave_travels_at_the_linear_phase_speed():
     assert len(per) == 2 and res["amplitude_start"] > per[0] > per[1] > 0.0
 
 
+@pytest.mark.slow
 def test_gradient_correction_keeps_a_progressive_wave_and_its_phase_speed():
     """d/10, three periods, linear theory: no loss (nu = 1e-6 m^2/s) and c = sqrt(g/k tanh kd).  With the kernel
     gradient correction the wave keeps over 3/4 of its amplitude and travels within 1 % of c; the plain
@@ -123,6 +117,7 @@ def test_gradient_correction_keeps_a_progressive_wave_and_its_phase_speed():
     assert plain["celerity_error"] > 0.015
 
 
+@pytest.mark.slow
 def test_gradient_correction_keeps_a_standing_wave_and_its_period():
     """The same surface started at rest, d/10, three periods: a standing wave whose period linear theory gives,
     2 pi / sqrt(g k tanh kd), with no loss.  Corrected, the period is within 1 % and the crest after two periods

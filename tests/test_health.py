@@ -86,8 +86,20 @@ def test_cfl_far_above_one_ends_with_exit_3(tmp_path):
 
 @pytest.mark.slow
 def test_no_viscosity_no_filter_ends_with_exit_3_on_pressure_noise(tmp_path):
-    r = wcsph("run", DAM, *COARSE, "--set", "physics.viscosity.alpha=0.0", "--set", 'physics.density_filter.kind="none"',
-              "--set", "physics.xsph.epsilon=0.0", "--out", str(tmp_path), "--quiet")
+    r = wcsph(
+        "run",
+        DAM,
+        *COARSE,
+        "--set",
+        "physics.viscosity.alpha=0.0",
+        "--set",
+        'physics.density_filter.kind="none"',
+        "--set",
+        "physics.xsph.epsilon=0.0",
+        "--out",
+        str(tmp_path),
+        "--quiet",
+    )
     assert r.returncode == 3, r.stderr
     assert "pressure noise" in r.stderr and "checks.noise_stop" in r.stderr
     info = json.loads((tmp_path / "run.json").read_text())

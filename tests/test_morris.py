@@ -1,6 +1,7 @@
 """Morris et al. (1997) laminar viscosity, the worked example of adding a term (docs/guide/extending.md):
 against its NumPy twin, equal to Lo & Shao's where the density is uniform, and reachable from a deck."""
 import numpy as np
+import pytest
 
 from tests import twins
 from tests.engine_call import Terms, call_rates, params
@@ -36,6 +37,7 @@ def test_morris_matches_its_twin():
     assert np.abs(ax[fl] - want_x[fl]).max() < 1e-10 * scale and np.abs(ay[fl] - want_y[fl]).max() < 1e-10 * scale
 
 
+@pytest.mark.slow
 def test_morris_is_lo_and_shao_at_uniform_density_and_differs_otherwise():
     x, y, ns, u, v, rho, m, kind = _flow(8)
     fl = kind == 0

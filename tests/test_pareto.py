@@ -2,6 +2,8 @@
 import math
 import random
 
+import pytest
+
 from wcsph.tools.pareto.__main__ import cheapest_meeting, error_of, front, summarise
 
 
@@ -89,6 +91,7 @@ def test_pysph_point_runs_an_interpreter_given_by_a_relative_path(tmp_path, monk
     assert np.isfinite(row["m_max"])
 
 
+@pytest.mark.slow
 def test_head_to_head_stops_with_a_message_when_pysph_fails(tmp_path, capsys):
     """A PySPH run that does not finish ends the head-to-head with exit 1, a message naming the
     interpreter, and the previous JSON left as it was (it used to raise KeyError: 'step_wall_s')."""

@@ -4,7 +4,7 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from tests.engine_call import Terms, arrays, call_rates, params
+from tests.engine_call import RHS_KERNELS, Terms, arrays, call_rates, params
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.neighbors import Grid, NeighborSearch
 from wcsph.engine.physics import filters
@@ -37,7 +37,7 @@ def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=N
     return out, out["p"], out["c"]
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 @pytest.mark.parametrize("alpha,eps", [(0.3, 0.5), (0.0, 0.0), (1.0, 0.2)])
 def test_rates_match_twin(kernel, alpha, eps):
     h = 1.3 * DX
@@ -74,7 +74,7 @@ def test_density_gradient_matches_twin_and_is_exact_on_a_linear_field(kernel):
     assert np.all(grx[~fluid] == 0.0) and np.all(gry[~fluid] == 0.0)
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_lagged_gradient_is_the_gradient_pass(kernel):
     # the RHS pass sums the same renormalised gradient the separate pass computes, for the next evaluation
     h = 1.3 * DX
@@ -89,7 +89,7 @@ def test_lagged_gradient_is_the_gradient_pass(kernel):
     assert np.all(lagged["grx"][~fluid] == 0.0)
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 @pytest.mark.parametrize("how", ["fourtakas", "molteni", "antuono"])
 def test_density_diffusion_matches_twin(kernel, how):
     h = 1.3 * DX
@@ -109,6 +109,7 @@ def test_density_diffusion_matches_twin(kernel, how):
         assert np.array_equal(got[key], _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81))[0][key])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kernel", sorted(KERNELS))
 def test_density_diffusion_conserves_volume_and_spares_hydrostatic_water(kernel):
     h = 1.3 * DX
@@ -185,7 +186,9 @@ def test_mls_reproduces_a_linear_field(kernel):
     assert ok.sum() > 0.9 * len(rho)
     assert np.abs(out[ok] - rho[ok]).max() < 1e-9 * rho.max()
     # Shepard keeps a constant field exactly, but not a linear one at the edges
-    filters.shepard(f["x"], f["y"], np.full_like(rho, 1000.0), m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out)
+    filters.shepard(
+        f["x"], f["y"], np.full_like(rho, 1000.0), m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out
+    )
     assert np.allclose(out, 1000.0, rtol=1e-13)
 
 
@@ -241,7 +244,9 @@ def test_health_check_finds_the_first_bad_particle_like_numpy():
         arrays = dict(x=x.copy(), y=y.copy(), u=u.copy(), v=v.copy(), rho=rho.copy())
         arrays[name][i] = value
         arrays["rho"][n - 1] = 2000.0  # a later violation must not mask the first
-        got = first_bad(arrays["x"], arrays["y"], arrays["u"], arrays["v"], arrays["rho"], kind, -1, 2, -1, 2, 900, 1100)
+        got = first_bad(
+            arrays["x"], arrays["y"], arrays["u"], arrays["v"], arrays["rho"], kind, -1, 2, -1, 2, 900, 1100
+        )
         assert got[0] == code and got[1] == i and code in QUANTITY
     # boundary particles are exempt from the density band, not from finiteness
     kind[20] = 1

@@ -53,6 +53,7 @@ def _deck(n_across):
     })
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n_across", [20])
 def test_startup_profile_within_2_percent(n_across):
     solver = Solver(build(_deck(n_across)))

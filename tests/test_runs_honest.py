@@ -72,8 +72,10 @@ def test_two_runs_started_together_with_a_cold_cache(tmp_path):
 
 def _hold(folder):
     """Another process holding the folder's lock, as a run would: (process, its pid)."""
-    code = ("import sys, time; from wcsph.driver import runlock; runlock.acquire(sys.argv[1]); print('held', flush=True); "
-            "time.sleep(120)")
+    code = (
+        "import sys, time; from wcsph.driver import runlock; runlock.acquire(sys.argv[1]); print('held', flush=True); "
+        "time.sleep(120)"
+    )
     p = subprocess.Popen([sys.executable, "-c", code, str(folder)], stdout=subprocess.PIPE, text=True,
                          env=env_threads(1))
     assert p.stdout.readline().strip() == "held"

@@ -19,7 +19,8 @@ def _shift(f, ns, kernel="cubic_spline", coef=2.0, dt=1e-3, threshold=1.5, cap=0
     n = len(f["x"])
     sx, sy = np.full(n, np.nan), np.full(n, np.nan)
     biggest = shift_vectors(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, H,
-                            KERNELS[kernel], 0.0, coef, dt, threshold, cap, sx, sy, *(np.full(n, np.nan) for _ in range(6)))
+                            KERNELS[kernel], 0.0, coef, dt, threshold, cap, sx, sy,
+                            *(np.full(n, np.nan) for _ in range(6)))
     return np.stack([sx, sy], axis=1), biggest
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from tests import twins
 from tests.conftest import sorted_search
-from tests.engine_call import Terms, arrays, call_rates, params
+from tests.engine_call import RHS_KERNELS, Terms, arrays, call_rates, params
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.physics.eos import tait_B
 from wcsph.engine.physics.sps import strain
@@ -33,7 +33,8 @@ def _lattice(n=16, jitter=0.0, seed=0):
 
 
 def _flow(seed):
-    """A jittered lattice with random velocities and densities, two bottom rows of wall: x, y, ns, u, v, rho, m, kind."""
+    """A jittered lattice with random velocities and densities, two bottom rows of wall:
+    x, y, ns, u, v, rho, m, kind."""
     x, y, ns = _lattice(jitter=0.2, seed=seed)
     rng = np.random.default_rng(seed + 1)
     u, v = rng.normal(0, 0.1, x.size), rng.normal(0, 0.1, x.size)
@@ -82,7 +83,7 @@ def _twin_strain(x, y, u, v, rho, m, kind, kernel="cubic_spline"):
     return [np.where(wall, 0.0, a) for a in (txx, txy, tyy, nut)]
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_strain_matches_twin(kernel):
     x, y, ns, u, v, rho, m, kind = _flow(1)
     got = _strain(x, y, u, v, rho, m, kind, ns, kernel)

@@ -63,7 +63,7 @@ def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     a, b = json.loads((straight / "run.json").read_text()), json.loads((split / "run.json").read_text())
     assert b["resumed_at_step"] == steps_half and a["steps"] == b["steps"] and a["t"] == b["t"]
     assert steps_half > 0.4 * a["steps"]
-    for (ta, fa), (tb, fb) in zip(_pvd(straight), _pvd(split)):
+    for (ta, _fa), (tb, _fb) in zip(_pvd(straight), _pvd(split)):
         assert ta == tb
     last_a, last_b = meshio.read(straight / _pvd(straight)[-1][1]), meshio.read(split / _pvd(split)[-1][1])
     assert np.array_equal(last_a.points, last_b.points)

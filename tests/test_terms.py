@@ -37,9 +37,14 @@ COMBOS = sorted({
     *[("artificial", "antuono", False, x, k) for x, k in itertools.product((False, True), repeat=2)],
     ("laminar", "antuono", True, True, True),
 })
+# the fast tier (make test-fast) keeps the combinations whose kernels its other tests compile anyway (artificial
+# viscosity with XSPH, with each diffusion) and the one with every term on; each other one is a compile of its own
+FAST = {("laminar", "antuono", True, True, True)} | {("artificial", d, False, True, False)
+                                                    for d in ("none", "molteni", "fourtakas", "antuono")}
 
 
-@pytest.mark.parametrize("viscosity,diffusion,sps,xsph,kgc", COMBOS)
+@pytest.mark.parametrize("viscosity,diffusion,sps,xsph,kgc",
+                         [c if c in FAST else pytest.param(*c, marks=pytest.mark.slow) for c in COMBOS])
 def test_every_specialisation_writes_every_output(cloud, viscosity, diffusion, sps, xsph, kgc):
     """Outputs start as NaN: each one a specialisation leaves unwritten stays NaN (numba's prange once dropped
     the writes made through a tuple argument; this is the test that caught it)."""
@@ -95,9 +100,9 @@ def test_each_set_of_terms_compiles_once():
 
 
 def test_resolved_toml_holds_every_number_the_kernels_get(tmp_path):
-    deck = load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", 'physics.viscosity={kind="laminar_sps"}',
-                                                           'physics.density_diffusion.kind="antuono"',
-                                                           'time.integrator="predictor_corrector"'])
+    deck = load_deck("decks/dam_break_martin_moyce.toml",
+                     ["particles.dx=0.0057", 'physics.viscosity={kind="laminar_sps"}',
+                      'physics.density_diffusion.kind="antuono"', 'time.integrator="predictor_corrector"'])
     scene = build(deck)
     solver = Solver(scene)
     text = tomli_w.dumps(resolved(scene.deck, scene.derived))

@@ -161,6 +161,7 @@ def test_profile_gauge_writes_the_surface_along_a_range_without_frames(tmp_path)
     assert not list(tmp_path.glob("*.vtu"))
 
 
+@pytest.mark.validation
 def test_coarse_shoaling_follows_sgn_with_the_shipped_gradient_correction(tmp_path):
     """The 1:34.7 shoaling deck at h0/10 (its d10 variant), as shipped (gradient correction, XSPH off, bed
     fill), to just past the last gauge: no fluid through the bed, every gauge's crest on time within 0.3 in

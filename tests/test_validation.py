@@ -14,6 +14,7 @@ from wcsph.tools.reference import read_csv
 from wcsph.tools.validation.surge import nondimensional, score
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("layout", ["staggered", "lattice"])
 def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
     H, W, dx = 0.1, 0.2, 0.004
@@ -46,6 +47,7 @@ def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
     assert np.abs(s.u[fl]).max() < 0.02 * (9.81 * H) ** 0.5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
 def test_coarse_dam_break_against_martin_moyce(tmp_path, integrator):
     # a/dx = 20 (the paper's resolution is a/dx = 50: `make validate`); Verlet (one RHS per step) meets the goal
@@ -67,6 +69,7 @@ def test_coarse_dam_break_against_martin_moyce(tmp_path, integrator):
     assert 0.0 < s.shift < 0.25
 
 
+@pytest.mark.validation
 def test_coarse_flap_waves_against_linear_theory(tmp_path):
     # case 3 at d/10 (the deck: d/20; `make validate`: d/20 and d/40), to 24 s, scored as the validation does:
     # waves 2 and 3 one wavelength from the flap, by the mass gauge. Measured: H = 0.925, 0.961 of the target,
@@ -83,6 +86,23 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
     assert all(abs(1 - r) < 0.025 for r in res["T_ratio"]), res["T_ratio"]
     assert abs(1 - res["T_train_ratio"]) < 0.01, res["T_train_ratio"]
     assert res["first_harmonic_ratio"] > 0.85
+
+
+@pytest.mark.slow
+@pytest.mark.slow
+def test_flap_waves_near_the_paddle_against_linear_theory(flap_run):
+    """The smaller check that stands in `make test` for the flap run to 24 s above (`make test-validation`): the
+    shared flap run (d/8 to 15 s, conftest's ``flap_run``) scored as the validation scores its near gauge, two depths
+    out: the waves after the one-period ramp have the target height within 10 % and its period within 2.5 %, the
+    24-s run's bounds one wavelength out. Measured: the second wave's H 0.975, T 1.005 of the target."""
+    from wcsph.tools.validation.flap import score as flap_score
+
+    deck = load_deck(flap_run / "resolved.toml")
+    res, _ = flap_score(flap_run, deck)
+    near = res["near"]
+    assert near["gauge"] == "eta_2d" and len(near["H_ratio"]) >= 1, near
+    assert all(abs(1 - r) < 0.10 for r in near["H_ratio"]), near["H_ratio"]
+    assert all(abs(1 - r) < 0.025 for r in near["T_ratio"]), near["T_ratio"]
 
 
 @pytest.mark.parametrize("variant, rms, shifted", [
@@ -119,6 +139,7 @@ def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shift
     assert 0.0 <= s.shift < 0.25, s       # the simulated front leads the gate-released experiment
 
 
+@pytest.mark.validation
 def test_coarse_beach_shoals_as_the_sgn_equations_and_breaks_on_the_slope(tmp_path):
     # cases 5-7 at dx = 2 cm (h0/10; the paper's 0.5 cm is `make validate-beach-paper`), H0/h0 = 0.4, to just
     # after the wave's highest crest (4.70 s at this dx), scored as the validation does. Measured (the same here
@@ -139,4 +160,23 @@ def test_coarse_beach_shoals_as_the_sgn_equations_and_breaks_on_the_slope(tmp_pa
     assert res["sgn_max_rel_dev_gradual"] < 0.08, res["sgn_max_rel_dev_gradual"]
     # the crest grows up the slope: the highest crest is past the toe and above the toe's crest
     assert res["x_toe"] + 1.0 < res["x_b"] < shoreline, res["x_b"]
+    assert res["H_b"] > 1.05 * res["H_toe"], (res["H_b"], res["H_toe"])
+
+
+@pytest.mark.slow
+def test_a_solitary_wave_shoals_up_the_slope_as_sgn_and_nothing_leaks(tmp_path):
+    """The smaller check that stands in `make test` for the beach at 2 cm and the coarse shoaling run above (both
+    `make test-validation`): the breaking-beach deck at dx = 2.5 cm (h0/8), H0/h0 = 0.4, to t = 3.6 s, when the
+    crest has just climbed onto the slope. No fluid through the sloping bed, the crest within the 2 cm run's 8 % of
+    the Serre-Green-Naghdi crest where h >= h0/2, and it grows on the slope (over 1.05 of its height at the toe).
+    Measured: 4.4 % and 1.070 (at this dx and time the crest at the toe is 0.87 H0; at 2 cm, 0.96)."""
+    from wcsph.tools.validation.beach import score as beach_score
+
+    deck = load_deck(DECKS / "solitary_beach.toml", ["particles.dx=0.025", "time.t_end=3.6"])
+    info = run(build(deck), tmp_path, Reporter("quiet"))
+    assert info["status"] == "done"
+    assert info["health"]["leaked_max"] == 0
+    res = beach_score(tmp_path, deck)
+    assert res["sgn_max_rel_dev_gradual"] < 0.08, res["sgn_max_rel_dev_gradual"]
+    assert res["x_b"] > res["x_toe"], res["x_b"]
     assert res["H_b"] > 1.05 * res["H_toe"], (res["H_b"], res["H_toe"])

@@ -26,7 +26,12 @@ def _modules_with_kernels():
 def test_every_module_with_a_kernel_is_warmed():
     have = {m.__name__ for m in solver_modules()}
     need = _modules_with_kernels()
-    assert {"wcsph.engine.physics.correction", "wcsph.engine.physics.damping", "wcsph.driver.health", "wcsph.engine.surface"} <= need
+    assert {
+        "wcsph.engine.physics.correction",
+        "wcsph.engine.physics.damping",
+        "wcsph.driver.health",
+        "wcsph.engine.surface",
+    } <= need
     assert need <= have, f"not warmed: {sorted(need - have)}"
 
 

@@ -107,9 +107,15 @@ def test_a_checkpoint_with_the_motion_files_relative_path_still_resumes():
     from wcsph.driver.simulation import _differences
 
     old = {"wavemaker": {"path": "motion.csv"}, "derived": {"wavemaker": {"file": "decks/motion.csv"}}}
-    now = {"wavemaker": {"path": "/home/u/decks/motion.csv"}, "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}}}
+    now = {
+        "wavemaker": {"path": "/home/u/decks/motion.csv"},
+        "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}},
+    }
     assert list(_differences(old, now)) == []
-    other = {"wavemaker": {"path": "/home/u/decks/other.csv"}, "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}}}
+    other = {
+        "wavemaker": {"path": "/home/u/decks/other.csv"},
+        "derived": {"wavemaker": {"file": "/home/u/decks/motion.csv"}},
+    }
     assert [k for k, _, _ in _differences(old, other)] == ["wavemaker.path"]
 
 

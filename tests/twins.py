@@ -162,8 +162,8 @@ def pressure_deviation(x, y, p, m, rho, kind, h, kernel):
 def shift_vectors(x, y, u, v, rho, m, kind, h, kernel, coef, dt, threshold, cap):
     """Fickian shifting, (n, 2): -coef h |u| dt grad C over fluid neighbours, its wall-normal part removed
     where walls are near, its surface-normal part removed where div r < threshold or a fluid particle within
-    2h has div r < threshold (the surface's vicinity), none on the surface below threshold/2, nor where the surface or its vicinity
-    meets a wall."""
+    2h has div r < threshold (the surface's vicinity), none on the surface below threshold/2, nor where the surface or
+    its vicinity meets a wall."""
     dx, dy, r, mask = pairs(x, y, 2 * h)
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
