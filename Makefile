@@ -57,10 +57,11 @@ docs-serve: $(DOCS)
 	$(PY) -m wcsph.tools.docsgen
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs serve
 
-## lint only (pyproject's [tool.ruff]); formatting is not enforced yet
+## ruff's lint rules and its format check (pyproject's [tool.ruff]), what .ci/run runs before make test
 lint: $(CORE)
 	$(PY) -m pip install -q -e '.[lint]'
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 
 ## speed: particle-steps/s at ~5k, 20k, 80k particles, compile and warm start-up time
 ## (writes docs/performance/bench.json and bench.md, from which docs/performance.md is generated)

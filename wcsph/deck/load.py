@@ -8,6 +8,7 @@ ever evaluated as code.
 """
 import difflib
 import re
+import types
 import typing
 from pathlib import Path
 
@@ -191,12 +192,20 @@ def validate(data, overrides=()):
         for i, (path, value, msg) in enumerate(problems):
             table, kind = next(((t, k) for t, k in kinds if path.startswith(t + ".")), (None, None))
             if table is not None and msg.startswith("unknown key"):
-                problems[i] = (path, value, msg + f"; --set {table}.kind keeps the table's other keys: to switch "
-                               f"kind, set the whole table, e.g. --set '{table}={{kind = {literal(parse_value(kind))}}}'")
+                problems[i] = (
+                    path,
+                    value,
+                    msg + f"; --set {table}.kind keeps the table's other keys: to switch "
+                    f"kind, set the whole table, e.g. --set '{table}={{kind = {literal(parse_value(kind))}}}'",
+                )
         raise DeckError(problems) from None
 
 
 # --- error rendering ---------------------------------------------------------------------------
+#: a union as typing.Union[A, B] and as A | B (types.UnionType before Python 3.14; the model uses the latter)
+_UNIONS = (typing.Union, types.UnionType)
+
+
 def _unwrap(tp):
     """Strip Annotated/Optional; return (origin, args)."""
     while typing.get_origin(tp) is typing.Annotated:
@@ -206,7 +215,7 @@ def _unwrap(tp):
 
 def _members(tp):
     tp = _unwrap(tp)
-    if typing.get_origin(tp) is typing.Union:
+    if typing.get_origin(tp) in _UNIONS:
         return [m for a in typing.get_args(tp) for m in _members(a)]
     return [tp]
 

@@ -9,7 +9,7 @@ Cross-checks that need several keys at once (h/dx, c0 against 10 v_max, fluid
 inside the tank, output interval against t_end, memory) and the derived constants
 live in :mod:`wcsph.scene.build`; the value types every key is built from in :mod:`wcsph.deck.types`.
 """
-from typing import Annotated, Any, Literal, Optional, Union
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, Strict
 
@@ -54,7 +54,7 @@ class StillWater(Model):
         'flat bed')
 
 
-Fluid = Annotated[Union[Block, StillWater], Field(discriminator="kind")]
+Fluid = Annotated[Block | StillWater, Field(discriminator="kind")]
 
 
 # --- boundaries ------------------------------------------------------------------------------
@@ -73,7 +73,7 @@ class Polyline(Model):
     points: Annotated[list[Pair], Field(min_length=2)] = Field(description="[[x, y], ...] [m]")
 
 
-Wall = Annotated[Union[Tank, Polyline], Field(discriminator="kind")]
+Wall = Annotated[Tank | Polyline, Field(discriminator="kind")]
 
 
 class Boundaries(Model):
@@ -154,7 +154,9 @@ class PistonSolitary(_Paddle):
     depth: Pos = Field(description="still-water depth h0 at the paddle [m]")
     wavenumber: Literal["boussinesq", "rayleigh"] = Field(
         "boussinesq", description="k = sqrt(3H/4d^3) (Goring) or sqrt(3H/(4d^2(d+H))) (Guizien & Barthelemy)")
-    k_lambda: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(3.8, description="initial crest offset k*lambda")
+    k_lambda: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(
+        3.8, description="initial crest offset k*lambda"
+    )
 
 
 class _Regular(_Paddle):
@@ -185,7 +187,7 @@ class MotionFile(_Paddle):
                                               "its theta turns it about (x0, y[0])")
 
 
-Wavemaker = Annotated[Union[PistonSolitary, PistonRegular, FlapRegular, MotionFile], Field(discriminator="kind")]
+Wavemaker = Annotated[PistonSolitary | PistonRegular | FlapRegular | MotionFile, Field(discriminator="kind")]
 
 
 class Domain(Model):
@@ -223,7 +225,7 @@ class Elevation(Model):
     name: Name
     every: Pos
     x: Float = Field(description="gauge position [m]")
-    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
+    level: Float | None = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
     surface: Annotated[Literal["kernel", "top", "mass", "connected"], Field(
         description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
                     'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
@@ -231,7 +233,7 @@ class Elevation(Model):
                     'the start, clear of walls and the paddle\'s travel; "connected": the kernel surface of the '
                     'water standing on the bed, stepping up from it (walls counted), not spray or a jet above an '
                     'air gap')] = "kernel"
-    width: Optional[Pos] = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
+    width: Pos | None = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
 class Profile(Model):
@@ -242,8 +244,8 @@ class Profile(Model):
     name: Name
     every: Pos
     x: Span = Field(description="[x0, x1] [m]")
-    spacing: Optional[Pos] = Field(None, description="between positions [m]; default dx")
-    level: Optional[Float] = Field(None, description="still-water level [m]; default: the still_water block's, "
+    spacing: Pos | None = Field(None, description="between positions [m]; default dx")
+    level: Float | None = Field(None, description="still-water level [m]; default: the still_water block's, "
                                    "as filled")
     surface: Literal["kernel", "connected"] = Field("kernel", description='as for elevation gauges')
 
@@ -266,8 +268,8 @@ class Crest(Model):
     kind: Literal["crest"]
     name: Name = "crest"
     every: Pos
-    x: Optional[Span] = None
-    level: Optional[Float] = None
+    x: Span | None = None
+    level: Float | None = None
     surface: SurfaceMethod = "kernel"
 
 
@@ -278,10 +280,10 @@ class Runup(Model):
     name: Name = "runup"
     every: Pos
     x_from: Float
-    level: Optional[Float] = None
+    level: Float | None = None
 
 
-Gauge = Annotated[Union[SurgeFront, Elevation, Profile, Probe, Crest, Runup, WallPressure, Force],
+Gauge = Annotated[SurgeFront | Elevation | Profile | Probe | Crest | Runup | WallPressure | Force,
                   Field(discriminator="kind")]
 
 
@@ -298,7 +300,7 @@ class SurgeReference(Model):
 
 
 class SolitaryReference(Model):
-    """The wavemaker's solitary wave: crest height at 10 h0, celerity, sech^2 profile (gauges eta_10h, eta_15h, crest)."""
+    """The wavemaker's solitary wave: crest height at 10 h0, celerity, sech^2 shape (gauges eta_10h, eta_15h, crest)."""
 
     kind: Literal["solitary"]
 
@@ -317,8 +319,8 @@ class BreakingReference(Model):
     kind: Literal["breaking"]
 
 
-Reference = Annotated[Union[SurgeReference, SolitaryReference, WaveHeightReference, BreakingReference,
-                            WallPressureReference],
+Reference = Annotated[SurgeReference | SolitaryReference | WaveHeightReference | BreakingReference
+                      | WallPressureReference,
                       Field(discriminator="kind")]
 
 
@@ -333,12 +335,14 @@ class Deck(Model):
     output: Output
     checks: Checks = Checks()
     checkpoint: Checkpoint = Checkpoint()
-    domain: Optional[Domain] = None
-    wavemaker: Optional[Wavemaker] = None
-    reference: Optional[Reference] = None
+    domain: Domain | None = None
+    wavemaker: Wavemaker | None = None
+    reference: Reference | None = None
     gauges: list[Gauge] = []
-    damping: list[Damping] = Field([], description="damping zones, a numerical beach: [[damping]] x = [start, end], rate")
+    damping: list[Damping] = Field(
+        [], description="damping zones, a numerical beach: [[damping]] x = [start, end], rate"
+    )
     variants: dict[str, dict[str, Any]] = Field(
         {}, description="named sets of overrides (key path = value, as --set); `wcsph run DECK --variant NAME` "
         "applies one before any --set, e.g. the paper's resolution beside a cheaper default")
-    derived: Optional[dict] = Field(None, description="written by wcsph into resolved.toml; ignored on load")
+    derived: dict | None = Field(None, description="written by wcsph into resolved.toml; ignored on load")

@@ -4,7 +4,7 @@ filter and diffusion, particle shifting and kernel gradient correction.
 Part of the deck schema of :mod:`wcsph.deck.model`, kept in its own module because it is the part that
 grows with the method; the value types are in :mod:`wcsph.deck.types`.
 """
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Literal
 
 from pydantic import Field, Strict
 
@@ -21,7 +21,7 @@ class Tait(Model):
     kind: Literal["tait"] = "tait"
     gamma: Annotated[float, Strict(), Field(ge=1.0, le=15.0)] = Field(7.0, description="Tait exponent (water: 7)")
     coef: Annotated[float, Strict(), Field(gt=0.0, le=100.0)] = Field(10.0, description="c0 / v_max (paper: 10 to 40)")
-    v_max: Optional[Pos] = Field(None, description="[m/s]; default sqrt(|g| * fluid height)")
+    v_max: Pos | None = Field(None, description="[m/s]; default sqrt(|g| * fluid height)")
 
 
 class NoViscosity(Model):
@@ -61,7 +61,7 @@ class Morris(Model):
     eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
 
 
-Viscosity = Annotated[Union[Artificial, NoViscosity, LaminarSPS, Morris], Field(discriminator="kind")]
+Viscosity = Annotated[Artificial | NoViscosity | LaminarSPS | Morris, Field(discriminator="kind")]
 
 
 class XSPH(Model):

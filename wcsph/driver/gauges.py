@@ -158,7 +158,9 @@ class Elevation:
                          f"{how[self.method]} (NaN: dry); surface = {self.method}")
 
     def _kernel(self, state):
-        return column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel) - self.level
+        return (
+            column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel) - self.level
+        )
 
     def sample(self, t, state):
         if self.method == "kernel":
@@ -261,8 +263,10 @@ class Profile:
         self.units = ("s",) + ("m",) * n
         if self.method == "connected":
             self.beds = np.array([bed_under(initial, x, derived.dx) for x in self.xs])
-        self.describe = (f"free-surface profile above y = {self.level:g} m at {n} positions x = {spec.x[0]:g} .. "
-                         f"{self.xs[-1]:g} m every {step:g} m (the column names), NaN where dry; surface = {self.method}")
+        self.describe = (
+            f"free-surface profile above y = {self.level:g} m at {n} positions x = {spec.x[0]:g} .. "
+            f"{self.xs[-1]:g} m every {step:g} m (the column names), NaN where dry; surface = {self.method}"
+        )
 
     def sample(self, t, state):
         vol = state.m / state.rho

@@ -93,7 +93,9 @@ class Health:
         self.n_fluid = d.n_fluid
         self.noise = []
         self.leaked = []
-        self.outflow = None  # the removed particles (wcsph.driver.outflow), with checks.out_of_domain or out_of_band "remove"
+        self.outflow = (
+            None  # the removed particles (wcsph.driver.outflow), with checks.out_of_domain or out_of_band "remove"
+        )
 
     def sample(self, solver):
         """Measure the present state; returns (particle id, quantity, value, detail) of a stop, or None."""
@@ -112,9 +114,16 @@ class Health:
                 + f", over checks.leak_stop = {self.leak_stop:g} of them")
         if not math.isfinite(noise) or noise > self.noise_stop:
             worst = int(s.id[np.argmax(np.where(fluid, np.abs(s.tmp), -1.0))])  # s.tmp: p - <p> from the measure
-            return worst, "pressure noise", noise, (
-                f"median |p - <p>| over fluid particles / (rho0 v_max^2), over checks.noise_stop = {self.noise_stop:g}; "
-                f"the particle named deviates most")
+            return (
+                worst,
+                "pressure noise",
+                noise,
+                (
+                    f"median |p - <p>| over fluid particles / (rho0 v_max^2), over checks.noise_stop = "
+                    f"{self.noise_stop:g}; "
+                    f"the particle named deviates most"
+                ),
+            )
         return None
 
     def through(self, x, y):

@@ -76,7 +76,9 @@ def _differences(a, b, path=(), deck=None):
             yield from _differences(a.get(k), b.get(k), path + (k,), deck)
     elif a is None and deck is not None and b == _default(deck, path):
         return
-    elif path in MOTION_FILE and isinstance(a, str) and not Path(a).is_absolute() and Path(a).name == Path(b or "").name:
+    elif (
+        path in MOTION_FILE and isinstance(a, str) and not Path(a).is_absolute() and Path(a).name == Path(b or "").name
+    ):
         return  # a checkpoint from before 2026-12-18 kept the motion file's path as given, relative to where it ran
     elif a != b and path[-2:] not in RESUMABLE and path not in RESUMABLE:
         yield ".".join(map(str, path)), a, b
@@ -168,8 +170,14 @@ class Run:
         solver.restore(arrays, meta["solver"])
         t_ck = solver.t
         if self.deck.time.t_end <= t_ck * (1 + 1e-12):
-            raise DeckError(("time.t_end", self.deck.time.t_end, f"the run in {self.out} is already at t = {t_ck:.6g} s: "
-                             "pass a later --set time.t_end=... to continue it"))
+            raise DeckError(
+                (
+                    "time.t_end",
+                    self.deck.time.t_end,
+                    f"the run in {self.out} is already at t = {t_ck:.6g} s: "
+                    "pass a later --set time.t_end=... to continue it",
+                )
+            )
         past = meta.get("health") or {}  # the samples before the checkpoint (none in checkpoints before 2026-12-18)
         self.health.noise, self.health.leaked = list(past.get("noise", [])), list(past.get("leaked", []))
         self.frames = meta["frames"]

@@ -43,7 +43,7 @@ def _dispatchers():
         for v in vars(m).values():
             if isinstance(v, numba.core.registry.CPUDispatcher) and v not in out:
                 out.append(v)
-    from wcsph.engine.rhs import compiled   # the RHS is compiled per set of terms, not at module level
+    from wcsph.engine.rhs import compiled  # the RHS is compiled per set of terms, not at module level
 
     return out + [d for d in compiled() if d not in out]
 

@@ -39,7 +39,6 @@ from wcsph.engine.physics.sps import sps_divergence, tau
 from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 from wcsph.engine.physics.xsph import xsph_weight
 
-
 _BUILT = []   # every RHS compiled in this process (the warm-up counts their cache misses)
 
 
@@ -48,7 +47,7 @@ def compiled():
     return list(_BUILT)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def rates_for(terms):
     """The compiled RHS for ``terms`` (a ``params.Terms``; only the fields that shape the loop count)."""
     return _make(KERNELS[terms.kernel], terms.viscosity == "artificial", terms.viscosity == "laminar",
@@ -57,7 +56,7 @@ def rates_for(terms):
                  terms.viscosity == "morris", terms.riemann)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN):
     def rates(st, nl, prm, out):
         """The RHS of every particle: reads ``st``, ``nl``, ``prm``, writes ``out`` (one thread launch)."""

@@ -38,7 +38,8 @@ CARRIED = STRESS + GRADIENT + PREVIOUS
 LEVEL_N = ("x0", "y0", "u0", "v0", "rho_n")
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig", "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy")
+SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig",
+           "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy")
 
 
 

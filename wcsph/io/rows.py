@@ -33,7 +33,7 @@ def open_rows(path, comment, columns, units, resume_t=None, fill=None):
                         from wcsph.errors import DeckError
 
                         raise DeckError(("--resume", str(path), f"its columns {old} are not this version's "
-                                         f"{list(columns)}; move the file away to resume"))
+                                         f"{list(columns)}; move the file away to resume")) from None
                     added = "," + ",".join(fill)
                     line = header
                 elif line.startswith("# units:"):

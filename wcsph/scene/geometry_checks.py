@@ -85,10 +85,16 @@ def particle_problems(fluid, walls, dx):
     for i, j in close_pairs(fx, fy, fx, fy, half, same=True):
         a, b = fluid[owner[i]][0], fluid[owner[j]][0]
         with_ = "another of its particles" if a == b else f"a particle of {b}"
-        problems.append((a, [round(float(fx[i]), 9), round(float(fy[i]), 9)],
-                         f"a fluid particle at ({fx[i]:.6g}, {fy[i]:.6g}) lies "
-                         f"{np.hypot(fx[i] - fx[j], fy[i] - fy[j]):.3g} m from {with_} at ({fx[j]:.6g}, {fy[j]:.6g}): no two fluid particles may be closer than "
-                         f"dx/2 = {0.5 * dx:g} m (regions overlap)"))
+        problems.append(
+            (
+                a,
+                [round(float(fx[i]), 9), round(float(fy[i]), 9)],
+                f"a fluid particle at ({fx[i]:.6g}, {fy[i]:.6g}) lies "
+                f"{np.hypot(fx[i] - fx[j], fy[i] - fy[j]):.3g} m from {with_} at ({fx[j]:.6g}, {fy[j]:.6g}): "
+                f"no two fluid particles may be closer than "
+                f"dx/2 = {0.5 * dx:g} m (regions overlap)",
+            )
+        )
     if fx.size == 0 or not walls:
         return problems
     lines = [w[1] for w in walls]

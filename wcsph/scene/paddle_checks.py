@@ -39,22 +39,32 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
                          f"the first value from the column (and add it to x0 for a piston)"))
     if d.wavemaker.get("motion") == "flap":
         if max(abs(lo), abs(hi)) > math.radians(60):
-            problems.append(("wavemaker", w.kind, f"the flap would swing to {math.degrees(max(abs(lo), abs(hi))):.0f} deg; "
-                             "at most 60 deg is allowed"))
+            problems.append(
+                (
+                    "wavemaker",
+                    w.kind,
+                    f"the flap would swing to {math.degrees(max(abs(lo), abs(hi))):.0f} deg; at most 60 deg is allowed",
+                )
+            )
         reach = (w.y[1] - w.y[0]) * math.sin(max(abs(lo), abs(hi)))
         lo, hi = -reach, reach
     if w.x0 + lo - back < xmin or w.x0 + hi > xmax:
         flap = d.wavemaker.get("motion") == "flap"  # its reach grows with its height y, a piston's with the stroke
-        problems.append(("wavemaker.y" if flap else "wavemaker.x0", w.y if flap else w.x0,
-                         f"the paddle {'(hinged at x0 = ' + format(w.x0, 'g') + ' m) ' if flap else ''}sweeps "
-                         f"x = {w.x0 + lo - back:.4g}..{w.x0 + hi:.4g} m, outside the domain x = {xmin:.4g}..{xmax:.4g} m"))
+        problems.append(
+            (
+                "wavemaker.y" if flap else "wavemaker.x0",
+                w.y if flap else w.x0,
+                f"the paddle {'(hinged at x0 = ' + format(w.x0, 'g') + ' m) ' if flap else ''}sweeps "
+                f"x = {w.x0 + lo - back:.4g}..{w.x0 + hi:.4g} m, outside the domain x = {xmin:.4g}..{xmax:.4g} m",
+            )
+        )
     else:
         problems += _paddle_foot(deck, d, law, lo, hi, walls)
     for tank in [wall for wall in deck.boundaries.walls if isinstance(wall, Tank)]:
         if tank.x[0] < w.x0 < tank.x[1] and w.x0 + lo - back < tank.x[0]:
             problems.append(("wavemaker.x0", w.x0, f"the paddle (stroke {hi - lo:.4g} m, {back:.3g} m thick) would hit "
                              f"the tank wall at x = {tank.x[0]:g} m"))
-    for i, f in enumerate(deck.fluid):
+    for i in range(len(deck.fluid)):
         x_lo = rects[i][0][0]
         if x_lo < w.x0 - 1e-9:
             problems.append((f"fluid[{i}].x", rects[i][0], f"starts behind the paddle at x0 = {w.x0:g} m"))
@@ -64,9 +74,11 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
     still = next((f for f in deck.fluid if isinstance(f, StillWater)), None)
     bed = _bed_under(walls, w.x0, still.level) if still is not None else None
     if hasattr(w, "depth") and bed is not None and abs(still.level - bed - w.depth) > 0.01 * w.depth:
-        warnings.append(f"wavemaker.depth = {w.depth:g} m, but the still water is {still.level - bed:g} m deep at the "
-                        f"paddle (fluid[{deck.fluid.index(still)}].level = {still.level:g} m over the bed at y = {bed:g} m "
-                        f"under x0 = {w.x0:g} m): the stroke is designed for wavemaker.depth")
+        warnings.append(
+            f"wavemaker.depth = {w.depth:g} m, but the still water is {still.level - bed:g} m deep at the "
+            f"paddle (fluid[{deck.fluid.index(still)}].level = {still.level:g} m over the bed at y = {bed:g} m "
+            f"under x0 = {w.x0:g} m): the stroke is designed for wavemaker.depth"
+        )
     if w.kind == "piston_solitary" and w.height > 0.83 * w.depth:
         problems.append(("wavemaker.height", w.height, f"H0/h0 = {w.height / w.depth:.3g}: a solitary wave exists only "
                          f"up to H0/h0 = 0.83 (Longuet-Higgins & Fenton 1974); wavemaker.depth = {w.depth:g} m"))

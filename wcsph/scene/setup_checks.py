@@ -203,12 +203,17 @@ def gauge_positions(deck, d, lines, labels):
 
     problems = []
     x0, x1, y0, y1 = d.domain
-    inside_x = "inside the domain x {:.4g}..{:.4g} m".format(x0, x1)
+    inside_x = f"inside the domain x {x0:.4g}..{x1:.4g} m"
     for i, g in enumerate(deck.gauges):
         if g.kind == "probe":
             if not (x0 <= g.x <= x1 and y0 <= g.y <= y1):
-                problems.append((f"gauges[{i}]", [g.x, g.y], "a probe must lie inside the domain x {:.4g}..{:.4g}, "
-                                 "y {:.4g}..{:.4g} m".format(x0, x1, y0, y1)))
+                problems.append(
+                    (
+                        f"gauges[{i}]",
+                        [g.x, g.y],
+                        f"a probe must lie inside the domain x {x0:.4g}..{x1:.4g}, y {y0:.4g}..{y1:.4g} m",
+                    )
+                )
                 continue
             behind, dist = solid_side(np.array([g.x]), np.array([g.y]), lines, 1e-6 * d.dx)
             if behind[0]:

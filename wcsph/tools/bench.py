@@ -293,10 +293,14 @@ def main(argv=None):
         r = _run_child(dx, steps[name])
         r["bytes_per_particle"] = (_peak(dx) - base) / r["n"]
         res["sizes"][name] = r
-        print(f"{name:>4}: n = {r['n']:6d}  predictor-corrector {r['median'] / 1e6:6.2f}, Verlet {r['verlet'] / 1e6:6.2f},"
-              f" probe {r['probe'] / 1e6:6.2f} (one RHS) M particle-steps/s; core / probe: PC "
-              f"{r['probe_ratio_pc']:.2f} (against probe / 2), Verlet {r['probe_ratio_verlet']:.2f}; peak "
-              f"{r['bytes_per_particle']:.0f} B/particle", flush=True)
+        print(
+            f"{name:>4}: n = {r['n']:6d}  predictor-corrector {r['median'] / 1e6:6.2f}, "
+            f"Verlet {r['verlet'] / 1e6:6.2f},"
+            f" probe {r['probe'] / 1e6:6.2f} (one RHS) M particle-steps/s; core / probe: PC "
+            f"{r['probe_ratio_pc']:.2f} (against probe / 2), Verlet {r['probe_ratio_verlet']:.2f}; peak "
+            f"{r['bytes_per_particle']:.0f} B/particle",
+            flush=True,
+        )
         if name == "20k":   # (at 80k one thread needs minutes just to reach T_START)
             one = _run_child(dx, steps[name], env=dict(os.environ, NUMBA_NUM_THREADS="1"))
             res["one_thread_" + name] = {k: one[k] for k in ("n", "median", "verlet", "probe", "probe_ratio_pc",
@@ -304,7 +308,7 @@ def main(argv=None):
             print(f"      one thread: PC {one['median'] / 1e6:.2f}, Verlet {one['verlet'] / 1e6:.2f}, probe "
                   f"{one['probe'] / 1e6:.2f} M particle-steps/s", flush=True)
     small = res["sizes"]["5k"]["median"]
-    for name, r in res["sizes"].items():
+    for r in res["sizes"].values():
         r["cost_ratio_vs_5k"] = small / r["median"]
     res["compile_cold_s"], res["warm_up_cached_s"] = _compile_cold()
     res["startup_warm_s"] = _startup_warm()
@@ -336,7 +340,9 @@ def main(argv=None):
     if res["policies"]:
         lines += ["| 20k, threading | quiet | one core loaded | loaded / quiet |", "|---|---|---|---|"]
         for label, r in res["policies"].items():
-            lines.append(f"| {label} | {r['quiet'] / 1e6:.2f} | {r['loaded'] / 1e6:.2f} | {r['loaded'] / r['quiet']:.2f} |")
+            lines.append(
+                f"| {label} | {r['quiet'] / 1e6:.2f} | {r['loaded'] / 1e6:.2f} | {r['loaded'] / r['quiet']:.2f} |"
+            )
     (args.out / "bench.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out / 'bench.md'}")
 

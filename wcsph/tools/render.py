@@ -160,7 +160,7 @@ def _values(data, field, path):
 def _colour_range(frames_data, field):
     """(lo, hi) over the fluid particles (all particles for ``kind``) of every frame, NaNs ignored."""
     parts = []
-    for pts, data, values in frames_data:
+    for _pts, data, values in frames_data:
         mask = np.ones(len(values), bool) if field == "kind" else data["kind"] == FLUID
         v = values[mask]
         parts.append(v[np.isfinite(v)])

@@ -20,6 +20,7 @@ def pressure(mb, coef, f, dx, dy):
 
 @njit(inline="always")
 def pressure_corrected(mb, coef, pi_ab, f, dx, dy, cxx, cxy, cyy):
-    """m_b (coef L_ab r_ab + Pi_ab r_ab) F_ab, to subtract; ``coef = pr2_a + pr2_b``, L_ab = [[cxx, cxy], [cxy, cyy]]."""
+    """m_b (coef L_ab r_ab + Pi_ab r_ab) F_ab, to subtract; ``coef = pr2_a + pr2_b``,
+    L_ab = [[cxx, cxy], [cxy, cyy]]."""
     return (mb * (coef * (cxx * dx + cxy * dy) + pi_ab * dx) * f,
             mb * (coef * (cxy * dx + cyy * dy) + pi_ab * dy) * f)

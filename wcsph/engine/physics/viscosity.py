@@ -48,5 +48,6 @@ def laminar(nu0, mb, f, r2, inv_rho_ab, inv_r2e):
 
 @njit(inline="always")
 def morris(nu0, mb, f, r2, rhoa, rhob, inv_r2e):
-    """The coefficient of u_ab in Morris' term: m_b nu0 (rho_a + rho_b) / (rho_a rho_b) F_ab r_ab^2 / (r_ab^2 + eta^2)."""
+    """The coefficient of u_ab in Morris' term:
+    m_b nu0 (rho_a + rho_b) / (rho_a rho_b) F_ab r_ab^2 / (r_ab^2 + eta^2)."""
     return nu0 * mb * (rhoa + rhob) / (rhoa * rhob) * f * r2 * inv_r2e

@@ -41,7 +41,8 @@ def render():
     from wcsph.cli import main
 
     out = ["# Command-line reference", "",
-           "Generated from the click commands in `wcsph/cli.py` by `python -m wcsph.tools.docsgen`; `wcsph COMMAND --help` "
+           "Generated from the click commands in `wcsph/cli.py` by `python -m wcsph.tools.docsgen`; "
+           "`wcsph COMMAND --help` "
            "prints the same. After `make run` the command is `.venv/bin/wcsph` (or `wcsph` once "
            "`source .venv/bin/activate` has run).", "",
            "## Exit codes", "",

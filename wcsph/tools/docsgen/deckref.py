@@ -162,12 +162,17 @@ def sections(sch=None):
 
 def render(sch=None):
     sch = sch or schema()
-    out = ["# Deck reference", "",
-           "Generated from the deck model (`wcsph/deck/model.py`, `deck_physics.py`) by `python -m wcsph.tools.docsgen`: the "
-           "same JSON Schema that `wcsph schema` prints and that editors use. Every key, its type, default, "
-           "bounds and description. Units are SI. A key's full path is what `--set` and `[variants]` take "
-           "(`fluid[0].x` for the first `[[fluid]]` block). Unknown keys are errors. The guide "
-           "[A deck, key by key](../guide/decks.md) walks through a shipped deck.", ""]
+    out = [
+        "# Deck reference",
+        "",
+        "Generated from the deck model (`wcsph/deck/model.py`, `deck_physics.py`) by "
+        "`python -m wcsph.tools.docsgen`: the "
+        "same JSON Schema that `wcsph schema` prints and that editors use. Every key, its type, default, "
+        "bounds and description. Units are SI. A key's full path is what `--set` and `[variants]` take "
+        "(`fluid[0].x` for the first `[[fluid]]` block). Unknown keys are errors. The guide "
+        "[A deck, key by key](../guide/decks.md) walks through a shipped deck.",
+        "",
+    ]
     for path, kind, desc, rows in sections(sch):
         name = path.replace("[]", "") or "top level"
         arr = path.endswith("[]")

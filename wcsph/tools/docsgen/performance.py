@@ -35,7 +35,9 @@ def _sizes(b):
                  else "- | - | -")
         cost = f"{r['cost_ratio_vs_5k']:.2f}" if "cost_ratio_vs_5k" in r else "-"
         mem = f"{r['bytes_per_particle']:.0f}" if "bytes_per_particle" in r else "-"
-        out.append(f"| {name} | {r.get('threads', threads)} | {r['n']:,} | {_m(r['median'])} | {extra} | {cost} | {mem} |")
+        out.append(
+            f"| {name} | {r.get('threads', threads)} | {r['n']:,} | {_m(r['median'])} | {extra} | {cost} | {mem} |"
+        )
     out += ["", f"Compile with an empty numba cache: {b['compile_cold_s']:.1f} s; loading the cache: "
             f"{b['warm_up_cached_s']:.2f} s; `wcsph run` start-up with a warm cache: {b['startup_warm_s']:.2f} s.", ""]
     if b.get("policies"):

@@ -98,11 +98,18 @@ def same_resolution(rows, variants=("base",)):
             if (w.get("code", "wcsph") == "wcsph" and w.get("status") == "done"
                     and _num(w.get("particles.dx")) == _num(p.get("particles.dx"))
                     and w["point"].split("_")[0] in variants):
-                out.append({"dx": _num(p["particles.dx"]), "wcsph_point": w["point"],
-                            "pysph_step_wall_s": _num(p["step_wall_s"]), "wcsph_step_wall_s": _num(w["step_wall_s"]),
-                            "ratio": _num(p["step_wall_s"]) / _num(w["step_wall_s"]),
-                            "pysph_steps": p.get("steps"), "wcsph_steps": w.get("steps"),
-                            "per_particle_step_ratio": _num(w["particle_steps_per_s"]) / _num(p["particle_steps_per_s"])})
+                out.append(
+                    {
+                        "dx": _num(p["particles.dx"]),
+                        "wcsph_point": w["point"],
+                        "pysph_step_wall_s": _num(p["step_wall_s"]),
+                        "wcsph_step_wall_s": _num(w["step_wall_s"]),
+                        "ratio": _num(p["step_wall_s"]) / _num(w["step_wall_s"]),
+                        "pysph_steps": p.get("steps"),
+                        "wcsph_steps": w.get("steps"),
+                        "per_particle_step_ratio": _num(w["particle_steps_per_s"]) / _num(p["particle_steps_per_s"]),
+                    }
+                )
     return sorted(out, key=lambda q: (q["wcsph_point"].split("_")[0], -q["dx"]))
 
 
@@ -199,8 +206,10 @@ def main(argv=None):
     print(f"cheapest point meeting {[(q['column'], q['goal']) for q in requirement]}: "
           f"{summary['cheapest_meeting_requirement']}")
     for q in summary["same_resolution"]:
-        print(f"  same dx {q['dx']:g}: PySPH {q['pysph_step_wall_s']:.2f} s / {q['wcsph_point']} "
-              f"{q['wcsph_step_wall_s']:.2f} s = {q['ratio']:.2f} (per particle-step {q['per_particle_step_ratio']:.2f})")
+        print(
+            f"  same dx {q['dx']:g}: PySPH {q['pysph_step_wall_s']:.2f} s / {q['wcsph_point']} "
+            f"{q['wcsph_step_wall_s']:.2f} s = {q['ratio']:.2f} (per particle-step {q['per_particle_step_ratio']:.2f})"
+        )
     for panel in summary["panels"]:
         print(f"{panel['label']}: front of {len(panel['front'])} points; cheapest within goal "
               f"{panel['goal']}: {panel['cheapest_within_goal']}")

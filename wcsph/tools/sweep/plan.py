@@ -36,7 +36,7 @@ import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -49,20 +49,20 @@ Scalar = Any
 class _Run(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
     numba_threads: int = Field(1, ge=1, le=256, description="threads of each point's solver")
-    timeout_s: Optional[float] = Field(None, gt=0, description="stop a point still running after this [s]")
+    timeout_s: float | None = Field(None, gt=0, description="stop a point still running after this [s]")
     compare: bool = Field(True, description="score each point against the [reference] of its deck")
 
 
 class _Cluster(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
-    workers: Optional[int] = Field(None, ge=1, le=1024, description="local Dask workers [cores // numba_threads]")
+    workers: int | None = Field(None, ge=1, le=1024, description="local Dask workers [cores // numba_threads]")
 
 
 class SweepFile(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     deck: str
-    out: Optional[str] = None
+    out: str | None = None
     set: dict[str, Scalar] = Field(default_factory=dict)
     grid: dict[str, list[Scalar]] = Field(default_factory=dict)
     grids: list[dict[str, list[Scalar]]] = Field(default_factory=list)

@@ -118,9 +118,11 @@ def main(argv=None):
         z = np.interp(cols["T_exp"], T, Z)
         cols[f"Z_sim_a{n}"] = z
         cols[f"rel_err_a{n}"] = (z - cols["Z_exp"]) / cols["Z_exp"]
-    header = ("# Surge front of the paper's dam break (a = 5.7 cm, height 2a, tank 4a) against Martin & Moyce (1952)\n"
-              "# table 2 (decks/reference/mm1952_n2sq2_a2.25in_surge_front_table2.csv), points with Z <= 4.\n"
-              "# Z = x_front / a, T = t sqrt(2 g / a); Z_sim_aN: wcsph at a/dx = N, no time shift. Made by make validate.\n")
+    header = (
+        "# Surge front of the paper's dam break (a = 5.7 cm, height 2a, tank 4a) against Martin & Moyce (1952)\n"
+        "# table 2 (decks/reference/mm1952_n2sq2_a2.25in_surge_front_table2.csv), points with Z <= 4.\n"
+        "# Z = x_front / a, T = t sqrt(2 g / a); Z_sim_aN: wcsph at a/dx = N, no time shift. Made by make validate.\n"
+    )
     names = list(cols)
     rows = np.column_stack([cols[k] for k in names])
     with open(args.out / "dam_break_surge_front.csv", "w") as f:
@@ -170,7 +172,9 @@ def _snapshots(run_dir, path):
     import matplotlib.pyplot as plt
     import meshio
 
-    entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
+    entries = [
+        (float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")
+    ]
     want = [0.0, 0.06, 0.12, 0.18]
     picks = [min(entries, key=lambda e: abs(e[0] - t)) for t in want]
     fig, axes = plt.subplots(2, 2, figsize=(8, 4.6), dpi=120, sharex=True, sharey=True)

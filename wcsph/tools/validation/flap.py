@@ -69,7 +69,12 @@ def score(run_dir, deck, gauge="eta_1L"):
     w = deck.wavemaker
     found = waves_at(g["t"], g["eta"], 0.2 * w.height)
     pick = found[1:3]
-    res = dict(target_H=w.height, target_T=w.period, gauge_surface=gauge_surface(notes), waves=[dict(t=a, H=h, T=T) for a, h, T in found])
+    res = dict(
+        target_H=w.height,
+        target_T=w.period,
+        gauge_surface=gauge_surface(notes),
+        waves=[dict(t=a, H=h, T=T) for a, h, T in found],
+    )
     tl, el = linear_at(deck, gauge)
     g["eta_linear"] = np.interp(g["t"], tl, el)
     lin = waves_at(tl, el, 0.2 * w.height)[1:3]
@@ -136,9 +141,17 @@ def main(argv=None):
     deck, scene, info = (existing_run if args.score_only else fresh_run)(DECK, sets, out)
     wave = scene.derived.wavemaker
     res, g = score(out, deck)
-    res.update(wall_s=info["wall_s"], threads=info.get("threads"), n_particles=info["n_particles"], dx=deck.particles.dx,
-               stroke=wave["stroke"], wavelength=wave["wavelength"], cfl=deck.time.cfl, variant=args.variant,
-               gradient_correction=deck.physics.gradient_correction.kind)
+    res.update(
+        wall_s=info["wall_s"],
+        threads=info.get("threads"),
+        n_particles=info["n_particles"],
+        dx=deck.particles.dx,
+        stroke=wave["stroke"],
+        wavelength=wave["wavelength"],
+        cfl=deck.time.cfl,
+        variant=args.variant,
+        gradient_correction=deck.physics.gradient_correction.kind,
+    )
     if not args.no_ensemble:
         def member(cfl):
             run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
@@ -146,7 +159,11 @@ def main(argv=None):
             return _summary(score(run_dir, d2)[0])
 
         res["ensemble"], res["ensemble_stats"] = cfl_ensemble(
-            deck.time.cfl, _summary(res), member, ("H_error_max", "T_error_max", "T_train_ratio", "first_harmonic_ratio"))
+            deck.time.cfl,
+            _summary(res),
+            member,
+            ("H_error_max", "T_error_max", "T_train_ratio", "first_harmonic_ratio"),
+        )
     import matplotlib
 
     matplotlib.use("Agg")

@@ -113,7 +113,8 @@ def render():
                 *(f"| {nth} | {hr[i]:.3f} | {tr[i]:.4f} | {lin[i]:.3f} | {vs[i]:.3f} | {lin_t[i]:.4f} |"
                   for i, nth in enumerate(("2nd", "3rd"))), "",
                 "Goal: H within 5 % (the paper reports up to 8 %), T within 1 %. Linear theory here is the wave of "
-                "the deck's ramped flap motion with its dispersive start-up (`wcsph.engine.boundaries.waves.paddle_wave`: every "
+                "the deck's ramped flap motion with its dispersive start-up "
+                "(`wcsph.engine.boundaries.waves.paddle_wave`: every "
                 "Fourier component of the motion through Biesel's transfer function at its own phase speed; the "
                 "gauges' `eta_theory` column). Waves 2 and 3 are still in that start-up: linear theory puts them "
                 f"at {lin[0]:.3f} and {lin[1]:.3f} of the steady target, so against it the measured heights are "

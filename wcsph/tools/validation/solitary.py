@@ -6,7 +6,8 @@
                    the crest-passage timing between the gauges at 10 h0 and 15 h0 is reported beside it
                    (celerity_gauges_ratio); the two differ by a few per cent where the top particle flickers
   profile_rms      RMS of eta_sim - eta_sech2 over +-3.8/k around the crest, crest-aligned, / H0 (at most 5 %),
-                   the surface read like the elevation gauge: where the fluid volume fraction is 1/2 (wcsph.engine.surface);
+                   the surface read like the elevation gauge: where the fluid volume fraction is 1/2
+                   (wcsph.engine.surface);
                    the crest is the eta-weighted mean x of the points above 0.7 of the peak (beside it,
                    profile_rms_at_highest_point aligns on the highest point alone)
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
@@ -94,7 +95,9 @@ def score(run_dir, deck, derived, method="kernel"):
     t10, t15 = (peak_time(g["t"], g["eta"]) for g in (e10, e15))
     gauges_speed = (gauge_x[1] - gauge_x[0]) / (t15 - t10)
     # profile at the frame whose crest is nearest 15 h0 from the paddle
-    entries = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")]
+    entries = [
+        (float(d.get("timestep")), d.get("file")) for d in ET.parse(run_dir / "particles.pvd").getroot().iter("DataSet")
+    ]
     target = x0 + 15 * h
     xc_at = lambda t: np.interp(t, cr["t"], cr["x_crest"])  # noqa: E731
     t_prof, f_prof = min(entries, key=lambda e: abs(xc_at(e[0]) - target) if e[0] > 0.5 else np.inf)

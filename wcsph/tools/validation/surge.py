@@ -39,7 +39,11 @@ def _errors(T_sim, Z_sim, T_exp, Z_exp, shift=0.0):
     return (z - Z_exp) / Z_exp
 
 
-def score(T_sim, Z_sim, reference=MM_TABLE2, z_max=4.0, shifts=np.linspace(-0.5, 0.5, 201)):
+#: the time shifts tried by ``score`` (T units)
+SHIFTS = np.linspace(-0.5, 0.5, 201)
+
+
+def score(T_sim, Z_sim, reference=MM_TABLE2, z_max=4.0, shifts=SHIFTS):
     _, ref = read_csv(reference)
     keep = ref["Z"] <= z_max
     T_exp, Z_exp = ref["T"][keep], ref["Z"][keep]
