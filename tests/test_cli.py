@@ -75,6 +75,7 @@ def test_resolved_deck_runs_again_to_the_same_result(small_run, tmp_path):
     assert np.array_equal(a.point_data["density"], b.point_data["density"])
 
 
+@pytest.mark.slow
 def test_bit_identical_with_one_and_two_threads(small_run, tmp_path):
     out, _ = small_run
     r = wcsph_process("run", DAM, *SMALL, "--out", str(tmp_path / "t1"), "--quiet", env=env_threads(1))

@@ -85,11 +85,12 @@ def test_corrected_rates_match_twin_and_touch_only_the_pressure_term(kernel):
 
 @pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_corrected_pressure_term_conserves_momentum(kernel):
-    # the pair average (L_a + L_b)/2 keeps every pair's forces equal and opposite
+    # the pair average (L_a + L_b)/2 keeps every pair's forces equal and opposite (with XSPH on, which moves no
+    # force: the terms of the rates twin above, one compiled RHS for both)
     h = 1.3 * DX
     f, ns = _setup(h, walls=False, seed=3)
     L = _matrix(f, ns, h, kernel, blend=(0.5, 0.9))
-    got, _, _ = _numba_rates(f, ns, h, kernel, 0.5, 0.0, (0.0, 0.0), kgc=L)
+    got, _, _ = _numba_rates(f, ns, h, kernel, 0.5, 0.5, (0.0, 0.0), kgc=L)
     m = f["m"]
     assert abs(np.sum(m * got["ax"])) < 1e-12 * np.sum(m * np.abs(got["ax"]))
     assert abs(np.sum(m * got["ay"])) < 1e-12 * np.sum(m * np.abs(got["ay"]))

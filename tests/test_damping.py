@@ -38,6 +38,7 @@ def test_a_zone_of_no_width_is_refused_with_its_key():
     assert "damping" in str(e.value) and "start != end" in str(e.value)
 
 
+@pytest.mark.slow
 def test_a_surge_running_into_a_zone_loses_its_run_up_on_the_far_wall(tmp_path):
     """The dam break of case 1 at a/12: the front reaches the far wall at x = 4a and climbs it. A zone
     over the far half of the tank (rate 50/s at the wall) takes the surge's momentum: the run-up is

@@ -78,6 +78,7 @@ def test_walls_off_the_lattice_are_put_on_it(layout, phase):
     assert _on(x0[bed0], phase + 0.5)                                          # half a dx off
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("layout, layers", [("staggered", 2), ("lattice", 3)])
 def test_periodic_bed_tiles_the_period_and_still_water_stays_in_balance(layout, layers):
     """A bed across a periodic domain: each layer holds period/dx particles, dx apart across the seam too

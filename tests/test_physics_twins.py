@@ -138,7 +138,7 @@ def test_density_diffusion_conserves_volume_and_spares_hydrostatic_water(kernel)
     assert np.abs(molt["drho"]).max() > 1e3 * np.abs(four["drho"]).max()
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_pair_terms_conserve_momentum_and_mass(kernel):
     # all fluid, no gravity: sum_a m_a du_a/dt = 0; XSPH keeps sum m (xu - u) = 0; continuity: sum of m drho/rho...
     h = 1.3 * DX

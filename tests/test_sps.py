@@ -10,7 +10,6 @@ import pytest
 from tests import twins
 from tests.conftest import sorted_search
 from tests.engine_call import RHS_KERNELS, Terms, arrays, call_rates, params
-from wcsph.engine.kernels import KERNELS
 from wcsph.engine.physics.eos import tait_B
 from wcsph.engine.physics.sps import strain
 
@@ -92,7 +91,7 @@ def test_strain_matches_twin(kernel):
         assert np.allclose(g, w, rtol=1e-10, atol=1e-14 * np.abs(w).max())
 
 
-@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
 def test_exact_strain_pass_gives_what_the_rhs_pass_writes(kernel):
     """stress = "exact" (a second pass, this evaluation's stress) and "lagged" compute one tensor."""
     x, y, ns, u, v, rho, m, kind = _flow(5)

@@ -70,6 +70,7 @@ def _pair(cloud, a, b, prm_a, prm_b, **carried):
     return call_rates(f, ns, a, params(H, **prm_a), **carried), call_rates(f, ns, b, params(H, **prm_b), **carried)
 
 
+@pytest.mark.slow
 def test_a_term_switched_off_is_the_term_at_zero(cloud):
     """Each switch against the same term with its coefficient 0: identical outputs, so what a switch removes is
     exactly that term (and nothing else went with it)."""

@@ -89,7 +89,6 @@ def test_coarse_flap_waves_against_linear_theory(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.slow
 def test_flap_waves_near_the_paddle_against_linear_theory(flap_run):
     """The smaller check that stands in `make test` for the flap run to 24 s above (`make test-validation`): the
     shared flap run (d/8 to 15 s, conftest's ``flap_run``) scored as the validation scores its near gauge, two depths
@@ -105,6 +104,7 @@ def test_flap_waves_near_the_paddle_against_linear_theory(flap_run):
     assert all(abs(1 - r) < 0.025 for r in near["T_ratio"]), near["T_ratio"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant, rms, shifted", [
     # the shipped default, a/20 with alpha = 0.3: measured 3.2 % as run, 2.8 % after +0.025 (`make pareto`)
     ("default", 0.05, 0.04),
