@@ -1,12 +1,10 @@
 """Riemann-solver SPH (``physics/riemann.py``): its two dissipations against a NumPy twin written from the
 docstring's formulas, hydrostatic still water left alone, momentum conserved, and the deck's rules."""
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 from tests import twins
+from tests.cli_call import wcsph
 from tests.engine_call import Terms, call_rates, params
 from tests.test_sps import DX, H, _flow, _lattice
 from wcsph.deck.load import load_deck
@@ -88,7 +86,8 @@ def test_hydrostatic_still_water_is_left_alone_and_momentum_is_conserved():
     assert power < 0
 
 
-RIEMANN = ['physics.riemann.kind="acoustic"', 'physics.viscosity={kind="none"}', 'time.integrator="predictor_corrector"']
+RIEMANN = ['physics.riemann.kind="acoustic"', 'physics.viscosity={kind="none"}',
+           'time.integrator="predictor_corrector"']
 
 
 def test_a_deck_picks_it():
@@ -103,8 +102,7 @@ def test_a_deck_picks_it():
 def test_what_it_replaces_or_cannot_run_with_is_refused(bad, key):
     with pytest.raises(DeckError, match=key):
         build(load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", *RIEMANN, bad]))
-    res = subprocess.run([sys.executable, "-m", "wcsph.cli", "check", "decks/dam_break_martin_moyce.toml",
-                          *sum((["--set", s] for s in (*RIEMANN, bad)), [])], capture_output=True, text=True)
+    res = wcsph("check", "decks/dam_break_martin_moyce.toml", *sum((["--set", s] for s in (*RIEMANN, bad)), []))
     assert res.returncode == 2 and key in res.stderr + res.stdout and "Traceback" not in res.stderr
 
 

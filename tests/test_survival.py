@@ -239,6 +239,7 @@ def test_resumed_run_keeps_the_health_samples_before_its_checkpoint(tmp_path):
     assert b["pressure_noise_max"] == pytest.approx(a["pressure_noise_max"], rel=1e-9)
 
 
+@pytest.mark.slow
 def test_frames_at_chosen_times_come_at_the_first_step_after_each_and_survive_a_resume(tmp_path):
     times = [0.0123, 0.031, 0.0311, 0.035]
     small = ["--set", "particles.dx=0.0057", "--set", "output.every=0.01", "--set", "checkpoint.every_frames=1",

@@ -9,8 +9,8 @@ solution with the pair-mean impedance rho_c = ((rho_a + rho_b) / 2) ((c_a + c_b)
     P* = (p_a + p_b) / 2 + beta rho_c (U_L - U_R) / 2,     beta = min(eta max(U_L - U_R, 0) / c_mean, 1)
 
 (eta = 3 in Zhang et al.; a large eta gives beta = 1 in every approach, the plain acoustic solver's dissipation,
-which damps waves).  Put into the continuity and momentum sums, each mean is this code's usual central term, so the scheme
-is the central one plus two dissipations:
+which damps waves).  Put into the continuity and momentum sums, each mean is this code's usual central term, so the
+scheme is the central one plus two dissipations:
 
     d rho_a/dt += sum_b (rho_a / rho_b) m_b F_ab r (p_a - p_b - rho0 g . r_ab) / rho_c           continuity
     d u_a/dt   -= sum_b m_b [beta rho_c (U_L - U_R) / (rho_a rho_b)] F_ab r_ab                   momentum

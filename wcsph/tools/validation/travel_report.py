@@ -113,7 +113,8 @@ def table(results, distances=(10, 20, 30, 40, 50)):
         rows.append(f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
                     f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
                     + " | ".join(_f(_at(r, d, "crest")) for d in distances)
-                    + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | {_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
+                    + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | "
+                    f"{_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
                     f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
                     + (" (stopped)" if r.get("stopped") else "") + " |")
     return "\n".join(rows)
