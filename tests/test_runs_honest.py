@@ -207,7 +207,10 @@ def test_a_truncated_checkpoint_is_named(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("address,fragment", [("not a url::", "not a scheduler address"),
                                               ("tcp://127.0.0.1:1", "cannot connect to a Dask scheduler")])
-def test_a_bad_scheduler_exits_2_naming_it(tmp_path, address, fragment):
+def test_a_bad_scheduler_exits_2_naming_it(tmp_path, monkeypatch, address, fragment):
+    from wcsph.tools.sweep import execute
+
+    monkeypatch.setattr(execute, "CONNECT_S", 1)   # in this process: wait 1 s for the closed port, not 10
     sweep = tmp_path / "s.toml"
     sweep.write_text(f'name = "s"\ndeck = "{DAM}"\n[grid]\n"particles.dx" = [0.0057]\n')
     r = wcsph("sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", address)
