@@ -81,7 +81,7 @@ bench-diffusion: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.tools.bench --long 100000
 
-## validation: the validation-grade tests (make test-validation, ~7 minutes), then cases 1 and 2 with --variant
+## validation: the validation-grade tests (make test-validation, ~4 minutes), then cases 1 and 2 with --variant
 ## paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes on 2 cores) and as shipped at d/20, case 4
 ## at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the Pareto charts, wcsph against PySPH alone, and
 ## the stability map (sweep points already run are skipped): CSV, PNG, JSON under docs/validation/ and
