@@ -10,7 +10,8 @@ PYTHON ?= python3
 PYSPH_VENV ?= .pysph-venv
 
 .PHONY: venv run test test-fast test-validation docs docs-serve lint \
-        bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper validate-waves pareto stability schema clean
+        bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper \
+        validate-waves pareto stability schema clean
 
 ## the core install: what `wcsph run` needs (pyproject's [project] dependencies)
 $(CORE): pyproject.toml
@@ -43,7 +44,8 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	$(PY) -m pytest -q -m "not slow and not validation"
 
-## the validation-grade runs taken out of make test (the flap to 24 s, the beach at 2 cm, the coarse shoaling)
+## the validation-grade runs taken out of make test (the flap to 24 s, the beach at 2 cm, the coarse shoaling,
+## the Boussinesq-form solitary wave, the standing wave with and without the gradient correction)
 test-validation: $(STAMP)
 	$(PY) -m pytest -q -m validation
 
@@ -81,7 +83,7 @@ bench-diffusion: $(STAMP)
 bench-long: $(STAMP)
 	$(PY) -m wcsph.tools.bench --long 100000
 
-## validation: the validation-grade tests (make test-validation, ~4 minutes), then cases 1 and 2 with --variant
+## validation: the validation-grade tests (make test-validation, ~5 minutes), then cases 1 and 2 with --variant
 ## paper, case 3 at d/dx = 40 (--variant fine, three runs of ~25 minutes on 2 cores) and as shipped at d/20, case 4
 ## at the shipped h0/15; case 1 also at a/dx = 20, 33, 100), then the Pareto charts, wcsph against PySPH alone, and
 ## the stability map (sweep points already run are skipped): CSV, PNG, JSON under docs/validation/ and

@@ -117,7 +117,7 @@ def test_gradient_correction_keeps_a_progressive_wave_and_its_phase_speed():
     assert plain["celerity_error"] > 0.015
 
 
-@pytest.mark.slow
+@pytest.mark.validation   # make test keeps the progressive wave's check of the same correction, above
 def test_gradient_correction_keeps_a_standing_wave_and_its_period():
     """The same surface started at rest, d/10, three periods: a standing wave whose period linear theory gives,
     2 pi / sqrt(g k tanh kd), with no loss.  Corrected, the period is within 1 % and the crest after two periods

@@ -207,7 +207,10 @@ COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": (
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("form", sorted(COARSE_BOUNDS))
+# the Boussinesq form is a validation-grade run of its own (make test-validation); make test keeps the Rayleigh
+# form's, the same deck, gauges and scoring
+@pytest.mark.parametrize("form", [f if f == "rayleigh" else pytest.param(f, marks=pytest.mark.validation)
+                                  for f in sorted(COARSE_BOUNDS)])
 def test_coarse_solitary_wave(tmp_path, form):
     """dx = h0/10 (the shipped deck: h0/15, `make validate`)."""
     from wcsph.driver.progress import Reporter
