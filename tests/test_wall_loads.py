@@ -10,12 +10,10 @@ the water's weight.  Bad positions are refused naming the key.  The compare scor
 signals against the Buchner (2002) CSV's own numbers.  mDBC (3 lattice layers: walls as thick as 2h) holds
 the same still water to the same bounds, and its ghost-node fit is exact for a linear density field.
 """
-import subprocess
-
 import numpy as np
 import pytest
 
-from tests.conftest import WCSPH
+from tests.cli_call import wcsph
 from wcsph.deck.load import validate
 from wcsph.driver.progress import Reporter
 from wcsph.driver.simulation import run
@@ -65,12 +63,14 @@ def still(tmp_path_factory, request):
     return late
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(DEPTH))
 def test_every_wall_sensor_reads_hydrostatic_pressure_in_still_water(still, name):
     assert still(name, "p") / (RHO_G * DEPTH[name]) == pytest.approx(1.0, abs=0.01)
     assert still(name, "wet") == 1.0
 
 
+@pytest.mark.slow
 def test_force_on_a_side_wall_is_the_hydrostatic_thrust(still):
     thrust = RHO_G * LEVEL ** 2 / 2       # h = LEVEL, the still level above the floor
     assert still("f_right", "fx") / thrust == pytest.approx(1.0, abs=0.01)
@@ -78,6 +78,7 @@ def test_force_on_a_side_wall_is_the_hydrostatic_thrust(still):
     assert still("f_left", "fx") / thrust == pytest.approx(-1.0, abs=0.01)
 
 
+@pytest.mark.slow
 def test_floor_and_walls_carry_the_weight(still):
     weight = RHO_G * LEVEL * L
     down = still("f_floor", "fy") + still("f_right", "fy") + still("f_left", "fy")
@@ -123,7 +124,7 @@ def test_a_sensor_off_the_wall_exits_2_without_traceback(tmp_path):
 
     deck = tmp_path / "bad.toml"
     deck.write_text(tomli_w.dumps(_tank([BAD[0][0]], dx=0.02)))
-    r = subprocess.run([*WCSPH, "check", str(deck)], capture_output=True, text=True, timeout=120)
+    r = wcsph("check", deck)
     assert r.returncode == 2 and "gauges[0].at = [0.2, 0.1]" in r.stderr and "Traceback" not in r.stderr, r.stderr
 
 
@@ -159,6 +160,7 @@ def test_scoring_a_late_low_step():
     assert s["plateau"] == pytest.approx(0.5) and s["plateau_error"] == pytest.approx(0.5 / s["plateau_data"] - 1)
 
 
+@pytest.mark.slow
 def test_a_paddle_at_rest_carries_the_hydrostatic_thrust_and_no_power(tmp_path):
     """A piston whose motion starts after the run: a wall at x0 = 0 with still water of level h = 0.2 m at
     x > 0, dx = 2 cm; its force is -rho g h^2 / 2 (the water pushes it to -x), its power 0.  Within 6 %, not
@@ -215,6 +217,7 @@ def test_mdbc_refuses_walls_thinner_than_the_kernel(tmp_path):
     assert "boundaries.layers = 2" in e.value.render() and "at least 3 lattice layers" in e.value.render()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("physics", [
     {"viscosity": {"kind": "artificial", "alpha": 0.3}},
     {"viscosity": {"kind": "laminar_sps", "nu0": 1e-3, "stress": "exact"}},   # lagged: the gauge sees the next one
@@ -271,7 +274,7 @@ def test_compare_scores_a_buchner_run_folder_and_prints_the_goals(tmp_path):
     P = np.interp(T, d["T"][order], d["P"][order])
     rows = "\n".join(f"{t / np.sqrt(9.81):.9g},{p * RHO_G:.9g},1" for t, p in zip(T, P))
     (tmp_path / "p_wall.csv").write_text("# synthetic\nt,p,wet\n" + rows + "\n")
-    r = subprocess.run([*WCSPH, "compare", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    r = wcsph("compare", tmp_path)
     assert r.returncode == 0, r.stderr
     for word in ("impact_met: yes", "plateau_met: yes", "impact_goal: 0.05", "plateau_goal: 0.1", "peak_ratio"):
         assert word in r.stdout, r.stdout

@@ -3,7 +3,7 @@
 How they are sampled is in :mod:`wcsph.driver.loads`; where they may sit (a wall face) is checked by
 :mod:`wcsph.scene.wall_gauges` before any particle exists.
 """
-from typing import Annotated, Literal, Optional
+from typing import Annotated, Literal
 
 from pydantic import Field
 
@@ -21,13 +21,13 @@ class WallPressure(Model):
 
     kind: Literal["wall_pressure"]
     name: Name
-    every: Optional[Pos] = Field(None, description="physical time between samples [s]; default: every step "
+    every: Pos | None = Field(None, description="physical time between samples [s]; default: every step "
                                  "(impact peaks last milliseconds: a sensor samples faster than frames)")
-    at: Optional[Pair] = Field(None, description="[x, y] of a point sensor on a wall's face (its line) [m]")
-    segment: Optional[Segment] = Field(None, description="[[x0, y0], [x1, y1]]: a sensor face along one wall face; "
+    at: Pair | None = Field(None, description="[x, y] of a point sensor on a wall's face (its line) [m]")
+    segment: Segment | None = Field(None, description="[[x0, y0], [x1, y1]]: a sensor face along one wall face; "
                                        "the mean of points every `spacing` along it (a dry point reads 0)")
-    spacing: Optional[Pos] = Field(None, description="segment: between its sample points [m]; default dx")
-    offset: Optional[NonNeg] = Field(None, description="distance of the sample point from the face into the fluid "
+    spacing: Pos | None = Field(None, description="segment: between its sample points [m]; default dx")
+    offset: NonNeg | None = Field(None, description="distance of the sample point from the face into the fluid "
                                      "(and from a corner's other face) [m], at most 2h; default 2h, beyond the "
                                      "dynamic boundary's compressed first layers")
     dry_below: Fraction = Field(0.3, description="dry (NaN) where the kernel sum of the fluid's volume at the "
@@ -41,8 +41,8 @@ class Force(Model):
 
     kind: Literal["force"]
     name: Name
-    every: Optional[Pos] = Field(None, description="physical time between samples [s]; default: every step")
-    segment: Optional[Segment] = Field(None, description="[[x0, y0], [x1, y1]] along one static wall face [m]: the "
+    every: Pos | None = Field(None, description="physical time between samples [s]; default: every step")
+    segment: Segment | None = Field(None, description="[[x0, y0], [x1, y1]] along one static wall face [m]: the "
                                        "boundary particles behind it (those of a corner split between its faces)")
     paddle: Bool = Field(False, description="true: the force on the wavemaker's paddle and its power")
 

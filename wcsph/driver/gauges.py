@@ -7,11 +7,11 @@ the line being written and the file only ever grows.  Gauge kinds live in
 """
 import numpy as np
 
-from wcsph.engine._jit import njit
-from wcsph.engine.kernels import KERNELS, kernel_w
-from wcsph.engine.kinds import FLUID
 from wcsph.driver.loads import Force, WallPressure
 from wcsph.driver.sampling import _probe_at
+from wcsph.engine._jit import njit
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.surface import bed_under, column_surface, connected_surface, crest_near, mass_depth, surface_along
 from wcsph.io.rows import open_rows
 

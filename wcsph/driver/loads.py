@@ -19,7 +19,7 @@ import numpy as np
 
 from wcsph.driver.sampling import _probe_at
 from wcsph.engine._jit import njit
-from wcsph.engine.kernels import KERNELS, kernel_w, kernel_wf
+from wcsph.engine.kernels import KERNELS, kernel_wf
 from wcsph.engine.kinds import FLUID, PADDLE, WALL
 from wcsph.engine.neighbors import min_image
 from wcsph.engine.physics.pressure import pressure

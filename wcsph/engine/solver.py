@@ -19,12 +19,12 @@ the RHS for them), ``Params`` (every number) and the wavemaker's law, all derive
 """
 import numpy as np
 
+from wcsph.engine.boundaries.mdbc import ghost_density
 from wcsph.engine.boundaries.wavemakers import place
 from wcsph.engine.integrators import advance, finish, verlet, wrap_x
 from wcsph.engine.neighbors import Grid, NeighborSearch, gather
 from wcsph.engine.physics import filters
 from wcsph.engine.physics.correction import correction_matrix
-from wcsph.engine.boundaries.mdbc import ghost_density
 from wcsph.engine.physics.damping import damp
 from wcsph.engine.physics.diffusion import density_gradient
 from wcsph.engine.physics.eos import tait

@@ -21,11 +21,10 @@ from wcsph.engine.state import State
 from wcsph.engine.timestep import first_step_estimate
 from wcsph.errors import DeckError
 from wcsph.io.rows import REMOVED
-from wcsph.scene import geometry, setup_checks
+from wcsph.scene import geometry, ghosts, setup_checks
 from wcsph.scene.gauge_setup import check_mass_gauges
-from wcsph.scene import ghosts
-from wcsph.scene.ghosts import ghost_offsets
 from wcsph.scene.geometry_checks import check_particles, overlap_problems
+from wcsph.scene.ghosts import ghost_offsets
 from wcsph.scene.paddle_checks import check_wavemaker
 from wcsph.scene.params import engine_records
 

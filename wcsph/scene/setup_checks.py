@@ -120,7 +120,8 @@ def physical(deck, d):
         problems.append(("physics.density_diffusion.kind", ph.density_diffusion.kind, "must be \"none\" with "
                          "physics.riemann: the Riemann solver's continuity dissipation replaces it"))
     if deck.time.integrator == "verlet" and (rs.kind != "none" or ph.density_diffusion.kind != "none"):
-        what = "physics.riemann" if rs.kind != "none" else f"physics.density_diffusion.kind = {ph.density_diffusion.kind!r}"
+        what = ("physics.riemann" if rs.kind != "none"
+                else f"physics.density_diffusion.kind = {ph.density_diffusion.kind!r}")
         problems.append(("time.integrator", "verlet", f"must be \"predictor_corrector\" with {what}: Verlet's "
                          "leapfrog step is unstable for a density diffusion (the dam break at a/10 blew up within "
                          "120 steps with each delta-SPH form, and within 30 with the Riemann solver)"))
