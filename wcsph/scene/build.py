@@ -213,11 +213,9 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         top = _fluid_rect(b, deck)[1][1]
         if isinstance(b, StillWater) and abs(top - b.level) > 0.01 * dx and b.level - _bed(deck) >= dx:
             depth = b.level - _bed(deck)
-            warnings.append(
-                f"fluid[{i}].level = {b.level:g}: the depth {depth:g} m over the bed is {depth / dx:.3f} dx "
-                f"(dx = {dx:g} m); filled with {geometry.lattice_rows(_bed(deck), b.level, dx)} rows, "
-                f"the still water's surface is at {top:.6g} m, and gauges measure from there"
-            )
+            warnings.append(f"fluid[{i}].level = {b.level:g}: the depth {depth:g} m over the bed is {depth / dx:.3f} "
+                            f"dx (dx = {dx:g} m); filled with {geometry.lattice_rows(_bed(deck), b.level, dx)} rows, "
+                            f"the still water's surface is at {top:.6g} m, and gauges measure from there")
     for i, w in enumerate(deck.boundaries.walls):
         if isinstance(w, Tank):
             for ax in ("x", "y"):
@@ -227,9 +225,8 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         elif isinstance(w, Polyline):
             seg = np.linalg.norm(np.diff(np.asarray(w.points, float), axis=0), axis=1)
             if np.any(seg < dx):
-                problems.append(
-                    (f"boundaries.walls[{i}].points", w.points, f"segments must be at least dx = {dx:g} m long")
-                )
+                problems.append((f"boundaries.walls[{i}].points", w.points,
+                                 f"segments must be at least dx = {dx:g} m long"))
     problems += setup_checks.wall_shapes(deck) + ghosts.check(deck)
     tanks = [w for w in deck.boundaries.walls if isinstance(w, Tank)]
     xmin, xmax, ymin, ymax = d.domain
@@ -253,9 +250,8 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         if xmin >= xmax or ymin >= ymax:
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
-            problems.append(
-                ("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})")
-            )
+            problems.append(("domain", d.domain,
+                             f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
     with setup_checks.stage("wavemaker", getattr(deck.wavemaker, "kind", None), "checking the paddle's motion"):
         problems += check_wavemaker(deck, d, warnings, deck_dir, wall_lines(deck),
                                     [_fluid_rect(f, deck) for f in deck.fluid])
@@ -295,24 +291,20 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
     if not lo < 1.0 < hi:
         problems.append(("checks.rho_band", [lo, hi], "needs lo < 1 < hi (multiples of rho0)"))
     if deck.physics.eos.coef < 1.0:
-        problems.append(
-            ("physics.eos.coef", deck.physics.eos.coef, "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)")
-        )
+        problems.append(("physics.eos.coef", deck.physics.eos.coef,
+                         "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)"))
     elif deck.physics.eos.coef < 10.0:
         warnings.append(f"physics.eos.coef = {deck.physics.eos.coef:g}: c0 < 10 v_max, density varies by more than 1 %")
     s_layer = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
     thick = deck.boundaries.layers * s_layer
     if thick < 2.0 * d.h / 3.0:
-        warnings.append(
-            f"boundaries: {deck.boundaries.layers} {deck.boundaries.layout} layers are {thick:.3g} m thick, "
-            f"under 2h/3 = {2 * d.h / 3:.3g} m; fluid may leak through walls (add layers)"
-        )
+        warnings.append(f"boundaries: {deck.boundaries.layers} {deck.boundaries.layout} layers are {thick:.3g} m "
+                        f"thick, under 2h/3 = {2 * d.h / 3:.3g} m; fluid may leak through walls (add layers)")
     with np.errstate(all="ignore"):
         ncell = float((xmax - xmin) * (ymax - ymin) / (d.cell * d.cell))
     if not ncell <= 5e7:
-        problems.append(
-            ("particles.dx", dx, f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain")
-        )
+        problems.append(("particles.dx", dx,
+                         f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain"))
     need = float(d.n_particles) * BYTES_PER_PARTICLE
     avail = _available_memory()
     if avail is not None and need > 0.7 * avail:
