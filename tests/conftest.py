@@ -64,6 +64,40 @@ def sorted_search(fields, h, hi=0.25, columns=64):
     return fields, ns
 
 
+@pytest.fixture(scope="session")
+def flap_run(tmp_path_factory):
+    """The flap deck at d/8 to 15 s, frames every second, two elevation gauges with a theory column: run once for
+    the examples' tests (tests/test_examples.py) and the flap's physics check in make test (test_validation.py)."""
+    from tests import cli_call
+
+    out = tmp_path_factory.mktemp("flap") / "flap"
+    r = cli_call.wcsph("run", DECKS / "flap_waves.toml", "--set", "particles.dx=0.5", "--set", "time.t_end=15.0",
+              "--set", "output.every=1.0", "--out", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """One local Dask cluster for the whole test run (2 single-threaded worker processes, as `wcsph sweep` makes
+    on 2 cores): the sweep tests pass its address as --scheduler instead of each starting its own."""
+    import logging
+
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as cluster:
+        yield cluster
+
+
 def env_threads(n):
     env = dict(os.environ, NUMBA_NUM_THREADS=str(n))
     return env
+
+
+def pytest_terminal_summary(terminalreporter):
+    """How many RHS kernels (distinct sets of switched-on terms) this run made: each is a numba compile when
+    the cache is cold, so a tier that needs fewer starts faster."""
+    from wcsph.engine.rhs import compiled
+
+    terminalreporter.write_line(f"RHS kernels made in this process: {len(compiled())} (one per distinct set of terms)")

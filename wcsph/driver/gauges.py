@@ -7,11 +7,11 @@ the line being written and the file only ever grows.  Gauge kinds live in
 """
 import numpy as np
 
-from wcsph.engine._jit import njit
-from wcsph.engine.kernels import KERNELS, kernel_w
-from wcsph.engine.kinds import FLUID
 from wcsph.driver.loads import Force, WallPressure
 from wcsph.driver.sampling import _probe_at
+from wcsph.engine._jit import njit
+from wcsph.engine.kernels import KERNELS
+from wcsph.engine.kinds import FLUID
 from wcsph.engine.surface import bed_under, column_surface, connected_surface, crest_near, mass_depth, surface_along
 from wcsph.io.rows import open_rows
 
@@ -158,7 +158,9 @@ class Elevation:
                          f"{how[self.method]} (NaN: dry); surface = {self.method}")
 
     def _kernel(self, state):
-        return column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel) - self.level
+        return (
+            column_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel) - self.level
+        )
 
     def sample(self, t, state):
         if self.method == "kernel":
@@ -261,8 +263,10 @@ class Profile:
         self.units = ("s",) + ("m",) * n
         if self.method == "connected":
             self.beds = np.array([bed_under(initial, x, derived.dx) for x in self.xs])
-        self.describe = (f"free-surface profile above y = {self.level:g} m at {n} positions x = {spec.x[0]:g} .. "
-                         f"{self.xs[-1]:g} m every {step:g} m (the column names), NaN where dry; surface = {self.method}")
+        self.describe = (
+            f"free-surface profile above y = {self.level:g} m at {n} positions x = {spec.x[0]:g} .. "
+            f"{self.xs[-1]:g} m every {step:g} m (the column names), NaN where dry; surface = {self.method}"
+        )
 
     def sample(self, t, state):
         vol = state.m / state.rho

@@ -120,7 +120,8 @@ def physical(deck, d):
         problems.append(("physics.density_diffusion.kind", ph.density_diffusion.kind, "must be \"none\" with "
                          "physics.riemann: the Riemann solver's continuity dissipation replaces it"))
     if deck.time.integrator == "verlet" and (rs.kind != "none" or ph.density_diffusion.kind != "none"):
-        what = "physics.riemann" if rs.kind != "none" else f"physics.density_diffusion.kind = {ph.density_diffusion.kind!r}"
+        what = ("physics.riemann" if rs.kind != "none"
+                else f"physics.density_diffusion.kind = {ph.density_diffusion.kind!r}")
         problems.append(("time.integrator", "verlet", f"must be \"predictor_corrector\" with {what}: Verlet's "
                          "leapfrog step is unstable for a density diffusion (the dam break at a/10 blew up within "
                          "120 steps with each delta-SPH form, and within 30 with the Riemann solver)"))
@@ -203,12 +204,17 @@ def gauge_positions(deck, d, lines, labels):
 
     problems = []
     x0, x1, y0, y1 = d.domain
-    inside_x = "inside the domain x {:.4g}..{:.4g} m".format(x0, x1)
+    inside_x = f"inside the domain x {x0:.4g}..{x1:.4g} m"
     for i, g in enumerate(deck.gauges):
         if g.kind == "probe":
             if not (x0 <= g.x <= x1 and y0 <= g.y <= y1):
-                problems.append((f"gauges[{i}]", [g.x, g.y], "a probe must lie inside the domain x {:.4g}..{:.4g}, "
-                                 "y {:.4g}..{:.4g} m".format(x0, x1, y0, y1)))
+                problems.append(
+                    (
+                        f"gauges[{i}]",
+                        [g.x, g.y],
+                        f"a probe must lie inside the domain x {x0:.4g}..{x1:.4g}, y {y0:.4g}..{y1:.4g} m",
+                    )
+                )
                 continue
             behind, dist = solid_side(np.array([g.x]), np.array([g.y]), lines, 1e-6 * d.dx)
             if behind[0]:
