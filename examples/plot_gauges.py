@@ -7,6 +7,7 @@ units), then a header row ``t,<value>[,<value>_theory]`` and one row per sample;
 This script reads them with nothing but numpy, draws one panel per gauge (measured solid, theory dashed)
 and prints, for each gauge with a theory column, the RMS and largest difference from t0 on.
 """
+
 import argparse
 import sys
 from pathlib import Path
@@ -25,7 +26,7 @@ def read_gauge(path):
                 break
             text = line[1:].strip()
             if text.startswith("units:"):
-                units = text[len("units:"):].strip()
+                units = text[len("units:") :].strip()
             else:
                 notes.append(text)
         else:
@@ -57,8 +58,11 @@ def differences(cols, t0=0.0):
             continue
         ok = (t >= t0) & np.isfinite(cols[name]) & np.isfinite(theory)
         diff = cols[name][ok] - theory[ok]
-        out[name] = (float(np.sqrt(np.mean(diff ** 2))) if diff.size else float("nan"),
-                     float(np.max(np.abs(diff))) if diff.size else float("nan"), int(diff.size))
+        out[name] = (
+            float(np.sqrt(np.mean(diff**2))) if diff.size else float("nan"),
+            float(np.max(np.abs(diff))) if diff.size else float("nan"),
+            int(diff.size),
+        )
     return out
 
 
@@ -72,6 +76,7 @@ def main(argv=None):
     if not files:
         sys.exit(f"error: {args.run} holds no gauge CSV (does its deck have [[gauges]]?)")
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -89,8 +94,10 @@ def main(argv=None):
         ax.set_ylabel(units.split(",")[1].strip() if "," in units else "")
         ax.legend(fontsize=7, loc="upper right")
         for name, (rms, worst, n) in differences(cols, args.t0).items():
-            print(f"{path.stem:>16} {name:>10}: RMS(measured - theory) = {rms:.4g}, max {worst:.4g} "
-                  f"over {n} samples from t = {args.t0:g} s")
+            print(
+                f"{path.stem:>16} {name:>10}: RMS(measured - theory) = {rms:.4g}, max {worst:.4g} "
+                f"over {n} samples from t = {args.t0:g} s"
+            )
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     out = args.out or args.run / "gauges.png"

@@ -9,6 +9,7 @@ pressure column per point; NaN where no fluid particle is within R, as in the de
 ``wcsph render RUN --time T``. Deck gauges (``kind = "probe"``) do this while the run goes;
 this is for points you think of afterwards.
 """
+
 import argparse
 import csv
 import sys
@@ -26,6 +27,7 @@ def smoothing_length(run):
 def fluid(mesh):
     """The fluid particles of one frame as a PolyData."""
     import pyvista as pv
+
     keep = np.asarray(mesh.point_data["kind"]) == 0
     cloud = pv.PolyData(np.asarray(mesh.points)[keep])
     for name in ("pressure", "density", "velocity"):
@@ -36,6 +38,7 @@ def fluid(mesh):
 def probe(cloud, points, radius):
     """Gaussian-weighted pressure at each point; NaN where no fluid particle lies within ``radius``."""
     import pyvista as pv
+
     targets = pv.PolyData(np.column_stack([points, np.zeros(len(points))]))
     got = targets.interpolate(cloud, radius=radius, sharpness=2.0, strategy="null_value", null_value=np.nan)
     return np.asarray(got.point_data["pressure"], float)

@@ -23,6 +23,7 @@ crossings of Re A and whose amplitude from its extremes, half a period apart. ``
 overrides as ``wcsph run`` does, e.g. ``--set physics.density_filter.every=30`` or
 ``--set physics.viscosity.kind=none``.
 """
+
 import argparse
 import json
 import math
@@ -44,11 +45,17 @@ def deck(depth, wavelength, dx, t_end):
         "name": "progressive_wave",
         "particles": {"dx": dx, "h_over_dx": 1.3},
         "fluid": [{"kind": "still_water", "x": [0.0, wavelength], "level": depth}],
-        "boundaries": {"layers": 2, "layout": "staggered",
-                       "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [wavelength, 0.0]]}]},
+        "boundaries": {
+            "layers": 2,
+            "layout": "staggered",
+            "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [wavelength, 0.0]]}],
+        },
         "domain": {"x": [0.0, wavelength], "y": [-depth / 4, 2.0 * depth], "periodic_x": True},
-        "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0},
-                    "density_filter": {"kind": "mls", "every": 60}},
+        "physics": {
+            "viscosity": {"kind": "laminar_sps", "nu0": 1e-6},
+            "xsph": {"epsilon": 0.0},
+            "density_filter": {"kind": "mls", "every": 60},
+        },
         "time": {"t_end": t_end, "cfl": 0.2},
         "output": {"every": t_end, "enabled": False},
     }
@@ -68,7 +75,7 @@ def airy(scene, depth, wavelength, amplitude, standing=False):
     z = np.minimum(f["y"], depth)
     p = d.rho0 * d.g * ((depth - f["y"]) + amplitude * np.cos(k * f["x"]) * np.cosh(k * z) / np.cosh(k * depth))
     rho = np.where(fluid, density_from_pressure(np.maximum(p, 0.0), d.rho0, d.B, d.gamma), f["rho"])
-    f["m"] = np.where(fluid, rho * d.dx ** 2 * stretch, f["m"])
+    f["m"] = np.where(fluid, rho * d.dx**2 * stretch, f["m"])
     f["rho"] = rho
     f["u"] = np.where(fluid, amplitude * omega * np.cosh(k * z) / np.sinh(k * depth) * np.cos(k * f["x"]), 0.0)
     f["v"] = np.where(fluid, amplitude * omega * np.sinh(k * z) / np.sinh(k * depth) * np.sin(k * f["x"]), 0.0)
@@ -115,22 +122,33 @@ def run(depth=4.0, wavelength=25.6, amplitude=0.25, dx=0.2, periods=5.0, sets=()
         solver.step()
     wall = time.perf_counter() - start
     t, a = np.array(times), np.array(amps)
-    common = dict(depth=depth, wavelength=wavelength, amplitude=amplitude, dx=dx, kd=k * depth, period=period,
-                  n_particles=int(solver.state.n), steps=int(solver.step_no), wall_s=wall,
-                  amplitude_start=float(abs(a[0])))
+    common = dict(
+        depth=depth,
+        wavelength=wavelength,
+        amplitude=amplitude,
+        dx=dx,
+        kd=k * depth,
+        period=period,
+        n_particles=int(solver.state.n),
+        steps=int(solver.step_no),
+        wall_s=wall,
+        amplitude_start=float(abs(a[0])),
+    )
     if standing:
         measured, extremes = standing_measures(t, a.real)
-        per = extremes[0::2]                      # the crests at t = 0, T, 2T, ...: one per period
-        res = dict(common, standing=True, period_measured=measured, period_error=measured / period - 1.0,
-                   extremes=extremes)
+        per = extremes[0::2]  # the crests at t = 0, T, 2T, ...: one per period
+        res = dict(
+            common, standing=True, period_measured=measured, period_error=measured / period - 1.0, extremes=extremes
+        )
     else:
         phase = np.unwrap(np.angle(a))
-        c = -np.polyfit(t, phase, 1)[0] / k              # exp(-i k (x - c t)): the phase falls at k c
+        c = -np.polyfit(t, phase, 1)[0] / k  # exp(-i k (x - c t)): the phase falls at k c
         # |A| per period: the mean over each period (a reflected part would beat at twice the frequency)
         per = [float(np.abs(a[(t >= i * period) & (t < (i + 1) * period)]).mean()) for i in range(int(periods))]
         res = dict(common, celerity=float(c), celerity_linear=omega / k, celerity_error=float(c * k / omega - 1.0))
-    return dict(res, amplitude_per_period=per,
-                decay_per_period=[1.0 - per[i + 1] / per[i] for i in range(len(per) - 1)])
+    return dict(
+        res, amplitude_per_period=per, decay_per_period=[1.0 - per[i + 1] / per[i] for i in range(len(per) - 1)]
+    )
 
 
 def main(argv=None):
@@ -141,26 +159,40 @@ def main(argv=None):
     ap.add_argument("--dx", type=float, default=0.2, help="particle spacing [m]")
     ap.add_argument("--periods", type=float, default=5.0, help="how long to run, in wave periods")
     ap.add_argument("--standing", action="store_true", help="a standing wave, started at rest")
-    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
-                    help="a deck override, as for wcsph run (repeatable)")
+    ap.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a deck override, as for wcsph run (repeatable)",
+    )
     ap.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = ap.parse_args(argv)
     try:
-        res = run(args.depth, args.wavelength, args.amplitude, args.dx, args.periods, args.sets,
-                  standing=args.standing)
+        res = run(args.depth, args.wavelength, args.amplitude, args.dx, args.periods, args.sets, standing=args.standing)
     except DeckError as e:
         sys.exit(f"error: {e}")
-    print(f"kd = {res['kd']:.3f}, T = {res['period']:.3f} s, {res['n_particles']} particles, {res['steps']} steps "
-          f"in {res['wall_s']:.1f} s")
+    print(
+        f"kd = {res['kd']:.3f}, T = {res['period']:.3f} s, {res['n_particles']} particles, {res['steps']} steps "
+        f"in {res['wall_s']:.1f} s"
+    )
     if args.standing:
-        print(f"period {res['period_measured']:.4f} s, linear theory {res['period']:.4f} s "
-              f"({100 * res['period_error']:+.2f} %)")
+        print(
+            f"period {res['period_measured']:.4f} s, linear theory {res['period']:.4f} s "
+            f"({100 * res['period_error']:+.2f} %)"
+        )
         print("amplitude at each extreme [m]: " + " ".join(f"{v:.4f}" for v in res["extremes"]))
     else:
-        print(f"phase speed {res['celerity']:.4f} m/s, linear theory {res['celerity_linear']:.4f} m/s "
-              f"({100 * res['celerity_error']:+.2f} %)")
-        print("amplitude, mean over each period [m]: " + " ".join(f"{v:.4f}" for v in res["amplitude_per_period"])
-              + f"  (start {res['amplitude_start']:.4f})")
+        print(
+            f"phase speed {res['celerity']:.4f} m/s, linear theory {res['celerity_linear']:.4f} m/s "
+            f"({100 * res['celerity_error']:+.2f} %)"
+        )
+        print(
+            "amplitude, mean over each period [m]: "
+            + " ".join(f"{v:.4f}" for v in res["amplitude_per_period"])
+            + f"  (start {res['amplitude_start']:.4f})"
+        )
     print("lost per period: " + " ".join(f"{100 * v:.1f} %" for v in res["decay_per_period"]))
     if args.json:
         with open(args.json, "w") as f:

@@ -7,6 +7,7 @@ imports and the load of every kernel from numba's cache per call (a second or tw
 user's terminal would show is kept: a traceback that escaped the command's guard and the warnings Python shows
 by default are written to ``stderr`` as the interpreter would.
 """
+
 import os
 import traceback
 import warnings
@@ -35,7 +36,7 @@ def _cwd(path):
 def wcsph(*args, cwd=None, env=None):
     """``wcsph ARGS`` in this process: (returncode, stdout, stderr) as ``subprocess.run(..., text=True)``."""
     with _cwd(cwd), warnings.catch_warnings(record=True) as caught:
-        warnings.resetwarnings()     # the interpreter's default filters, not pytest's
+        warnings.resetwarnings()  # the interpreter's default filters, not pytest's
         warnings.simplefilter("default")
         for category in (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning):
             warnings.filterwarnings("ignore", category=category)

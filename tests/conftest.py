@@ -71,8 +71,19 @@ def flap_run(tmp_path_factory):
     from tests import cli_call
 
     out = tmp_path_factory.mktemp("flap") / "flap"
-    r = cli_call.wcsph("run", DECKS / "flap_waves.toml", "--set", "particles.dx=0.5", "--set", "time.t_end=15.0",
-              "--set", "output.every=1.0", "--out", out, "--quiet")
+    r = cli_call.wcsph(
+        "run",
+        DECKS / "flap_waves.toml",
+        "--set",
+        "particles.dx=0.5",
+        "--set",
+        "time.t_end=15.0",
+        "--set",
+        "output.every=1.0",
+        "--out",
+        out,
+        "--quiet",
+    )
     assert r.returncode == 0, r.stderr
     return out
 
@@ -85,8 +96,9 @@ def dask_cluster():
 
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
-                      silence_logs=logging.ERROR) as cluster:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    ) as cluster:
         yield cluster
 
 

@@ -1,4 +1,5 @@
 """The breaking analysis of cases 5-7 on synthetic particle sets (a full run is `make validate-beach`)."""
+
 import numpy as np
 import pytest
 
@@ -24,8 +25,8 @@ def test_flat_water_is_not_overturned_and_its_surface_is_found():
 
 def test_a_jet_over_an_air_gap_is_a_plunging_breaker():
     x, y = _layer(0.0, 1.0, LEVEL)
-    jx, jy = _layer(0.55, 0.7, LEVEL + 0.06, bottom=LEVEL + 0.01)   # a tongue of water above the surface...
-    gap = (x > 0.55) & (x < 0.7) & (y > 0.1)                        # ...over air down to y = 0.1
+    jx, jy = _layer(0.55, 0.7, LEVEL + 0.06, bottom=LEVEL + 0.01)  # a tongue of water above the surface...
+    gap = (x > 0.55) & (x < 0.7) & (y > 0.1)  # ...over air down to y = 0.1
     x, y = np.concatenate([x[~gap], jx]), np.concatenate([y[~gap], jy])
     assert _overturned(x, y, DX, 0.5, lambda x: 0.0, LEVEL)
     # the same tongue resting on water (no gap) is not
@@ -57,8 +58,16 @@ def _jet_frames(tmp_path, u_jet, x_crest, times, falls_after, gap_from=0.0):
         xs, ys = np.concatenate([x, cx, jx]), np.concatenate([y, cy, jy])
         u = np.concatenate([np.zeros(x.size + cx.size), np.full(jx.size, u_jet)])
         n = xs.size
-        fields = dict(x=xs, y=ys, u=u, v=np.zeros(n), rho=np.full(n, 1000.0), m=np.full(n, 1000.0 * DX * DX),
-                      kind=np.zeros(n, np.int8), id=np.arange(n))
+        fields = dict(
+            x=xs,
+            y=ys,
+            u=u,
+            v=np.zeros(n),
+            rho=np.full(n, 1000.0),
+            m=np.full(n, 1000.0 * DX * DX),
+            kind=np.zeros(n, np.int8),
+            id=np.arange(n),
+        )
         write_frame(tmp_path / frame_name(k), fields, np.zeros(n))
         pvd.add(float(t), frame_name(k))
     return deck
@@ -70,10 +79,10 @@ def test_jet_tip_follows_a_synthetic_jet_and_stops_when_it_falls(tmp_path):
     u_jet = 1.7
     deck = _jet_frames(tmp_path, u_jet, 5.5, np.arange(0.0, 0.2001, 0.02), falls_after=0.12)
     track = jet_tip(tmp_path, deck, {"t_b": 0.0})
-    assert len(track) == 7                                   # t = 0 .. 0.12; at 0.14 the jet is below H0/4
+    assert len(track) == 7  # t = 0 .. 0.12; at 0.14 the jet is below H0/4
     assert np.allclose([j["u_tip"] for j in track], u_jet)
     speed = (track[-1]["x_tip"] - track[0]["x_tip"]) / (track[-1]["t"] - track[0]["t"])
-    assert abs(speed / u_jet - 1) < 0.1                       # the tip moves as its particles do (lattice steps)
+    assert abs(speed / u_jet - 1) < 0.1  # the tip moves as its particles do (lattice steps)
 
 
 def test_jet_tip_waits_for_an_air_gap_that_opens_late(tmp_path):
@@ -83,7 +92,7 @@ def test_jet_tip_waits_for_an_air_gap_that_opens_late(tmp_path):
 
     deck = _jet_frames(tmp_path, 1.7, 5.5, np.arange(0.0, 0.3001, 0.02), falls_after=0.24, gap_from=0.16)
     track = jet_tip(tmp_path, deck, {"t_b": 0.0})
-    assert len(track) == 13                                  # t = 0 .. 0.24
+    assert len(track) == 13  # t = 0 .. 0.24
     assert track[-1]["t"] == pytest.approx(0.24)
 
 
@@ -103,13 +112,24 @@ def test_compare_scores_a_breaking_run_as_the_beach_analysis_does(tmp_path):
     rows = ["# synthetic", "t,x_crest,eta_crest"]
     for k, t in enumerate(np.arange(0.6, 1.01, 0.1)):
         x, y = _layer(4.0, 6.5, LEVEL)
-        xc = 4.5 + 1.5 * (t - 0.6)                      # a crest moving up the slope, growing
+        xc = 4.5 + 1.5 * (t - 0.6)  # a crest moving up the slope, growing
         cx, cy = _layer(xc - 0.03, xc, LEVEL + 0.05 + 0.05 * t, bottom=LEVEL)
         xs, ys = np.concatenate([x, cx]), np.concatenate([y, cy])
         n = xs.size
-        write_frame(tmp_path / frame_name(k), dict(x=xs, y=ys, u=np.zeros(n), v=np.zeros(n), rho=np.full(n, 1e3),
-                                                   m=np.full(n, 1e3 * DX * DX), kind=np.zeros(n, np.int8),
-                                                   id=np.arange(n)), np.zeros(n))
+        write_frame(
+            tmp_path / frame_name(k),
+            dict(
+                x=xs,
+                y=ys,
+                u=np.zeros(n),
+                v=np.zeros(n),
+                rho=np.full(n, 1e3),
+                m=np.full(n, 1e3 * DX * DX),
+                kind=np.zeros(n, np.int8),
+                id=np.arange(n),
+            ),
+            np.zeros(n),
+        )
         pvd.add(float(t), frame_name(k))
         rows.append(f"{t},{xc},{0.05 + 0.05 * t}")
     (tmp_path / "crest.csv").write_text("\n".join(rows) + "\n")

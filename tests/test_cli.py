@@ -1,6 +1,7 @@
 """The command line as a user drives it: files, ParaView/pyvista readability, exit codes, messages.
 
 In this process (``tests/cli_call.py``); the one-thread run of the bit-identity test is a real ``wcsph`` process."""
+
 import json
 import subprocess
 import xml.etree.ElementTree as ET
@@ -32,11 +33,33 @@ def small_run(tmp_path_factory):
 def test_run_writes_the_promised_files(small_run):
     out, r = small_run
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["checkpoint.npz", "particles.pvd", "particles_000000.vtu", "particles_000001.vtu",
-                     "particles_000002.vtu", "particles_000003.vtu", "resolved.toml", "run.json", "surge_front.csv"]
+    assert names == [
+        "checkpoint.npz",
+        "particles.pvd",
+        "particles_000000.vtu",
+        "particles_000001.vtu",
+        "particles_000002.vtu",
+        "particles_000003.vtu",
+        "resolved.toml",
+        "run.json",
+        "surge_front.csv",
+    ]
     info = json.loads((out / "run.json").read_text())
-    for key in ("wcsph_version", "git_commit", "deck_hash", "numba_version", "threads", "n_particles", "n_fluid",
-                "steps", "t_end", "wall_s", "compile_s", "particle_steps_per_s", "status"):
+    for key in (
+        "wcsph_version",
+        "git_commit",
+        "deck_hash",
+        "numba_version",
+        "threads",
+        "n_particles",
+        "n_fluid",
+        "steps",
+        "t_end",
+        "wall_s",
+        "compile_s",
+        "particle_steps_per_s",
+        "status",
+    ):
         assert key in info, key
     assert info["status"] == "done" and info["steps"] > 10 and info["t"] >= 0.03
     assert info["particle_steps_per_s"] > 0 and info["n_fluid"] == 10 * 20
@@ -92,16 +115,27 @@ def test_bit_identical_with_one_and_two_threads(small_run, tmp_path):
 def test_check_prints_the_numbers_a_user_needs():
     r = wcsph("check", DAM, "--variant", "paper")  # the paper's table 1: a/dx = 50
     assert r.returncode == 0, r.stderr
-    for word in ("particles: 6,", "5,000 fluid", "h: 0.001482 m", "c0: 10.5752", "B: 15976", "mass:", "first dt:",
-                 "steps: ~"):
+    for word in (
+        "particles: 6,",
+        "5,000 fluid",
+        "h: 0.001482 m",
+        "c0: 10.5752",
+        "B: 15976",
+        "mass:",
+        "first dt:",
+        "steps: ~",
+    ):
         assert word in r.stdout, word
 
 
-@pytest.mark.parametrize("args,fragment", [
-    (["--set", "particles.dxx=0.01"], "did you mean 'dx'"),
-    (["--set", "time.t_end=-1"], "time.t_end = -1"),
-    (["--set", "nonsense"], "--set takes key.path=value"),
-])
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["--set", "particles.dxx=0.01"], "did you mean 'dx'"),
+        (["--set", "time.t_end=-1"], "time.t_end = -1"),
+        (["--set", "nonsense"], "--set takes key.path=value"),
+    ],
+)
 def test_bad_deck_exits_2_with_a_message_and_writes_nothing(tmp_path, args, fragment):
     out = tmp_path / "never"
     r = wcsph("run", DAM, *args, "--out", str(out))
@@ -129,8 +163,19 @@ def test_refuses_to_overwrite_an_earlier_run(small_run):
 
 def test_unstable_run_exits_3_names_the_failure_and_keeps_its_frames(tmp_path):
     out = tmp_path / "boom"
-    r = wcsph("run", DAM, *SMALL, "--set", "time.cfl=6.0", "--set", "physics.viscosity.alpha=0.0",
-              "--set", "physics.density_filter.kind=none", "--out", str(out))
+    r = wcsph(
+        "run",
+        DAM,
+        *SMALL,
+        "--set",
+        "time.cfl=6.0",
+        "--set",
+        "physics.viscosity.alpha=0.0",
+        "--set",
+        "physics.density_filter.kind=none",
+        "--out",
+        str(out),
+    )
     assert r.returncode == 3, r.stderr
     assert "unstable at step" in r.stderr and "particle" in r.stderr and "Traceback" not in r.stderr
     info = json.loads((out / "run.json").read_text())
@@ -207,18 +252,25 @@ def test_a_users_file_named_like_a_gauge_is_not_overwritten_without_force(tmp_pa
     r = wcsph("run", DAM, *SMALL, "--out", str(out))
     assert r.returncode == 2 and "surge_front.csv" in r.stderr and "--force" in r.stderr
     assert (out / "surge_front.csv").read_text() == "my own data\n" and sorted(p.name for p in out.iterdir()) == [
-        "surge_front.csv"]
+        "surge_front.csv"
+    ]
 
 
-@pytest.mark.parametrize("args,key,fragment", [
-    (["--set", "derived.c0=1.0"], "derived.c0", "physics.eos.coef"),
-    (["--set", "physics.viscosity.kind=none"], "physics.viscosity.alpha",
-     "--set 'physics.viscosity={kind = \"none\"}'"),
-    (["--set", 'name=""'], "name", "must be a file name"),
-    (["--set", 'name="../../elsewhere"'], "name", "must be a file name"),
-    (["--set", 'gauges[0].name="a/b"'], "gauges[0].name", "must be a file name"),
-    (["--set", 'gauges[0].name="removed"'], "gauges[0].name", "removed.csv"),
-])
+@pytest.mark.parametrize(
+    "args,key,fragment",
+    [
+        (["--set", "derived.c0=1.0"], "derived.c0", "physics.eos.coef"),
+        (
+            ["--set", "physics.viscosity.kind=none"],
+            "physics.viscosity.alpha",
+            "--set 'physics.viscosity={kind = \"none\"}'",
+        ),
+        (["--set", 'name=""'], "name", "must be a file name"),
+        (["--set", 'name="../../elsewhere"'], "name", "must be a file name"),
+        (["--set", 'gauges[0].name="a/b"'], "gauges[0].name", "must be a file name"),
+        (["--set", 'gauges[0].name="removed"'], "gauges[0].name", "removed.csv"),
+    ],
+)
 def test_overrides_that_would_be_ignored_or_misread_are_refused(tmp_path, args, key, fragment):
     r = wcsph("run", DAM, *SMALL, *args, "--out", str(tmp_path / "out"))
     assert r.returncode == 2 and key in r.stderr and fragment in r.stderr and "Traceback" not in r.stderr, r.stderr
@@ -238,8 +290,12 @@ def test_check_validates_every_variant_and_names_it(tmp_path):
 
 def test_compare_on_a_run_too_short_to_score_is_one_clear_line(tmp_path):
     out = tmp_path / "short"
-    assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.005", "--set", "output.every=0.005", "--out",
-                 str(out), "--quiet").returncode == 0
+    assert (
+        wcsph(
+            "run", DAM, *SMALL, "--set", "time.t_end=0.005", "--set", "output.every=0.005", "--out", str(out), "--quiet"
+        ).returncode
+        == 0
+    )
     r = wcsph("compare", str(out))
     assert r.returncode == 1 and "cannot be scored" in r.stderr and "t_end = 0.005" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr and "Warning" not in r.stderr and not (out / "metrics.json").exists()

@@ -1,5 +1,6 @@
 """Kernel gradient correction of the pressure term (``wcsph/engine/physics/correction.py``) against its NumPy twin,
 its consistency on a linear field, its free-surface blend, and momentum conservation with it on."""
+
 import numpy as np
 import pytest
 
@@ -37,8 +38,8 @@ def test_correction_matrix_matches_twin(kernel):
     fluid = f["kind"] == 0
     full, none = fluid & (gamma >= BLEND[1]), fluid & (gamma <= BLEND[0])
     part = fluid & ~full & ~none
-    assert full.sum() > 20 and none.sum() > 5 and part.sum() > 5     # every branch of the blend is tested
-    assert np.abs(lxx[full] - 1.0).max() > 0.02                       # the correction does something
+    assert full.sum() > 20 and none.sum() > 5 and part.sum() > 5  # every branch of the blend is tested
+    assert np.abs(lxx[full] - 1.0).max() > 0.02  # the correction does something
     # walls and the cut-off edge of the cloud (the free surface) keep the plain gradient
     for arr, one in ((lxx, 1.0), (lxy, 0.0), (lyy, 1.0)):
         assert np.all(arr[~fluid] == one) and np.all(arr[none] == one)
@@ -72,13 +73,31 @@ def test_corrected_rates_match_twin_and_touch_only_the_pressure_term(kernel):
     L = _matrix(f, ns, h, kernel)
     got, _, _ = _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81), kgc=L)
     Lm = np.stack([np.stack([L[0], L[1]], -1), np.stack([L[1], L[2]], -1)], -2)
-    want = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, 0.3, 0.01 * h * h,
-                       0.5, (0.0, -9.81), RHO0, B, GAMMA, C0, L=Lm)
+    want = twins.rates(
+        f["x"],
+        f["y"],
+        f["u"],
+        f["v"],
+        f["rho"],
+        f["m"],
+        f["kind"],
+        h,
+        kernel,
+        0.3,
+        0.01 * h * h,
+        0.5,
+        (0.0, -9.81),
+        RHO0,
+        B,
+        GAMMA,
+        C0,
+        L=Lm,
+    )
     plain, _, _ = _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81))
     for key in ("ax", "ay"):
         scale = np.abs(want[key]).max()
         assert np.abs(got[key] - want[key]).max() <= 1e-10 * scale, key
-        assert np.abs(got[key] - plain[key]).max() > 1e-3 * scale, key       # the correction is there
+        assert np.abs(got[key] - plain[key]).max() > 1e-3 * scale, key  # the correction is there
     for key in ("drho", "xu", "xv", "vsig"):
         assert np.array_equal(got[key], plain[key]), key
 

@@ -1,5 +1,6 @@
 """Damping zones (physics/damping.py): the kernel against its NumPy twin, the deck's checks, and a
 surge that runs into a zone losing its run-up on the far wall."""
+
 import numpy as np
 import pytest
 
@@ -26,9 +27,9 @@ def test_damp_matches_its_twin_in_both_directions(start, end):
     want_u, want_v = _twin(x, u, v, kind, start, end, 7.0, 0.01)
     damp(x, u, v, kind, start, end, 7.0, 0.01)
     assert np.allclose(u, want_u, rtol=1e-14, atol=0) and np.allclose(v, want_v, rtol=1e-14, atol=0)
-    before = (x - start) * (end - start) <= 0        # before the start, and walls: untouched, bit for bit
+    before = (x - start) * (end - start) <= 0  # before the start, and walls: untouched, bit for bit
     assert np.array_equal(u[before | (kind != 0)], u0[before | (kind != 0)])
-    beyond = ((x - start) / (end - start) >= 1.0) & (kind == 0)   # beyond the end: the full rate
+    beyond = ((x - start) / (end - start) >= 1.0) & (kind == 0)  # beyond the end: the full rate
     assert beyond.sum() > 100 and np.allclose(u[beyond] / u0[beyond], np.exp(-7.0 * 0.01), rtol=1e-14)
 
 
@@ -47,8 +48,10 @@ def test_a_surge_running_into_a_zone_loses_its_run_up_on_the_far_wall(tmp_path):
     from wcsph.scene.build import build
 
     def run(sets):
-        deck = load_deck(DECKS / "dam_break_martin_moyce.toml",
-                         ["particles.dx=0.00475", "output.enabled=false", "time.t_end=0.4", *sets])
+        deck = load_deck(
+            DECKS / "dam_break_martin_moyce.toml",
+            ["particles.dx=0.00475", "output.enabled=false", "time.t_end=0.4", *sets],
+        )
         solver = Solver(build(deck, tmp_path))
         solver.prepare()
         top, speed = 0.0, 0.0
@@ -63,5 +66,5 @@ def test_a_surge_running_into_a_zone_loses_its_run_up_on_the_far_wall(tmp_path):
 
     top0, speed0 = run([])
     top1, speed1 = run(["damping=[{x = [0.114, 0.228], rate = 50.0}]"])
-    assert top0 > 0.08                              # without: the surge climbs the wall (to 0.109 m)
+    assert top0 > 0.08  # without: the surge climbs the wall (to 0.109 m)
     assert top1 < 0.5 * top0 and speed1 < 0.5 * speed0

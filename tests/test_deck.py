@@ -1,4 +1,5 @@
 """Deck schema: shipped decks load, bad input is named precisely, resolved decks round-trip."""
+
 import json
 
 import pytest
@@ -39,27 +40,30 @@ def test_misspelt_key_inside_a_list_of_tagged_tables(dam_data):
     assert "boundaries.walls[0].heigth" in msg and "allowed here: kind, x, y" in msg
 
 
-@pytest.mark.parametrize("override,key,fragment", [
-    ("particles.dx=-0.01", "particles.dx", "greater than or equal to 0.000001"),
-    ("particles.dx=nan", "particles.dx", "finite"),
-    ("particles.dx=inf", "particles.dx", "finite"),
-    ('particles.dx="small"', "particles.dx", "valid number"),
-    ("particles.h_over_dx=3.0", "particles.h_over_dx", "less than or equal to 2.5"),
-    ('physics.kernel.kind="gauss"', "physics.kernel.kind", "'cubic_spline' or 'wendland_c2'"),
-    ('physics.viscosity.kind="laminar"', "physics.viscosity.kind", "'artificial'"),
-    ('physics.density_filter.kind="mls2"', "physics.density_filter.kind", "'mls'"),
-    ("physics.density_filter.every=0", "physics.density_filter.every", "greater than or equal to 1"),
-    ("physics.density_filter.every=2.5", "physics.density_filter.every", "valid integer"),
-    ("boundaries.layers=true", "boundaries.layers", "valid integer"),
-    ("output.every=1.0", "output.every", "<= time.t_end"),
-    ("time.cfl=0", "time.cfl", "greater than or equal to 0.001"),
-    ("fluid[0].x=[0.0, 0.3]", "fluid[0]", "inside a tank"),
-    ("fluid[0].y=[0.0]", "fluid[0].y", "at least 2"),
-    ("checks.rho_band=[1.1, 1.2]", "checks.rho_band", "lo < 1 < hi"),
-    ("physics.eos.coef=0.5", "physics.eos.coef", "c0 must exceed v_max"),
-    ("fluid[3].x=[0.0, 1.0]", "fluid[3].x", "index 3 does not exist"),
-    ("particles.dx=2e-6", "particles.dx", "GiB"),
-])
+@pytest.mark.parametrize(
+    "override,key,fragment",
+    [
+        ("particles.dx=-0.01", "particles.dx", "greater than or equal to 0.000001"),
+        ("particles.dx=nan", "particles.dx", "finite"),
+        ("particles.dx=inf", "particles.dx", "finite"),
+        ('particles.dx="small"', "particles.dx", "valid number"),
+        ("particles.h_over_dx=3.0", "particles.h_over_dx", "less than or equal to 2.5"),
+        ('physics.kernel.kind="gauss"', "physics.kernel.kind", "'cubic_spline' or 'wendland_c2'"),
+        ('physics.viscosity.kind="laminar"', "physics.viscosity.kind", "'artificial'"),
+        ('physics.density_filter.kind="mls2"', "physics.density_filter.kind", "'mls'"),
+        ("physics.density_filter.every=0", "physics.density_filter.every", "greater than or equal to 1"),
+        ("physics.density_filter.every=2.5", "physics.density_filter.every", "valid integer"),
+        ("boundaries.layers=true", "boundaries.layers", "valid integer"),
+        ("output.every=1.0", "output.every", "<= time.t_end"),
+        ("time.cfl=0", "time.cfl", "greater than or equal to 0.001"),
+        ("fluid[0].x=[0.0, 0.3]", "fluid[0]", "inside a tank"),
+        ("fluid[0].y=[0.0]", "fluid[0].y", "at least 2"),
+        ("checks.rho_band=[1.1, 1.2]", "checks.rho_band", "lo < 1 < hi"),
+        ("physics.eos.coef=0.5", "physics.eos.coef", "c0 must exceed v_max"),
+        ("fluid[3].x=[0.0, 1.0]", "fluid[3].x", "index 3 does not exist"),
+        ("particles.dx=2e-6", "particles.dx", "GiB"),
+    ],
+)
 def test_bad_values_name_key_value_and_rule(dam_data, override, key, fragment):
     msg = _msg(dam_data, [override])
     assert msg.startswith(key) or f"\n{key}" in msg, msg

@@ -6,6 +6,7 @@ pressure at mid-depth stays hydrostatic; with Molteni & Colagrossi's (2009) plai
 one-sided sums at the free surface and the walls pull the hydrostatic density gradient down, it
 falls (measured 0.93 of rho g z at dx = 2 cm; Fourtakas 1.006, MLS every 60 steps 1.006).
 """
+
 import numpy as np
 import pytest
 
@@ -19,15 +20,24 @@ DEPTH, PROBE_Y, T_END = 0.2, 0.08, 3.0
 
 
 def _still_tank(tmp_path, diffusion, gradient="lagged"):
-    data = {"name": "still", "particles": {"dx": 0.02, "h_over_dx": 1.3},
-            "fluid": [{"kind": "still_water", "x": [0.0, 0.6], "level": DEPTH}],
-            "boundaries": {"layers": 2, "layout": "staggered",
-                           "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]}]},
-            "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6},
-                        "density_filter": {"kind": "none"},
-                        "density_diffusion": {"kind": diffusion, "gradient": gradient}},
-            "time": {"t_end": T_END, "cfl": 0.2}, "output": {"every": 1.0, "enabled": False},
-            "gauges": [{"kind": "probe", "name": "mid", "x": 0.3, "y": PROBE_Y, "every": 0.01}]}
+    data = {
+        "name": "still",
+        "particles": {"dx": 0.02, "h_over_dx": 1.3},
+        "fluid": [{"kind": "still_water", "x": [0.0, 0.6], "level": DEPTH}],
+        "boundaries": {
+            "layers": 2,
+            "layout": "staggered",
+            "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [0.6, 0.0], [0.6, 0.4]]}],
+        },
+        "physics": {
+            "viscosity": {"kind": "laminar_sps", "nu0": 1e-6},
+            "density_filter": {"kind": "none"},
+            "density_diffusion": {"kind": diffusion, "gradient": gradient},
+        },
+        "time": {"t_end": T_END, "cfl": 0.2},
+        "output": {"every": 1.0, "enabled": False},
+        "gauges": [{"kind": "probe", "name": "mid", "x": 0.3, "y": PROBE_Y, "every": 0.01}],
+    }
     deck = validate(data)
     info = run(build(deck, tmp_path), tmp_path, Reporter("quiet"))
     assert info["status"] == "done" and info["health"]["class"] == "stable"
@@ -37,8 +47,14 @@ def _still_tank(tmp_path, diffusion, gradient="lagged"):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("diffusion,gradient,lo,hi", [
-    ("fourtakas", "lagged", 0.98, 1.02), ("antuono", "lagged", 0.98, 1.02), ("antuono", "exact", 0.98, 1.02),
-    ("molteni", "lagged", 0.0, 0.97)])
+@pytest.mark.parametrize(
+    "diffusion,gradient,lo,hi",
+    [
+        ("fourtakas", "lagged", 0.98, 1.02),
+        ("antuono", "lagged", 0.98, 1.02),
+        ("antuono", "exact", 0.98, 1.02),
+        ("molteni", "lagged", 0.0, 0.97),
+    ],
+)
 def test_still_water_pressure_with_density_diffusion(tmp_path, diffusion, gradient, lo, hi):
     assert lo < _still_tank(tmp_path, diffusion, gradient) < hi

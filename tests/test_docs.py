@@ -4,6 +4,7 @@ The deck reference against ``wcsph schema``, the CLI reference against click, th
 the validation report against their JSON, every number placeholder resolvable, no hand-typed percentage in the
 pages a user reads, and the site itself built with ``mkdocs build --strict``.
 """
+
 import json
 import os
 import re
@@ -47,6 +48,7 @@ def _schema_paths(sch):
                 path += "[]"
             for sub in subs:
                 walk(sub, path + ".")
+
     walk(sch, "")
     return out
 
@@ -65,9 +67,20 @@ def cli_schema():
 def test_deck_reference_lists_every_key_of_wcsph_schema(cli_schema):
     keys = _schema_paths(cli_schema)
     page = _page_keys(deckref.render(cli_schema))
-    assert {"particles.dx", "physics.viscosity.nu0", "gauges[].surface", "boundaries.walls[].points",
-            "time.max_steps", "time.dt_floor", "output.enabled", "checkpoint.every_frames", "reference.kind",
-            "gauges[].level", "description", "domain.periodic_x"} <= keys
+    assert {
+        "particles.dx",
+        "physics.viscosity.nu0",
+        "gauges[].surface",
+        "boundaries.walls[].points",
+        "time.max_steps",
+        "time.dt_floor",
+        "output.enabled",
+        "checkpoint.every_frames",
+        "reference.kind",
+        "gauges[].level",
+        "description",
+        "domain.periodic_x",
+    } <= keys
     assert keys - page == set(), f"keys missing from the reference: {sorted(keys - page)}"
     assert page - keys == set(), f"keys in the reference that the schema lacks: {sorted(page - keys)}"
 
@@ -96,8 +109,12 @@ def test_every_default_and_bound_of_the_schema_is_on_its_row(cli_schema):
 
 def test_a_key_added_to_the_schema_shows_up(cli_schema):
     sch = json.loads(json.dumps(cli_schema))
-    sch["$defs"]["Time"]["properties"]["new_knob"] = {"type": "number", "default": 0.25, "minimum": 0.125,
-                                                      "description": "a knob added for this test"}
+    sch["$defs"]["Time"]["properties"]["new_knob"] = {
+        "type": "number",
+        "default": 0.25,
+        "minimum": 0.125,
+        "description": "a knob added for this test",
+    }
     page = deckref.render(sch)
     row = next(line for line in page.splitlines() if "`time.new_knob`" in line)
     assert "0.25" in row and ">= 0.125" in row and "a knob added for this test" in row
@@ -148,11 +165,21 @@ def test_validation_report_is_what_its_json_gives():
 
 
 def _hand_pages():
-    generated = {"reference/deck.md", "reference/cli.md", "reference/layout.md", "performance.md", "changelog.md",
-                 "validation.md"}
+    generated = {
+        "reference/deck.md",
+        "reference/cli.md",
+        "reference/layout.md",
+        "performance.md",
+        "changelog.md",
+        "validation.md",
+    }
     record = {"findings.md", "notes.md", "waves.md"}  # dated records of experiments, not user-facing numbers
-    return [p for p in DOCS.rglob("*.md") if str(p.relative_to(DOCS)) not in generated | record
-            and not str(p.relative_to(DOCS)).startswith(("validation/", "performance/"))]
+    return [
+        p
+        for p in DOCS.rglob("*.md")
+        if str(p.relative_to(DOCS)) not in generated | record
+        and not str(p.relative_to(DOCS)).startswith(("validation/", "performance/"))
+    ]
 
 
 def test_every_number_placeholder_resolves():
@@ -214,11 +241,21 @@ def test_site_builds_strictly(tmp_path):
     shutil.copy(ROOT / "mkdocs.yml", tmp_path)
     (tmp_path / "wcsph").symlink_to(ROOT / "wcsph")
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1", PYTHONPATH=str(ROOT))
-    gen = subprocess.run([sys.executable, "-m", "wcsph.tools.docsgen", "--docs", str(tmp_path / "docs")], cwd=ROOT,
-                         capture_output=True, text=True, env=env)
+    gen = subprocess.run(
+        [sys.executable, "-m", "wcsph.tools.docsgen", "--docs", str(tmp_path / "docs")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     assert gen.returncode == 0, gen.stdout + gen.stderr
-    res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", "site"],
-                         cwd=tmp_path, capture_output=True, text=True, env=env)
+    res = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", "site"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     assert res.returncode == 0, res.stderr[-3000:]
     site = tmp_path / "site"
     assert (site / "reference" / "deck" / "index.html").exists()
@@ -249,6 +286,7 @@ def test_the_deck_walk_through_holds_the_decks_own_values():
                 same(x, y, path)
         else:
             assert a == b, (path, a, b)
+
     same(listing, deck)
 
 
@@ -257,8 +295,9 @@ def test_the_readmes_commands_are_commands_of_wcsph():
     import shlex
 
     text = (ROOT / "README.md").read_text()
-    lines = [ln.split(" #")[0].strip() for block in re.findall(r"```sh\n(.*?)```", text, re.S)
-             for ln in block.splitlines()]
+    lines = [
+        ln.split(" #")[0].strip() for block in re.findall(r"```sh\n(.*?)```", text, re.S) for ln in block.splitlines()
+    ]
     calls = [shlex.split(ln)[1:] for ln in lines if ln.startswith(("wcsph ", ".venv/bin/wcsph "))]
     assert len(calls) >= 5
     for args in calls:

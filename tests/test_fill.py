@@ -1,5 +1,6 @@
 """Still water that follows its bed (geometry.still_water_columns, ``fill = "bed"``): exact volume over a slope,
 the lattice itself over a flat bed, no pair closer than dx/2 and dx/2 off a sloping bed."""
+
 import numpy as np
 import pytest
 
@@ -24,18 +25,19 @@ def test_bed_fill_holds_the_water_over_a_slope_exactly(slope):
     bed = [[-0.2, 0.0], [1.0, 0.0], [shore + 0.5, 0.5 * slope + level]]
     x, y, area = geometry.still_water_columns([0.0, shore], level, dx, 0.0, [np.array(bed)])
     exact = level * 1.0 + 0.5 * level * (shore - 1.0)
-    dry = 0.5 * (1.5 * dx) * (1.5 * dx / slope)                 # the shoreline strip shallower than ~dx
+    dry = 0.5 * (1.5 * dx) * (1.5 * dx / slope)  # the shoreline strip shallower than ~dx
     assert exact - dry - 1e-9 <= area.sum() <= exact + 1e-9
     lattice_x, _ = geometry.still_water_points([0.0, shore], level, dx, 0.0, [np.array(bed)])
-    assert lattice_x.size * dx * dx < area.sum() - 0.25 * dx * (shore - 1.0)   # the lattice misses a layer
+    assert lattice_x.size * dx * dx < area.sum() - 0.25 * dx * (shore - 1.0)  # the lattice misses a layer
     assert geometry.signed_distance(x, y, [np.array(bed)]).min() >= 0.5 * dx * (1 - 1e-6)
     assert _pairs_min(x, y) >= 0.5 * dx
     on_slope = x > 1.0 + dx
     top = np.array([y[x == xi].max() for xi in np.unique(x[on_slope])])
-    spacing = np.array([np.diff(np.sort(y[x == xi])).mean() if (x == xi).sum() > 1 else np.nan
-                        for xi in np.unique(x[on_slope])])
+    spacing = np.array(
+        [np.diff(np.sort(y[x == xi])).mean() if (x == xi).sum() > 1 else np.nan for xi in np.unique(x[on_slope])]
+    )
     ok = np.isfinite(spacing)
-    assert top[ok] + 0.5 * spacing[ok] == pytest.approx(level, abs=1e-12)      # the surface at the level
+    assert top[ok] + 0.5 * spacing[ok] == pytest.approx(level, abs=1e-12)  # the surface at the level
 
 
 def test_bed_fill_is_the_lattice_over_a_flat_bed_to_the_last_bit():
@@ -51,13 +53,22 @@ def test_bed_fill_is_the_lattice_over_a_flat_bed_to_the_last_bit():
 def test_still_water_over_a_slope_starts_with_its_exact_mass():
     """Through the scene: the fluid's mass is rho0 times the wetted cross-section (hydrostatic densities
     included: sum m/rho is the area), for the default fill; the lattice fill's is short by the voids."""
+
     def deck(fill):
-        return validate({
-            "name": "slope", "particles": {"dx": 0.02},
-            "fluid": [{"kind": "still_water", "x": [0.0, 4.0], "level": 0.2, "fill": fill}],
-            "boundaries": {"layers": 3, "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [1.0, 0.0],
-                                                                                 [4.5, 0.35]]}]},
-            "time": {"t_end": 0.1}, "output": {"every": 0.1}})
+        return validate(
+            {
+                "name": "slope",
+                "particles": {"dx": 0.02},
+                "fluid": [{"kind": "still_water", "x": [0.0, 4.0], "level": 0.2, "fill": fill}],
+                "boundaries": {
+                    "layers": 3,
+                    "walls": [{"kind": "polyline", "points": [[0.0, 0.4], [0.0, 0.0], [1.0, 0.0], [4.5, 0.35]]}],
+                },
+                "time": {"t_end": 0.1},
+                "output": {"every": 0.1},
+            }
+        )
+
     exact = 0.2 * 1.0 + 0.5 * 0.2 * 2.0
     for fill, lo, hi in (("bed", 0.997, 1.0 + 1e-9), ("lattice", 0.9, 0.985)):
         s = build(deck(fill)).state

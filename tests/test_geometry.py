@@ -1,4 +1,5 @@
 """Wall particles: where they go, and that still water next to them starts in balance."""
+
 import numpy as np
 import pytest
 
@@ -16,15 +17,15 @@ def _on(v, phase):
     return np.allclose(r, np.round(r), atol=1e-9)
 
 
-@pytest.mark.parametrize("height", [0.4, 0.41])      # a whole number of dx, and not
+@pytest.mark.parametrize("height", [0.4, 0.41])  # a whole number of dx, and not
 def test_lattice_tank_walls_continue_the_fluid_lattice(height):
     x, y, area = geometry.wall_points(geometry.tank_polyline([0.0, 0.6], [0.0, height]), DX, 2, "lattice")
-    assert _on(x, 0.5)                                                   # on the fluid's columns
-    assert _on(y[y < height - DX], 0.5)                                  # and rows
+    assert _on(x, 0.5)  # on the fluid's columns
+    assert _on(y[y < height - DX], 0.5)  # and rows
     pts = np.round(np.c_[x, y] / DX * 2).astype(int)
-    assert len(np.unique(pts, axis=0)) == len(x)                                            # no duplicates
+    assert len(np.unique(pts, axis=0)) == len(x)  # no duplicates
     n_side = int(np.floor(height / DX - 0.5 + 1e-9)) + 1
-    assert len(x) == 2 * (30 + 4) + 2 * 2 * n_side                                          # no gaps, corners full
+    assert len(x) == 2 * (30 + 4) + 2 * 2 * n_side  # no gaps, corners full
     assert np.allclose(area, DX * DX)
 
 
@@ -34,17 +35,25 @@ def test_staggered_walls_have_no_duplicates_and_dx_spacing():
     assert len(np.unique(pts, axis=0)) == len(x)
     bed = np.sort(x[(np.abs(y + 0.25 * DX) < 1e-9) & (x > 0) & (x < 1.9)])
     assert np.allclose(np.diff(bed), DX)
-    assert _on(bed, 0.5)                                         # under the fluid's columns
+    assert _on(bed, 0.5)  # under the fluid's columns
 
 
 def _still_tank(layout, height):
-    return validate({
-        "name": "still", "particles": {"dx": DX, "h_over_dx": 1.3},
-        "fluid": [{"kind": "still_water", "x": [0.0, 0.6], "level": 0.3}],
-        "boundaries": {"layers": 2, "layout": layout,
-                       "walls": [{"kind": "tank", "x": [0.0, 0.6], "y": [0.0, height]}]},
-        "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0}},
-        "time": {"t_end": 1.0}, "output": {"every": 1.0, "enabled": False}})
+    return validate(
+        {
+            "name": "still",
+            "particles": {"dx": DX, "h_over_dx": 1.3},
+            "fluid": [{"kind": "still_water", "x": [0.0, 0.6], "level": 0.3}],
+            "boundaries": {
+                "layers": 2,
+                "layout": layout,
+                "walls": [{"kind": "tank", "x": [0.0, 0.6], "y": [0.0, height]}],
+            },
+            "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0}},
+            "time": {"t_end": 1.0},
+            "output": {"every": 1.0, "enabled": False},
+        }
+    )
 
 
 @pytest.mark.parametrize("height", [0.4, 0.41])
@@ -75,7 +84,7 @@ def test_walls_off_the_lattice_are_put_on_it(layout, phase):
     assert _on(x[bed], phase) and _on(y[side], phase)
     x0, y0, _ = geometry.wall_points(line, DX, 2, layout)
     bed0 = (np.abs(y0 - first) < 1e-9) & (x0 > 0) & (x0 < 0.55)
-    assert _on(x0[bed0], phase + 0.5)                                          # half a dx off
+    assert _on(x0[bed0], phase + 0.5)  # half a dx off
 
 
 @pytest.mark.slow
@@ -85,14 +94,24 @@ def test_periodic_bed_tiles_the_period_and_still_water_stays_in_balance(layout, 
     (a staggered odd layer reaches both ends of the polyline: x0 and x1 are one position, kept once), and
     still water over it feels the same force in every column, at the seam included."""
     lx = 40 * DX
-    scene = build(validate({
-        "name": "periodic_bed", "particles": {"dx": DX, "h_over_dx": 1.3},
-        "fluid": [{"kind": "still_water", "x": [0.0, lx], "level": 0.2}],
-        "boundaries": {"layers": layers, "layout": layout,
-                       "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [lx, 0.0]]}]},
-        "domain": {"x": [0.0, lx], "y": [-0.1, 0.4], "periodic_x": True},
-        "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0}},
-        "time": {"t_end": 1.0}, "output": {"every": 1.0, "enabled": False}}))
+    scene = build(
+        validate(
+            {
+                "name": "periodic_bed",
+                "particles": {"dx": DX, "h_over_dx": 1.3},
+                "fluid": [{"kind": "still_water", "x": [0.0, lx], "level": 0.2}],
+                "boundaries": {
+                    "layers": layers,
+                    "layout": layout,
+                    "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [lx, 0.0]]}],
+                },
+                "domain": {"x": [0.0, lx], "y": [-0.1, 0.4], "periodic_x": True},
+                "physics": {"viscosity": {"kind": "laminar_sps", "nu0": 1e-6}, "xsph": {"epsilon": 0.0}},
+                "time": {"t_end": 1.0},
+                "output": {"every": 1.0, "enabled": False},
+            }
+        )
+    )
     s = scene.state
     wall = s.kind == 1
     assert np.all((s.x[wall] >= 0.0) & (s.x[wall] < lx))
@@ -109,21 +128,30 @@ def test_periodic_bed_tiles_the_period_and_still_water_stays_in_balance(layout, 
     assert np.abs(s.ax[fluid]).max() < 1e-9 * 9.81
     for row in np.unique(np.round(s.y[fluid] / DX, 6)):
         ay = s.ay[fluid & (np.abs(s.y / DX - row) < 1e-6)]
-        assert np.ptp(ay) < 1e-9 * 9.81                                   # every column alike
+        assert np.ptp(ay) < 1e-9 * 9.81  # every column alike
 
 
 def _still(level, dx=DX):
-    return validate({
-        "name": "fill", "particles": {"dx": dx, "h_over_dx": 1.3},
-        "fluid": [{"kind": "still_water", "x": [0.0, 30 * dx], "level": level}],
-        "boundaries": {"layers": 2, "layout": "lattice",
-                       "walls": [{"kind": "tank", "x": [0.0, 30 * dx], "y": [0.0, 30 * dx]}]},
-        "gauges": [{"kind": "elevation", "name": "eta", "x": 15 * dx, "every": 0.1}],
-        "time": {"t_end": 1.0}, "output": {"every": 1.0, "enabled": False}})
+    return validate(
+        {
+            "name": "fill",
+            "particles": {"dx": dx, "h_over_dx": 1.3},
+            "fluid": [{"kind": "still_water", "x": [0.0, 30 * dx], "level": level}],
+            "boundaries": {
+                "layers": 2,
+                "layout": "lattice",
+                "walls": [{"kind": "tank", "x": [0.0, 30 * dx], "y": [0.0, 30 * dx]}],
+            },
+            "gauges": [{"kind": "elevation", "name": "eta", "x": 15 * dx, "every": 0.1}],
+            "time": {"t_end": 1.0},
+            "output": {"every": 1.0, "enabled": False},
+        }
+    )
 
 
-@pytest.mark.parametrize("level, dx, rows", [(4.0, 4.0 / 15, 15), (4.0, 0.266667, 15), (0.3, DX, 15),
-                                             (0.305, DX, 15), (0.315, DX, 16)])
+@pytest.mark.parametrize(
+    "level, dx, rows", [(4.0, 4.0 / 15, 15), (4.0, 0.266667, 15), (0.3, DX, 15), (0.305, DX, 15), (0.315, DX, 16)]
+)
 def test_still_water_fills_the_whole_rows_nearest_its_level(level, dx, rows):
     """Still water fills the whole number of lattice rows nearest to its depth: dx given rounded (4 m at
     dx = 0.266667 m is 14.99998 rows) used to lose a row, 7 % of the flap deck's water at d/15. Where the

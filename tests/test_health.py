@@ -1,5 +1,6 @@
 """The run's own health measures: pressure noise (against a NumPy twin), particles through walls,
 and known-bad settings ending with exit code 3 and a message instead of silent garbage."""
+
 import json
 
 import numpy as np
@@ -52,14 +53,14 @@ def test_noise_is_zero_for_a_linear_field_in_the_interior():
 def test_through_walls_of_a_tank():
     tank = geometry.tank_polyline([0.0, 1.0], [0.0, 0.5])
     pts = {
-        (0.5, 0.2): False,    # inside
+        (0.5, 0.2): False,  # inside
         (0.5, -0.001): False,  # in the wall, within the depth
-        (0.5, -0.05): True,    # under the floor
-        (-0.05, 0.3): True,    # behind the left wall
-        (1.05, 0.3): True,     # behind the right wall
+        (0.5, -0.05): True,  # under the floor
+        (-0.05, 0.3): True,  # behind the left wall
+        (1.05, 0.3): True,  # behind the right wall
         (-0.05, -0.05): True,  # outside the corner
-        (-0.05, 0.7): False,   # thrown over the top of the left wall: not through it
-        (0.5, 0.7): False,     # above the tank
+        (-0.05, 0.7): False,  # thrown over the top of the left wall: not through it
+        (0.5, 0.7): False,  # above the tank
     }
     x = np.array([k[0] for k in pts])
     y = np.array([k[1] for k in pts])
@@ -120,8 +121,16 @@ def test_too_low_a_sound_speed_leaks_and_a_zero_leak_limit_stops_it_at_once(tmp_
     # c0 = 3 v_max: the fluid is soft enough for particles to be pushed through the wall at impact;
     # a leaked particle then leaves the domain (exit 3), and the run is classed by its cause (the density
     # band is widened so that a particle thinned at the impact, 0.79 rho0, does not stop the run first)
-    sets = ["--set", "particles.dx=0.00285", "--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.1",
-            "--set", "checks.rho_band=[0.5, 2.0]"]
+    sets = [
+        "--set",
+        "particles.dx=0.00285",
+        "--set",
+        "physics.eos.coef=3.0",
+        "--set",
+        "time.cfl=0.1",
+        "--set",
+        "checks.rho_band=[0.5, 2.0]",
+    ]
     r = wcsph("run", DAM, *sets, "--out", str(tmp_path / "a"), "--quiet")
     health = json.loads((tmp_path / "a" / "run.json").read_text())["health"]
     assert r.returncode == 3 and "Traceback" not in r.stderr

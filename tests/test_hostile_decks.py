@@ -3,6 +3,7 @@
 Each must end with DeckError (exit code 2 at the CLI) naming the key, before
 any particle is allocated or any file written; nothing is evaluated as code.
 """
+
 import copy
 import math
 import os
@@ -37,6 +38,7 @@ def _set(path, value):
         else:
             node[last] = value
         return d
+
     return mutate
 
 
@@ -72,26 +74,46 @@ CORPUS = [
     ("kernel unknown", _set("physics.kernel.kind", "gaussian"), "physics.kernel.kind", "'cubic_spline'"),
     ("viscosity unknown", _set("physics.viscosity.kind", "sph"), "physics.viscosity.kind", "'artificial'"),
     ("alpha negative", _set("physics.viscosity.alpha", -0.3), "physics.viscosity.alpha", "greater than or equal to 0"),
-    ("alpha on none", _set("physics.viscosity", {"kind": "none", "alpha": 0.3}), "physics.viscosity.alpha",
-     "unknown key"),
+    (
+        "alpha on none",
+        _set("physics.viscosity", {"kind": "none", "alpha": 0.3}),
+        "physics.viscosity.alpha",
+        "unknown key",
+    ),
     ("gamma huge", _set("physics.eos.gamma", 1e9), "physics.eos.gamma", "less than or equal to 15"),
     ("coef below 1", _set("physics.eos.coef", 0.2), "physics.eos.coef", "c0 must exceed v_max"),
     ("gravity zero without v_max", _set("physics.gravity", [0.0, 0.0]), "physics.eos.v_max", "gravity is zero"),
     ("gravity scalar", _set("physics.gravity", -9.81), "physics.gravity", "valid list"),
     ("filter unknown", _set("physics.density_filter.kind", "mls1"), "physics.density_filter.kind", "'mls'"),
     ("filter every zero", _set("physics.density_filter.every", 0), "physics.density_filter.every", "greater than"),
-    ("diffusion unknown", _set("physics.density_diffusion.kind", "delta_plus"), "physics.density_diffusion.kind",
-     "'antuono'"),
-    ("diffusion delta zero", _set("physics.density_diffusion.delta", 0.0), "physics.density_diffusion.delta",
-     "greater than 0"),
+    (
+        "diffusion unknown",
+        _set("physics.density_diffusion.kind", "delta_plus"),
+        "physics.density_diffusion.kind",
+        "'antuono'",
+    ),
+    (
+        "diffusion delta zero",
+        _set("physics.density_diffusion.delta", 0.0),
+        "physics.density_diffusion.delta",
+        "greater than 0",
+    ),
     ("shifting unknown", _set("physics.shifting.kind", "lind"), "physics.shifting.kind", "'fickian'"),
     ("shifting A negative", _set("physics.shifting.A", -2.0), "physics.shifting.A", "greater than 0"),
     ("shifting threshold 2", _set("physics.shifting.threshold", 2.0), "physics.shifting.threshold", "less than 2"),
     ("xsph above 1", _set("physics.xsph.epsilon", 2.0), "physics.xsph.epsilon", "less than or equal to 1"),
-    ("correction unknown", _set("physics.gradient_correction.kind", "csph"), "physics.gradient_correction.kind",
-     "'kgc'"),
-    ("correction blend reversed", _set("physics.gradient_correction.blend", [0.95, 0.8]),
-     "physics.gradient_correction.blend", "lo < hi"),
+    (
+        "correction unknown",
+        _set("physics.gradient_correction.kind", "csph"),
+        "physics.gradient_correction.kind",
+        "'kgc'",
+    ),
+    (
+        "correction blend reversed",
+        _set("physics.gradient_correction.blend", [0.95, 0.8]),
+        "physics.gradient_correction.blend",
+        "lo < hi",
+    ),
     ("t_end zero", _set("time.t_end", 0.0), "time.t_end", "greater than 0"),
     ("cfl huge", _set("time.cfl", 1e6), "time.cfl", "less than or equal to 10"),
     ("criterion unknown", _set("time.dt_criterion", "cfl"), "time.dt_criterion", "'monaghan' or 'courant'"),
@@ -101,23 +123,39 @@ CORPUS = [
     ("rho band above 1", _set("checks.rho_band", [1.1, 1.2]), "checks.rho_band", "lo < 1 < hi"),
     ("gauge unknown kind", _set("gauges.0.kind", "wave"), "gauges[0].kind", "'surge_front'"),
     ("gauge every above t_end", _set("gauges.0.every", 10.0), "gauges[0].every", "<= time.t_end"),
-    ("gauge surface unknown", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.1,
-                                                "surface": "smooth"}), "gauges[0].surface",
-     "'kernel', 'top', 'mass' or 'connected'"),
-    ("gauge width without mass", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.03,
-                                                   "level": 0.05, "width": 0.01}), "gauges[0].width",
-     'only used with surface = "mass"'),
-    ("mass gauge dry at the start", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.2,
-                                                      "level": 0.05, "surface": "mass"}), "gauges[0].x",
-     "needs water under the whole window"),
-    ("mass gauge window past the water's edge", _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01,
-                                                                  "x": 0.05, "level": 0.1, "surface": "mass"}),
-     "gauges[0].x", "near a wall or the water's edge"),
+    (
+        "gauge surface unknown",
+        _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.1, "surface": "smooth"}),
+        "gauges[0].surface",
+        "'kernel', 'top', 'mass' or 'connected'",
+    ),
+    (
+        "gauge width without mass",
+        _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.03, "level": 0.05, "width": 0.01}),
+        "gauges[0].width",
+        'only used with surface = "mass"',
+    ),
+    (
+        "mass gauge dry at the start",
+        _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.2, "level": 0.05, "surface": "mass"}),
+        "gauges[0].x",
+        "needs water under the whole window",
+    ),
+    (
+        "mass gauge window past the water's edge",
+        _set("gauges.0", {"kind": "elevation", "name": "e", "every": 0.01, "x": 0.05, "level": 0.1, "surface": "mass"}),
+        "gauges[0].x",
+        "near a wall or the water's edge",
+    ),
     ("unknown top-level table", _set("turbulence", {"kind": "sps"}), "turbulence", "unknown key"),
     ("name missing", _set("name", _DEL), "name", "required key is missing"),
     ("name not a string", _set("name", 7), "name", "valid string"),
-    ("code in a string value", _set("physics.kernel.kind", "__import__('os').system('true')"),
-     "physics.kernel.kind", "must be one of"),
+    (
+        "code in a string value",
+        _set("physics.kernel.kind", "__import__('os').system('true')"),
+        "physics.kernel.kind",
+        "must be one of",
+    ),
 ]
 
 
@@ -155,25 +193,61 @@ def test_corpus_through_the_cli_exits_2_without_traceback_or_files(tmp_path):
 
 # --- property-based: random mutations of a valid deck ----------------------------------------------
 _PATHS = [
-    "particles.dx", "particles.h_over_dx", "particles.rho0", "fluid.0.x", "fluid.0.y", "fluid.0.kind",
-    "boundaries.layers", "boundaries.layout", "boundaries.walls.0.x", "boundaries.walls.0.kind",
-    "physics.gravity", "physics.eos.coef", "physics.eos.gamma", "physics.viscosity.alpha",
-    "physics.density_filter.every", "physics.density_diffusion.delta", "physics.shifting.A", "physics.xsph.epsilon",
-    "physics.gradient_correction.blend", "time.t_end", "time.cfl", "output.every",
-    "checks.rho_band", "gauges.0.every",
+    "particles.dx",
+    "particles.h_over_dx",
+    "particles.rho0",
+    "fluid.0.x",
+    "fluid.0.y",
+    "fluid.0.kind",
+    "boundaries.layers",
+    "boundaries.layout",
+    "boundaries.walls.0.x",
+    "boundaries.walls.0.kind",
+    "physics.gravity",
+    "physics.eos.coef",
+    "physics.eos.gamma",
+    "physics.viscosity.alpha",
+    "physics.density_filter.every",
+    "physics.density_diffusion.delta",
+    "physics.shifting.A",
+    "physics.xsph.epsilon",
+    "physics.gradient_correction.blend",
+    "time.t_end",
+    "time.cfl",
+    "output.every",
+    "checks.rho_band",
+    "gauges.0.every",
 ]
 _BAD = st.one_of(
-    st.just(math.nan), st.just(math.inf), st.just(-math.inf), st.just(0), st.just(0.0), st.just(-1.0),
-    st.just(1e300), st.just(-1e300), st.just(1e-300), st.just(""), st.just("x"), st.just([]), st.just({}),
-    st.just(True), st.text(max_size=8), st.lists(st.floats(allow_nan=True), max_size=4),
-    st.integers(min_value=-10**12, max_value=10**12), st.floats(allow_nan=True, allow_infinity=True),
+    st.just(math.nan),
+    st.just(math.inf),
+    st.just(-math.inf),
+    st.just(0),
+    st.just(0.0),
+    st.just(-1.0),
+    st.just(1e300),
+    st.just(-1e300),
+    st.just(1e-300),
+    st.just(""),
+    st.just("x"),
+    st.just([]),
+    st.just({}),
+    st.just(True),
+    st.text(max_size=8),
+    st.lists(st.floats(allow_nan=True), max_size=4),
+    st.integers(min_value=-(10**12), max_value=10**12),
+    st.floats(allow_nan=True, allow_infinity=True),
     st.just(_DEL),
 )
 
 
 # random in development (new examples every run); a fixed seed under CI so a landing is not a lottery
-@settings(max_examples=250, deadline=2000, suppress_health_check=[HealthCheck.too_slow],
-          derandomize=bool(os.environ.get("CI")))
+@settings(
+    max_examples=250,
+    deadline=2000,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=bool(os.environ.get("CI")),
+)
 @given(path=st.sampled_from(_PATHS), value=_BAD)
 def test_mutated_decks_are_rejected_cleanly_or_accepted(path, value):
     data = copy.deepcopy(BASE)

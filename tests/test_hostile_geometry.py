@@ -5,6 +5,7 @@ Hypothesis then moves blocks, walls and gauges at random: every deck either buil
 particles closer than dx/2 and none within dx/2 of a wall particle, and runs its first steps, or raises a
 DeckError naming a key.
 """
+
 import copy
 import os
 
@@ -20,9 +21,16 @@ from wcsph.deck.load import read_toml, validate
 from wcsph.errors import DeckError
 from wcsph.scene.build import build
 
-BASES = {k: read_toml(DECKS / f) for k, f in (("mm", "dam_break_martin_moyce.toml"), ("wet", "dam_break_wet_bed.toml"),
-                                               ("flap", "flap_waves.toml"), ("piston", "solitary_piston.toml"))}
-BOX = [[0.01, 0.0], [0.01, 0.03], [0.03, 0.03], [0.03, 0.0], [0.01, 0.0]]         # walked clockwise: solid inside
+BASES = {
+    k: read_toml(DECKS / f)
+    for k, f in (
+        ("mm", "dam_break_martin_moyce.toml"),
+        ("wet", "dam_break_wet_bed.toml"),
+        ("flap", "flap_waves.toml"),
+        ("piston", "solitary_piston.toml"),
+    )
+}
+BOX = [[0.01, 0.0], [0.01, 0.03], [0.03, 0.03], [0.03, 0.0], [0.01, 0.0]]  # walked clockwise: solid inside
 DRY_BOX = [[0.15, 0.0], [0.15, 0.03], [0.2, 0.03], [0.2, 0.0], [0.15, 0.0]]
 
 
@@ -39,6 +47,7 @@ def at(path, value):
                 node[int(last)] = value
         else:
             node[last] = value
+
     return f
 
 
@@ -60,49 +69,144 @@ def _block(x, y):
 
 # (name, base, mutation or --set list, exit code, key the message starts a line with, fragment)
 CORPUS = [
-    ("two identical blocks", "mm", at("fluid.1", _block([0.0, 0.057], [0.0, 0.114])), 2, "fluid[0]",
-     "overlaps fluid[1] over 0.006498 m^2"),
+    (
+        "two identical blocks",
+        "mm",
+        at("fluid.1", _block([0.0, 0.057], [0.0, 0.114])),
+        2,
+        "fluid[0]",
+        "overlaps fluid[1] over 0.006498 m^2",
+    ),
     ("block sunk into still water", "wet", at("fluid.1.y", [0.0, 0.3]), 2, "fluid[0]", "overlaps fluid[1]"),
     ("block half a row into still water", "wet", at("fluid.1.y", [0.015, 0.3]), 2, "fluid[0]", "overlaps fluid[1]"),
-    ("two still waters overlapping", "wet", at("fluid.2", {"kind": "still_water", "x": [1.0, 1.5], "level": 0.03}),
-     2, "fluid[0]", "overlaps fluid[2]"),
-    ("blocks overlapping in a corner", "mm", at("fluid.1", _block([0.03, 0.1], [0.05, 0.15])), 2, "fluid[0]",
-     "overlaps fluid[1] over 0.001728 m^2"),
-    ("polyline wall through the water", "mm", wall([[0.03, 0.0], [0.03, 0.171]]), 2, "fluid[0]",
-     "solid side of boundaries.walls[1]"),
+    (
+        "two still waters overlapping",
+        "wet",
+        at("fluid.2", {"kind": "still_water", "x": [1.0, 1.5], "level": 0.03}),
+        2,
+        "fluid[0]",
+        "overlaps fluid[2]",
+    ),
+    (
+        "blocks overlapping in a corner",
+        "mm",
+        at("fluid.1", _block([0.03, 0.1], [0.05, 0.15])),
+        2,
+        "fluid[0]",
+        "overlaps fluid[1] over 0.001728 m^2",
+    ),
+    (
+        "polyline wall through the water",
+        "mm",
+        wall([[0.03, 0.0], [0.03, 0.171]]),
+        2,
+        "fluid[0]",
+        "solid side of boundaries.walls[1]",
+    ),
     ("water inside a solid obstacle", "mm", wall(BOX), 2, "fluid[0]", "solid side of boundaries.walls[1]"),
-    ("wall within dx/2 of the water", "mm", wall([[0.057 - 0.3 * 0.00285, 0.02], [0.057 - 0.3 * 0.00285, 0.1]]), 2,
-     "fluid[0]", "from a particle of boundaries.walls[1]"),
-    ("wall that turns back on itself", "mm", wall([[0.15, 0.0], [0.15, 0.05], [0.15, 0.01]]), 2,
-     "boundaries.walls[1].points", "turns back by 180.0 deg at point 1"),
+    (
+        "wall within dx/2 of the water",
+        "mm",
+        wall([[0.057 - 0.3 * 0.00285, 0.02], [0.057 - 0.3 * 0.00285, 0.1]]),
+        2,
+        "fluid[0]",
+        "from a particle of boundaries.walls[1]",
+    ),
+    (
+        "wall that turns back on itself",
+        "mm",
+        wall([[0.15, 0.0], [0.15, 0.05], [0.15, 0.01]]),
+        2,
+        "boundaries.walls[1].points",
+        "turns back by 180.0 deg at point 1",
+    ),
     ("block below the tank floor", "mm", at("fluid.0.y", [-0.05, 0.05]), 2, "fluid[0]", "must lie inside a tank"),
-    ("water behind the paddle", "piston", at("fluid.1", _block([-0.2, -0.1], [0.05, 0.15])), 2, "fluid[1].x",
-     "starts behind the paddle"),
-    ("block through the flume's far wall", "piston", at("fluid.1", _block([4.9, 5.05], [0.3, 0.4])), 2,
-     "fluid[1]", "solid side of boundaries.walls[0]"),
-    ("probe far outside the tank", "mm", gauge(kind="probe", name="p", x=5.0, y=5.0), 2, "gauges[1]",
-     "a probe must lie inside the domain"),
-    ("elevation gauge at x = -3", "mm", gauge(kind="elevation", name="e", x=-3.0, level=0.05), 2, "gauges[1].x",
-     "must lie inside the domain"),
-    ("probe behind the left wall", "mm", gauge(kind="probe", name="p", x=-0.01, y=0.05), 2, "gauges[1]",
-     "behind boundaries.walls[0]"),
-    ("probe below the floor", "mm", gauge(kind="probe", name="p", x=0.1, y=-0.01), 2, "gauges[1]",
-     "behind boundaries.walls[0]"),
-    ("probe inside a dry obstacle", "mm", lambda d: (wall(DRY_BOX)(d), gauge(kind="probe", name="p", x=0.17,
-                                                                            y=0.02)(d)), 2, "gauges[1]",
-     "behind boundaries.walls[1]"),
-    ("runup from outside the domain", "mm", gauge(kind="runup", x_from=9.0, level=0.05), 2, "gauges[1].x_from",
-     "inside the domain"),
-    ("crest window beside the domain", "mm", gauge(kind="crest", x=[2.0, 3.0], level=0.05), 2, "gauges[1].x",
-     "overlap the domain"),
+    (
+        "water behind the paddle",
+        "piston",
+        at("fluid.1", _block([-0.2, -0.1], [0.05, 0.15])),
+        2,
+        "fluid[1].x",
+        "starts behind the paddle",
+    ),
+    (
+        "block through the flume's far wall",
+        "piston",
+        at("fluid.1", _block([4.9, 5.05], [0.3, 0.4])),
+        2,
+        "fluid[1]",
+        "solid side of boundaries.walls[0]",
+    ),
+    (
+        "probe far outside the tank",
+        "mm",
+        gauge(kind="probe", name="p", x=5.0, y=5.0),
+        2,
+        "gauges[1]",
+        "a probe must lie inside the domain",
+    ),
+    (
+        "elevation gauge at x = -3",
+        "mm",
+        gauge(kind="elevation", name="e", x=-3.0, level=0.05),
+        2,
+        "gauges[1].x",
+        "must lie inside the domain",
+    ),
+    (
+        "probe behind the left wall",
+        "mm",
+        gauge(kind="probe", name="p", x=-0.01, y=0.05),
+        2,
+        "gauges[1]",
+        "behind boundaries.walls[0]",
+    ),
+    (
+        "probe below the floor",
+        "mm",
+        gauge(kind="probe", name="p", x=0.1, y=-0.01),
+        2,
+        "gauges[1]",
+        "behind boundaries.walls[0]",
+    ),
+    (
+        "probe inside a dry obstacle",
+        "mm",
+        lambda d: (wall(DRY_BOX)(d), gauge(kind="probe", name="p", x=0.17, y=0.02)(d)),
+        2,
+        "gauges[1]",
+        "behind boundaries.walls[1]",
+    ),
+    (
+        "runup from outside the domain",
+        "mm",
+        gauge(kind="runup", x_from=9.0, level=0.05),
+        2,
+        "gauges[1].x_from",
+        "inside the domain",
+    ),
+    (
+        "crest window beside the domain",
+        "mm",
+        gauge(kind="crest", x=[2.0, 3.0], level=0.05),
+        2,
+        "gauges[1].x",
+        "overlap the domain",
+    ),
     ("gauge name that is not there", "mm", sets("gauges.P1_z3.x=1.5"), 2, "gauges.P1_z3.x", "no entry named 'P1_z3'"),
     ("a name in a list without names", "mm", sets("fluid.main.x=[0.0, 0.05]"), 2, "fluid.main.x", "no entry named"),
     ("gauge every 1e-300", "mm", sets("gauges[0].every=1e-300"), 2, "gauges[0].every", "a tenth of the first"),
     ("gauge every by name 1e-300", "mm", sets("gauges.surge_front.every=1e-300"), 2, "gauges[0].every", "a tenth"),
     ("output every 1e-12", "mm", sets("output.every=1e-12"), 2, "output.every", "a tenth of the first time step"),
     ("200 000 frames", "mm", sets("time.t_end=100.0", "output.every=5e-4"), 2, "output.every", "at most 100,000"),
-    ("20 million gauge rows", "mm", sets("time.t_end=1000.0", "output.every=1.0", "gauges[0].every=5e-5"), 2,
-     "gauges[0].every", "at most 10,000,000"),
+    (
+        "20 million gauge rows",
+        "mm",
+        sets("time.t_end=1000.0", "output.every=1.0", "gauges[0].every=5e-5"),
+        2,
+        "gauges[0].every",
+        "at most 10,000,000",
+    ),
     ("t_end 1e300", "mm", sets("time.t_end=1e300"), 2, "output.every", "would write 1e+302 frames"),
     ("c0 = 0.1 m/s", "mm", sets("physics.eos.v_max=0.01"), 2, "physics.eos.v_max", "below the fall speed"),
     ("v_max 1e-300", "mm", sets("physics.eos.v_max=1e-300"), 2, "physics.eos.v_max", "gives B = 0.0"),
@@ -110,8 +214,14 @@ CORPUS = [
     ("rho0 1e300", "mm", sets("particles.rho0=1e300"), 2, "particles.rho0", "must lie in [1, 100000]"),
     ("rho0 a gas's", "mm", sets("particles.rho0=0.001"), 2, "particles.rho0", "must lie in [1, 100000]"),
     ("gravity a million g", "mm", sets("physics.gravity=[0.0, -1e7]"), 2, "physics.gravity", "at most 10000"),
-    ("gravity 1e-300", "mm", sets("physics.gravity=[0.0, -1e-300]"), 2, "physics.gravity",
-     "at least 0.001, or set physics.eos.v_max"),
+    (
+        "gravity 1e-300",
+        "mm",
+        sets("physics.gravity=[0.0, -1e-300]"),
+        2,
+        "physics.gravity",
+        "at least 0.001, or set physics.eos.v_max",
+    ),
     ("gravity 1e300 both ways", "mm", sets("physics.gravity=[1e300, -1e300]"), 2, "physics.gravity", "at most"),
     ("flap period 1e300", "flap", sets("wavemaker.period=1e300"), 2, "wavemaker.period", "must lie in"),
     ("flap period 1e-300", "flap", sets("wavemaker.period=1e-300"), 2, "wavemaker.period", "must lie in"),
@@ -120,12 +230,30 @@ CORPUS = [
     ("solitary height 1e300", "piston", sets("wavemaker.height=1e300"), 2, "wavemaker.height", "at most the depth"),
     ("solitary depth 1e300", "piston", sets("wavemaker.depth=1e300"), 2, "wavemaker.depth", "the walls' height"),
     ("fluid entry without a kind", "mm", at("fluid.0", {}), 2, "fluid[0].kind", "one of 'block', 'still_water'"),
-    ("wall entry without a kind", "mm", at("boundaries.walls.0", {}), 2, "boundaries.walls[0].kind",
-     "one of 'tank', 'polyline'"),
-    ("misspelt key in an inline table", "mm", sets("physics={eos={vmax=1.0}}"), 2, "physics.eos.vmax",
-     "did you mean 'v_max'"),
-    ("old kind's key with a new kind", "mm", sets('physics.viscosity={kind = "laminar_sps", alpha = 0.3}'), 2,
-     "physics.viscosity.alpha", "unknown key"),
+    (
+        "wall entry without a kind",
+        "mm",
+        at("boundaries.walls.0", {}),
+        2,
+        "boundaries.walls[0].kind",
+        "one of 'tank', 'polyline'",
+    ),
+    (
+        "misspelt key in an inline table",
+        "mm",
+        sets("physics={eos={vmax=1.0}}"),
+        2,
+        "physics.eos.vmax",
+        "did you mean 'v_max'",
+    ),
+    (
+        "old kind's key with a new kind",
+        "mm",
+        sets('physics.viscosity={kind = "laminar_sps", alpha = 0.3}'),
+        2,
+        "physics.viscosity.alpha",
+        "unknown key",
+    ),
 ]
 
 
@@ -139,7 +267,7 @@ def _deck(base, mutate):
 
 @pytest.mark.parametrize("name,base,mutate,code,key,fragment", CORPUS, ids=[c[0] for c in CORPUS])
 def test_corpus(name, base, mutate, code, key, fragment):
-    assert code == 2   # every entry here is a deck error: exit 2 (the CLI's are in CLI_CORPUS)
+    assert code == 2  # every entry here is a deck error: exit 2 (the CLI's are in CLI_CORPUS)
     with pytest.raises(DeckError) as e:
         build(_deck(base, mutate), DECKS)
     msg = e.value.render()
@@ -163,7 +291,7 @@ def test_corpus_through_the_cli_exits_2_naming_the_key_and_writes_nothing(tmp_pa
             mutate(data)
         else:
             args = [a for s in mutate for a in ("--set", s)]
-        deck = tmp_path / "hostile.toml"   # (no base deck names a file relative to itself)
+        deck = tmp_path / "hostile.toml"  # (no base deck names a file relative to itself)
         deck.write_text(tomli_w.dumps(data))
         out = tmp_path / "out"
         r = wcsph("run", str(deck), *args, "--out", str(out))
@@ -183,12 +311,19 @@ CLI_CORPUS = [
     ("out empty", ["run", MM, "--out", ""], 2, "an empty folder name"),
     ("resume a missing folder", ["run", MM, "--resume", "nope"], 2, "no such folder"),
     ("compare a folder that is no run", ["compare", "."], 2, "not a wcsph run folder"),
-    ("probe outside set on the command line", ["run", MM, "--set",
-                                               'gauges[0]={kind = "probe", name = "p", x = 5.0, y = 5.0, every = 0.01}',
-                                               "--out", "o"], 2, "a probe must lie inside the domain"),
+    (
+        "probe outside set on the command line",
+        ["run", MM, "--set", 'gauges[0]={kind = "probe", name = "p", x = 5.0, y = 5.0, every = 0.01}', "--out", "o"],
+        2,
+        "a probe must lie inside the domain",
+    ),
     ("gauge interval by name", ["check", MM, "--set", "gauges.surge_front.every=1e-300"], 2, "a tenth"),
-    ("scheduler malformed", ["sweep", str(DECKS / "sweeps" / "pareto_dam_break.toml"), "--out", "s", "--scheduler",
-                             "::"], 2, "not a scheduler address"),
+    (
+        "scheduler malformed",
+        ["sweep", str(DECKS / "sweeps" / "pareto_dam_break.toml"), "--out", "s", "--scheduler", "::"],
+        2,
+        "not a scheduler address",
+    ),
 ]
 
 
@@ -255,8 +390,12 @@ def geometry_mutation(draw):
     return data
 
 
-@settings(max_examples=150, deadline=5000, suppress_health_check=[HealthCheck.too_slow],
-          derandomize=bool(os.environ.get("CI")))
+@settings(
+    max_examples=150,
+    deadline=5000,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=bool(os.environ.get("CI")),
+)
 @given(data=geometry_mutation())
 def test_moved_geometry_builds_clean_or_names_a_key(data):
     try:
@@ -276,11 +415,11 @@ def test_moved_geometry_builds_clean_or_names_a_key(data):
     s = scene.state
     f = s.kind == 0
     tank = scene.deck.boundaries.walls[0]
-    assert np.all((s.x[f] > tank.x[0]) & (s.x[f] < tank.x[1]) & (s.y[f] > tank.y[0]))   # inside the tank
+    assert np.all((s.x[f] > tank.x[0]) & (s.x[f] < tank.x[1]) & (s.y[f] > tank.y[0]))  # inside the tank
     from wcsph.driver.checks import first_bad
     from wcsph.engine.solver import Solver
 
-    solver = Solver(scene)           # and its first steps run: nothing out of the domain or the density band
+    solver = Solver(scene)  # and its first steps run: nothing out of the domain or the density band
     for _ in range(2):
         solver.step()
     s, d = solver.state, scene.derived

@@ -1,4 +1,5 @@
 """The integrators' kernels: second order on an ODE, and the fused pass equals its parts."""
+
 import numpy as np
 import pytest
 
@@ -63,8 +64,32 @@ def _verlet_solve(dt, every, t_end=1.0):
     p, c, pr2 = np.empty(n), np.empty(n), np.empty(n)
     for k in range(int(round(t_end / dt))):
         ax, ay, drho = -x.copy(), np.zeros(n), np.full(n, 2.0)
-        verlet(x, y, u, v, rho, u1, v1, rho1, u.copy(), v.copy(), ax, ay, drho, dt, k % every == 0, kind, True,
-               1000.0, 2e4, 7.0, 10.0, p, c, pr2)
+        verlet(
+            x,
+            y,
+            u,
+            v,
+            rho,
+            u1,
+            v1,
+            rho1,
+            u.copy(),
+            v.copy(),
+            ax,
+            ay,
+            drho,
+            dt,
+            k % every == 0,
+            kind,
+            True,
+            1000.0,
+            2e4,
+            7.0,
+            10.0,
+            p,
+            c,
+            pr2,
+        )
     return x, u, rho
 
 

@@ -1,4 +1,5 @@
 """Kernels: normalisation, gradient consistency, and the fused (W, F) against the twins."""
+
 import numpy as np
 import pytest
 

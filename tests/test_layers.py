@@ -4,6 +4,7 @@ Every ``import`` in every module (function-level ones too) is read with ``ast``;
 from its own layer and the layers this table allows.  ``wcsph`` itself (the version, the jit policy) and
 ``wcsph.errors`` are below every layer.
 """
+
 import ast
 from pathlib import Path
 
@@ -45,10 +46,14 @@ def _imports(path):
             for alias in node.names:
                 yield node.lineno, alias.name
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            if node.module == "wcsph":     # from wcsph import x: x is a module of the package or a base name
+            if node.module == "wcsph":  # from wcsph import x: x is a module of the package or a base name
                 for alias in node.names:
-                    yield node.lineno, f"wcsph.{alias.name}" if (PKG / alias.name).exists() or (
-                        PKG / f"{alias.name}.py").exists() else "wcsph"
+                    yield (
+                        node.lineno,
+                        f"wcsph.{alias.name}"
+                        if (PKG / alias.name).exists() or (PKG / f"{alias.name}.py").exists()
+                        else "wcsph",
+                    )
             else:
                 yield node.lineno, node.module
 

@@ -1,5 +1,6 @@
 """Morris et al. (1997) laminar viscosity, the worked example of adding a term (docs/guide/extending.md):
 against its NumPy twin, equal to Lo & Shao's where the density is uniform, and reachable from a deck."""
+
 import numpy as np
 import pytest
 
@@ -26,9 +27,9 @@ def test_morris_matches_its_twin():
     dx, dy, r, mask = twins.pairs(x, y, 2 * H)
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, twins.kernel_dWdr("cubic_spline", rs, H), 0.0)
-    rdotg = dW * r                                  # r_ab . grad_a W_ab = dW/dr r
+    rdotg = dW * r  # r_ab . grad_a W_ab = dW/dr r
     ra, rb = rho[:, None], rho[None, :]
-    coef = m[None, :] * NU0 * (ra + rb) / (ra * rb) * rdotg / (r ** 2 + 0.01 * H * H)
+    coef = m[None, :] * NU0 * (ra + rb) / (ra * rb) * rdotg / (r**2 + 0.01 * H * H)
     want_x = np.sum(coef * (u[:, None] - u[None, :]), 1)
     want_y = np.sum(coef * (v[:, None] - v[None, :]), 1)
     fl = kind == 0
@@ -50,7 +51,8 @@ def test_morris_is_lo_and_shao_at_uniform_density_and_differs_otherwise():
 
 
 def test_a_deck_picks_it():
-    deck = load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057",
-                                                           'physics.viscosity={kind="morris", nu0=1e-4}'])
+    deck = load_deck(
+        "decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", 'physics.viscosity={kind="morris", nu0=1e-4}']
+    )
     scene = build(deck)
     assert scene.terms.viscosity == "morris" and scene.params.nu0 == 1e-4 and scene.params.alpha == 0.0

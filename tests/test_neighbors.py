@@ -1,4 +1,5 @@
 """Cell sort and neighbour list against brute force."""
+
 import numpy as np
 import pytest
 
@@ -37,7 +38,7 @@ def test_sort_is_by_cell_and_a_permutation():
     assert np.all(np.diff(cells) >= 0)
     assert np.array_equal(cells, ns.cell)
     for c in range(grid.ncell):  # start[] brackets each cell
-        assert np.all(cells[ns.start[c]: ns.start[c + 1]] == c)
+        assert np.all(cells[ns.start[c] : ns.start[c + 1]] == c)
 
 
 def test_permute_moves_every_field_together():

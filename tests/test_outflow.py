@@ -1,5 +1,6 @@
 """checks.out_of_domain = "remove": fluid that leaves the domain is taken out, listed and accounted for,
 the run goes on (and resumes bit for bit); the default still stops on the first such particle."""
+
 import json
 import xml.etree.ElementTree as ET
 
@@ -55,7 +56,7 @@ def test_fluid_leaving_the_domain_is_removed_listed_and_accounted_for(tmp_path):
     resolved = read_toml(out / "resolved.toml")
     xmin, xmax, ymin, ymax = resolved["derived"]["domain"]
     x, y = rows["x"], rows["y"]
-    assert np.all((x < xmin) | (x > xmax) | (y < ymin) | (y > ymax))   # each was outside when removed
+    assert np.all((x < xmin) | (x > xmax) | (y < ymin) | (y > ymax))  # each was outside when removed
     assert np.all(np.diff(rows["t"]) >= 0) and np.all(np.isfinite(rows["rho"]))
     # mass: what is left plus what was removed is what there was
     first, last = (meshio.read(out / f) for f in (_frames(out)[0], _frames(out)[-1]))
@@ -66,14 +67,14 @@ def test_fluid_leaving_the_domain_is_removed_listed_and_accounted_for(tmp_path):
     assert np.array_equal(np.sort(np.concatenate([fluid1, gone])), np.sort(fluid0))
     from wcsph.scene.build import build
 
-    init = build(load_deck(out / "resolved.toml"), tmp_path).state      # masses by id (hydrostatic: not all equal)
+    init = build(load_deck(out / "resolved.toml"), tmp_path).state  # masses by id (hydrostatic: not all equal)
     m0 = np.zeros(init.id.max() + 1)
     m0[init.id] = init.m
     assert abs(health["removed_mass"] - m0[gone].sum()) <= 1e-12 * m0[gone].sum()
     end, _ = checkpoint.read(out / "checkpoint.npz")
     kept = end["kind"] == 0
     assert abs(end["m"][kept].sum() + health["removed_mass"] - init.m[init.kind == 0].sum()) <= 1e-12 * init.m.sum()
-    assert last.points.shape[0] == first.points.shape[0] - n        # walls all kept
+    assert last.points.shape[0] == first.points.shape[0] - n  # walls all kept
 
 
 def test_the_default_stops_at_the_first_fluid_particle_outside(tmp_path):
@@ -126,11 +127,11 @@ def test_after_a_removal_the_neighbour_list_is_every_pair_within_the_radius(tmp_
     s, ns = solver.state, solver.search
     assert np.array_equal(s.id, ids) and s.n == ids.size
     d2 = (solver.xb[:, None] - solver.xb[None, :]) ** 2 + (solver.yb[:, None] - solver.yb[None, :]) ** 2
-    near = (d2 < ns.radius ** 2) & ~np.eye(s.n, dtype=bool)
+    near = (d2 < ns.radius**2) & ~np.eye(s.n, dtype=bool)
     for a in range(s.n):
-        assert set(ns.nbr[a, :ns.nn[a]].tolist()) == set(np.flatnonzero(near[a]).tolist()), a
+        assert set(ns.nbr[a, : ns.nn[a]].tolist()) == set(np.flatnonzero(near[a]).tolist()), a
     assert np.all(s.p[s.kind == 0] != 0.0) or np.any(s.rho != solver.prm.rho0)  # the EOS was evaluated
-    solver.step()                                                             # and it steps on
+    solver.step()  # and it steps on
     assert np.all(np.isfinite(s.x))
 
 
@@ -140,8 +141,18 @@ def test_removed_particles_that_went_through_a_wall_still_count_against_leak_sto
     hide the leak: the removed count as through a wall, and over checks.leak_stop the run stops (exit 3)."""
     from tests.conftest import DECKS
 
-    sets = ["--set", "particles.dx=0.00285", "--set", "physics.eos.coef=3.0", "--set", "time.cfl=0.1",
-            "--set", "checks.rho_band=[0.5, 2.0]", "--set", 'checks.out_of_domain="remove"']
+    sets = [
+        "--set",
+        "particles.dx=0.00285",
+        "--set",
+        "physics.eos.coef=3.0",
+        "--set",
+        "time.cfl=0.1",
+        "--set",
+        "checks.rho_band=[0.5, 2.0]",
+        "--set",
+        'checks.out_of_domain="remove"',
+    ]
     r = wcsph("run", str(DECKS / "dam_break_martin_moyce.toml"), *sets, "--out", str(tmp_path), "--quiet")
     health = json.loads((tmp_path / "run.json").read_text())["health"]
     _, rows = read_csv(tmp_path / "removed.csv")

@@ -1,4 +1,5 @@
 """The Pareto chart's arithmetic: the front, the cheapest point within a requirement, equal-error ratios."""
+
 import math
 import random
 
@@ -11,9 +12,9 @@ def _rows():
     return [
         {"point": "a_1", "status": "done", "step_wall_s": 1.0, "m_rms": 0.09, "m_c": 0.99},
         {"point": "a_2", "status": "done", "step_wall_s": 2.0, "m_rms": 0.05, "m_c": 0.98},
-        {"point": "b_1", "status": "done", "step_wall_s": 1.5, "m_rms": 0.10, "m_c": 1.01},   # dominated by a_1
+        {"point": "b_1", "status": "done", "step_wall_s": 1.5, "m_rms": 0.10, "m_c": 1.01},  # dominated by a_1
         {"point": "b_2", "status": "done", "step_wall_s": 4.0, "m_rms": 0.02, "m_c": 1.04},
-        {"point": "c_1", "status": "unstable", "step_wall_s": 0.1, "m_rms": 0.001},             # not finished
+        {"point": "c_1", "status": "unstable", "step_wall_s": 0.1, "m_rms": 0.001},  # not finished
         {"point": "pysph_x", "code": "pysph", "status": "done", "step_wall_s": 10.0, "m_rms": 0.05},
     ]
 
@@ -27,8 +28,11 @@ def test_front_keeps_only_undominated_points():
 def test_front_matches_brute_force_on_random_points():
     rng = random.Random(3)
     pts = [(rng.uniform(0.1, 10), rng.uniform(0.01, 1), {"point": str(i)}) for i in range(60)]
-    brute = {p[2]["point"] for p in pts
-             if not any((q[0] <= p[0] and q[1] < p[1]) or (q[0] < p[0] and q[1] <= p[1]) for q in pts)}
+    brute = {
+        p[2]["point"]
+        for p in pts
+        if not any((q[0] <= p[0] and q[1] < p[1]) or (q[0] < p[0] and q[1] <= p[1]) for q in pts)
+    }
     assert {p[2]["point"] for p in front(pts)} == brute
 
 
@@ -36,7 +40,7 @@ def test_deviation_from_one_and_requirement():
     spec = {"column": "m_c", "transform": "deviation_from_1", "goal": 0.03}
     assert math.isclose(error_of({"m_c": 0.96}, spec), 0.04)
     best = cheapest_meeting(_rows(), [{"column": "m_rms", "goal": 0.06}, spec])
-    assert best["point"] == "a_2"           # a_1 fails m_rms, b_2 is dearer
+    assert best["point"] == "a_2"  # a_1 fails m_rms, b_2 is dearer
     assert cheapest_meeting(_rows(), [{"column": "m_rms", "goal": 0.001}]) is None
 
 
@@ -51,8 +55,9 @@ def test_wave_height_scores_have_scalars_for_sweep_tables(monkeypatch):
     import wcsph.tools.validation.flap as flap
     from wcsph.tools.compare import _wave_height
 
-    monkeypatch.setattr(flap, "score", lambda run_dir, deck, gauge: ({"H_ratio": [0.9, 1.02], "T_ratio": [1.0, 0.995]},
-                                                                     None))
+    monkeypatch.setattr(
+        flap, "score", lambda run_dir, deck, gauge: ({"H_ratio": [0.9, 1.02], "T_ratio": [1.0, 0.995]}, None)
+    )
     res = _wave_height("run", None, type("Ref", (), {"gauge": "g"})())
     assert res["H_ratio_2"] == 0.9 and res["H_ratio_3"] == 1.02 and res["T_ratio_3"] == 0.995
     assert math.isclose(res["H_error_max"], 0.1) and math.isclose(res["T_error_max"], 0.005)
@@ -74,14 +79,16 @@ def test_pysph_point_runs_an_interpreter_given_by_a_relative_path(tmp_path, monk
     from wcsph.tools.validation.surge import MM_TABLE2
 
     _, ref = read_csv(MM_TABLE2)
-    scale = math.sqrt(HEIGHT / A * 9.81 / A)                       # T = t sqrt(n^2 g / a), Z = x / a
+    scale = math.sqrt(HEIGHT / A * 9.81 / A)  # T = t sqrt(n^2 g / a), Z = x / a
     rows = "".join(f"{T / scale:.9g},{Z * A:.9g}\n" for T, Z in zip(ref["T"], ref["Z"]))
     fake = tmp_path / "venv" / "bin" / "python"
     fake.parent.mkdir(parents=True)
-    fake.write_text(f"#!{sys.executable}\nimport json, sys\nout = sys.argv[sys.argv.index('--out') + 1]\n"
-                    f"open(out + '/surge_front.csv', 'w').write('# stand-in\\nt,x_front\\n' + {rows!r})\n"
-                    "json.dump(dict(finite=True, steps=10, n_particles=100, step_wall_s=0.1, setup_s=0.0,\n"
-                    "               particle_steps_per_s=1e4), open(out + '/pysph.json', 'w'))\n")
+    fake.write_text(
+        f"#!{sys.executable}\nimport json, sys\nout = sys.argv[sys.argv.index('--out') + 1]\n"
+        f"open(out + '/surge_front.csv', 'w').write('# stand-in\\nt,x_front\\n' + {rows!r})\n"
+        "json.dump(dict(finite=True, steps=10, n_particles=100, step_wall_s=0.1, setup_s=0.0,\n"
+        "               particle_steps_per_s=1e4), open(out + '/pysph.json', 'w'))\n"
+    )
     fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
     monkeypatch.chdir(tmp_path)
     row = pysph_point(os.path.join("venv", "bin", "python"), 0.00475, "points/p")
@@ -99,8 +106,9 @@ def test_head_to_head_stops_with_a_message_when_pysph_fails(tmp_path, capsys):
 
     out = tmp_path / "h2h.json"
     out.write_text("{}")
-    rc = main(["--pysph-python", str(tmp_path / "no-such-python"), "--dx", "0.00475", "--repeats", "1",
-               "--out", str(out)])
+    rc = main(
+        ["--pysph-python", str(tmp_path / "no-such-python"), "--dx", "0.00475", "--repeats", "1", "--out", str(out)]
+    )
     assert rc == 1
     assert "no-such-python" in capsys.readouterr().err
     assert out.read_text() == "{}"

@@ -1,4 +1,5 @@
 """Every physics kernel against its brute-force NumPy twin; conservation of the pair terms."""
+
 import numpy as np
 import pytest
 
@@ -27,8 +28,14 @@ def _numba_rates(f, ns, h, kernel, alpha, eps, g, ddt=0.0, ddt_hydro=0.0, grad=N
     ``lagged``, a dict that receives the one the pass sums for the next evaluation) or molteni; ``kgc``: the
     correction matrix (lxx, lxy, lyy) for the pressure term.  Returns (outputs, p, c)."""
     how = "none" if ddt <= 0 else "fourtakas" if ddt_hydro > 0 else "antuono" if grad is not None else "molteni"
-    terms = Terms(kernel=kernel, viscosity="artificial", xsph=eps > 0, diffusion=how,
-                  gradient="lagged" if lagged is not None else "exact", kgc=kgc is not None)
+    terms = Terms(
+        kernel=kernel,
+        viscosity="artificial",
+        xsph=eps > 0,
+        diffusion=how,
+        gradient="lagged" if lagged is not None else "exact",
+        kgc=kgc is not None,
+    )
     prm = params(h, kernel, c0=C0, alpha=alpha, eps=eps, gx=g[0], gy=g[1], ddt=ddt, ddt_hydro=ddt_hydro)
     grx, gry = grad if grad is not None else (None, None)
     out = call_rates(f, ns, terms, prm, grx=grx, gry=gry, kgc=kgc)
@@ -43,8 +50,25 @@ def test_rates_match_twin(kernel, alpha, eps):
     h = 1.3 * DX
     f, ns = _setup(h)
     got, _, _ = _numba_rates(f, ns, h, kernel, alpha, eps, (0.0, -9.81))
-    want = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, alpha,
-                       0.01 * h * h, eps, (0.0, -9.81), RHO0, B, GAMMA, C0)
+    want = twins.rates(
+        f["x"],
+        f["y"],
+        f["u"],
+        f["v"],
+        f["rho"],
+        f["m"],
+        f["kind"],
+        h,
+        kernel,
+        alpha,
+        0.01 * h * h,
+        eps,
+        (0.0, -9.81),
+        RHO0,
+        B,
+        GAMMA,
+        C0,
+    )
     for key in want:
         scale = np.abs(want[key]).max() + 1e-30
         assert np.abs(got[key] - want[key]).max() <= 1e-10 * scale, key
@@ -96,16 +120,52 @@ def test_density_diffusion_matches_twin(kernel, how):
     f, ns = _setup(h, seed=5)
     delta = 0.1
     grad = _gradient(f, ns, h, kernel) if how == "antuono" else None
-    got, _, _ = _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81), 2 * delta * h * C0,
-                             RHO0 / C0**2 if how == "fourtakas" else 0.0, grad)
-    want = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, 0.3,
-                       0.01 * h * h, 0.5, (0.0, -9.81), RHO0, B, GAMMA, C0, ddt=(delta, how))
-    plain = twins.rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], h, kernel, 0.3,
-                        0.01 * h * h, 0.5, (0.0, -9.81), RHO0, B, GAMMA, C0)
+    got, _, _ = _numba_rates(
+        f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81), 2 * delta * h * C0, RHO0 / C0**2 if how == "fourtakas" else 0.0, grad
+    )
+    want = twins.rates(
+        f["x"],
+        f["y"],
+        f["u"],
+        f["v"],
+        f["rho"],
+        f["m"],
+        f["kind"],
+        h,
+        kernel,
+        0.3,
+        0.01 * h * h,
+        0.5,
+        (0.0, -9.81),
+        RHO0,
+        B,
+        GAMMA,
+        C0,
+        ddt=(delta, how),
+    )
+    plain = twins.rates(
+        f["x"],
+        f["y"],
+        f["u"],
+        f["v"],
+        f["rho"],
+        f["m"],
+        f["kind"],
+        h,
+        kernel,
+        0.3,
+        0.01 * h * h,
+        0.5,
+        (0.0, -9.81),
+        RHO0,
+        B,
+        GAMMA,
+        C0,
+    )
     scale = np.abs(want["drho"]).max()
-    assert np.abs(want["drho"] - plain["drho"]).max() > 1e-3 * scale     # the term is there to test
+    assert np.abs(want["drho"] - plain["drho"]).max() > 1e-3 * scale  # the term is there to test
     assert np.abs(got["drho"] - want["drho"]).max() <= 1e-10 * scale
-    for key in ("ax", "ay", "xu", "xv"):                                   # and touches nothing else
+    for key in ("ax", "ay", "xu", "xv"):  # and touches nothing else
         assert np.array_equal(got[key], _numba_rates(f, ns, h, kernel, 0.3, 0.5, (0.0, -9.81))[0][key])
 
 
@@ -178,7 +238,7 @@ def test_filters_match_twins(kernel):
 def test_mls_reproduces_a_linear_field(kernel):
     h = 1.3 * DX
     f, ns = _setup(h, walls=False, seed=5)
-    rho = 1000.0 + 300.0 * f["x"] - 200.0 * f["y"]    # linear density field, irregular particles
+    rho = 1000.0 + 300.0 * f["x"] - 200.0 * f["y"]  # linear density field, irregular particles
     m = rho * DX * DX * np.random.default_rng(2).uniform(0.8, 1.2, len(rho))  # volumes vary too
     out, fb = np.empty(len(rho)), np.zeros(len(rho), np.int8)
     filters.mls(f["x"], f["y"], rho, m, f["kind"], ns.nbr, ns.nn, h, KERNELS[kernel], 0.0, out, fb)
@@ -214,8 +274,9 @@ def test_step_limit_matches_twin(criterion):
     h = 1.3 * DX
     f, ns = _setup(h, seed=6)
     got, p, c = _numba_rates(f, ns, h, "cubic_spline", 0.3, 0.5, (0.0, -9.81))
-    dt, which, who, umax = step_limit(got["ax"], got["ay"], f["u"], f["v"], got["xu"], got["xv"], c, got["vsig"],
-                                      f["kind"], h, 0.2, criterion, 0.0)
+    dt, which, who, umax = step_limit(
+        got["ax"], got["ay"], f["u"], f["v"], got["xu"], got["xv"], c, got["vsig"], f["kind"], h, 0.2, criterion, 0.0
+    )
     fl = f["kind"] == 0
     if criterion == 0:
         t_f = np.sqrt(h / np.hypot(got["ax"], got["ay"])[fl]).min()
@@ -238,8 +299,13 @@ def test_health_check_finds_the_first_bad_particle_like_numpy():
     rho = rng.uniform(990, 1010, n)
     kind = np.zeros(n, np.int8)
     assert first_bad(x, y, u, v, rho, kind, -1, 2, -1, 2, 900, 1100) == (0, -1, 0.0)
-    cases = [("x", 137, np.nan, 1), ("v", 50, np.inf, 2), ("rho", 300, np.nan, 3), ("rho", 20, 1200.0, 4),
-             ("y", 10, 5.0, 5)]
+    cases = [
+        ("x", 137, np.nan, 1),
+        ("v", 50, np.inf, 2),
+        ("rho", 300, np.nan, 3),
+        ("rho", 20, 1200.0, 4),
+        ("y", 10, 5.0, 5),
+    ]
     for name, i, value, code in cases:
         arrays = dict(x=x.copy(), y=y.copy(), u=u.copy(), v=v.copy(), rho=rho.copy())
         arrays[name][i] = value

@@ -6,6 +6,7 @@ plane gives 0.57 dx at L/dx = 20).  The flow is therefore compared with the
 series solution for the channel between the first boundary layers,
 width L + dx; against the nominal width L the steady profile is ~12 % off.
 """
+
 import numpy as np
 import pytest
 
@@ -23,8 +24,14 @@ def series(y, t, width=L, terms=200):
     u = F / (2 * NU) * y * (width - y)
     for n in range(terms):
         m = 2 * n + 1
-        u -= (4 * F * width**2 / (NU * np.pi**3 * m**3) * np.sin(m * np.pi * y / width)
-              * np.exp(-m * m * np.pi**2 * NU * t / width**2))
+        u -= (
+            4
+            * F
+            * width**2
+            / (NU * np.pi**3 * m**3)
+            * np.sin(m * np.pi * y / width)
+            * np.exp(-m * m * np.pi**2 * NU * t / width**2)
+        )
     return u
 
 
@@ -37,20 +44,31 @@ def test_series_matches_the_shipped_profiles():
 def _deck(n_across):
     dx = L / n_across
     lx = 12 * dx
-    return validate({
-        "name": "poiseuille",
-        "particles": {"dx": dx, "h_over_dx": 1.3},
-        "fluid": [{"kind": "block", "x": [0.0, lx], "y": [0.0, L], "hydrostatic": False}],
-        "boundaries": {"layers": 3, "layout": "lattice",
-                       "walls": [{"kind": "polyline", "points": [[0.0, 0.0], [lx, 0.0]]},
-                                 {"kind": "polyline", "points": [[lx, L], [0.0, L]]}]},
-        "domain": {"x": [0.0, lx], "y": [-0.5 * L, 1.5 * L], "periodic_x": True},
-        "physics": {"gravity": [F, 0.0], "eos": {"v_max": UMAX, "coef": 10.0},
-                    "viscosity": {"kind": "laminar_sps", "nu0": NU, "sps": False},
-                    "xsph": {"epsilon": 0.0}, "density_filter": {"kind": "none"}},
-        "time": {"t_end": 1.0, "cfl": 0.2},
-        "output": {"every": 1.0, "enabled": False},
-    })
+    return validate(
+        {
+            "name": "poiseuille",
+            "particles": {"dx": dx, "h_over_dx": 1.3},
+            "fluid": [{"kind": "block", "x": [0.0, lx], "y": [0.0, L], "hydrostatic": False}],
+            "boundaries": {
+                "layers": 3,
+                "layout": "lattice",
+                "walls": [
+                    {"kind": "polyline", "points": [[0.0, 0.0], [lx, 0.0]]},
+                    {"kind": "polyline", "points": [[lx, L], [0.0, L]]},
+                ],
+            },
+            "domain": {"x": [0.0, lx], "y": [-0.5 * L, 1.5 * L], "periodic_x": True},
+            "physics": {
+                "gravity": [F, 0.0],
+                "eos": {"v_max": UMAX, "coef": 10.0},
+                "viscosity": {"kind": "laminar_sps", "nu0": NU, "sps": False},
+                "xsph": {"epsilon": 0.0},
+                "density_filter": {"kind": "none"},
+            },
+            "time": {"t_end": 1.0, "cfl": 0.2},
+            "output": {"every": 1.0, "enabled": False},
+        }
+    )
 
 
 @pytest.mark.slow
@@ -69,9 +87,9 @@ def test_startup_profile_within_2_percent(n_across):
             ym = np.array([y[rows == r].mean() for r in range(n_across)])
             um = np.array([u[rows == r].mean() for r in range(n_across)])
             dx = L / n_across
-            exact = series(ym + 0.5 * dx, solver.t, width=L + dx)   # no-slip on the first boundary layers
+            exact = series(ym + 0.5 * dx, solver.t, width=L + dx)  # no-slip on the first boundary layers
             errors[times.pop(0)] = np.sqrt(np.mean((um - exact) ** 2)) / UMAX
-            assert np.all(s.x >= 0) and np.all(s.x < 12 * L / n_across)   # wrapped into the period
+            assert np.all(s.x >= 0) and np.all(s.x < 12 * L / n_across)  # wrapped into the period
     print("L2 / u_max:", {k: round(float(v), 4) for k, v in errors.items()})
     assert max(errors.values()) < 0.02, errors
     assert errors[1.0] < 0.02

@@ -1,4 +1,5 @@
 """``wcsph render``: PNG snapshots of a run, nearest-frame choice, file naming, exit codes."""
+
 from pathlib import Path
 
 import matplotlib.image as mpimg
@@ -44,8 +45,23 @@ def test_cli_writes_a_png_of_the_requested_size(run_dir):
 
 
 def test_several_times_nearest_frames_and_one_file_each(run_dir, tmp_path):
-    r = wcsph("render", str(run_dir), "--time", "0.014", "--time", "0.016", "--time", "0.035",
-              "--field", "velocity", "--out", str(tmp_path / "snap.png"), "--size", "240", "120")
+    r = wcsph(
+        "render",
+        str(run_dir),
+        "--time",
+        "0.014",
+        "--time",
+        "0.016",
+        "--time",
+        "0.035",
+        "--field",
+        "velocity",
+        "--out",
+        str(tmp_path / "snap.png"),
+        "--size",
+        "240",
+        "120",
+    )
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert len(lines) == 3
@@ -61,8 +77,16 @@ def test_python_api_fluid_only_clim_and_folder_out(run_dir, tmp_path):
     from wcsph.tools.render import render_frames
 
     lines = []
-    paths = render_frames(run_dir, [0.0, 0.03, 0.03], field="density", fluid_only=True, out=tmp_path / "pics",
-                          clim=(995.0, 1010.0), size=(200, 100), log=lines.append)
+    paths = render_frames(
+        run_dir,
+        [0.0, 0.03, 0.03],
+        field="density",
+        fluid_only=True,
+        out=tmp_path / "pics",
+        clim=(995.0, 1010.0),
+        size=(200, 100),
+        log=lines.append,
+    )
     assert paths == [tmp_path / "pics" / "render_density_t0.png", tmp_path / "pics" / "render_density_t0.03.png"]
     assert all(p.is_file() for p in paths) and len(lines) == 2
     assert mpimg.imread(paths[0]).shape[:2] == (100, 200)
@@ -73,14 +97,23 @@ def test_window_draws_only_the_particles_inside(run_dir, tmp_path):
 
     full = render_frames(run_dir, [0.03], field="kind", out=tmp_path / "full.png", size=(300, 300))[0]
     # the left half of the column, walls left out: fewer colours than the whole tank with its walls
-    part = render_frames(run_dir, [0.03], field="kind", out=tmp_path / "part.png", size=(300, 300),
-                         fluid_only=True, window=(0.0, 0.02, 0.0, 0.05))[0]
+    part = render_frames(
+        run_dir,
+        [0.03],
+        field="kind",
+        out=tmp_path / "part.png",
+        size=(300, 300),
+        fluid_only=True,
+        window=(0.0, 0.02, 0.0, 0.05),
+    )[0]
     img_full, img_part = mpimg.imread(full)[..., :3], mpimg.imread(part)[..., :3]
     assert img_part.shape == img_full.shape
     assert not np.array_equal(img_full, img_part)
+
     # zoomed in on 2 cm, each particle covers more pixels: the share of non-background pixels grows
     def covered(img):
         return float(np.mean(np.any(img < 0.95, axis=-1)))
+
     assert covered(img_part) > covered(img_full)
 
 
@@ -108,15 +141,18 @@ def test_output_names():
     assert len({p.name for p in output_paths("r", "id", [0.1234561, 0.1234562])}) == 2
 
 
-@pytest.mark.parametrize("args, key", [
-    (["--time", "0.01"], "RUN_DIR"),  # a folder without particles.pvd (see below)
-    (["--time", "0.5"], "--time"),
-    (["--time", "-0.05"], "--time"),
-    (["--time", "0.01", "--field", "vorticity"], "--field"),
-    (["--time", "0.01", "--clim", "5", "1"], "--clim"),
-    (["--time", "0.01", "--window", "0.1", "0.0", "0", "0.1"], "--window"),
-    (["--time", "0.01", "--window", "5", "6", "5", "6"], "--window"),  # holds no particle: no blank picture
-])
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        (["--time", "0.01"], "RUN_DIR"),  # a folder without particles.pvd (see below)
+        (["--time", "0.5"], "--time"),
+        (["--time", "-0.05"], "--time"),
+        (["--time", "0.01", "--field", "vorticity"], "--field"),
+        (["--time", "0.01", "--clim", "5", "1"], "--clim"),
+        (["--time", "0.01", "--window", "0.1", "0.0", "0", "0.1"], "--window"),
+        (["--time", "0.01", "--window", "5", "6", "5", "6"], "--window"),  # holds no particle: no blank picture
+    ],
+)
 def test_errors_exit_2_naming_the_option(run_dir, tmp_path, args, key):
     target = tmp_path if key == "RUN_DIR" else run_dir
     before = sorted(p.name for p in target.iterdir())

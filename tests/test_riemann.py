@@ -1,5 +1,6 @@
 """Riemann-solver SPH (``physics/riemann.py``): its two dissipations against a NumPy twin written from the
 docstring's formulas, hydrostatic still water left alone, momentum conserved, and the deck's rules."""
+
 import numpy as np
 import pytest
 
@@ -29,14 +30,14 @@ def _twin(f, eta, hydro):
     c = C0 * (rho / RHO0) ** ((GAMMA - 1) / 2)
     dx, dy, r, mask = twins.pairs(x, y, 2 * H)
     rs = np.where(mask, r, 1.0)
-    F = np.where(mask, twins.kernel_dWdr("cubic_spline", rs, H) / rs, 0.0)       # grad_a W_ab = F r_ab
+    F = np.where(mask, twins.kernel_dWdr("cubic_spline", rs, H) / rs, 0.0)  # grad_a W_ab = F r_ab
     ra, rb = rho[:, None], rho[None, :]
     rc = 0.5 * (ra + rb) * 0.5 * (c[:, None] + c[None, :])
     fluid = kind == 0
     both = fluid[:, None] & fluid[None, :]
     dp = p[:, None] - p[None, :] - hydro * G * dy
     drho = np.sum(np.where(both, ra / rb * m[None, :] * F * rs * dp / rc, 0.0), 1)
-    ul_ur = -((u[:, None] - u[None, :]) * dx + (v[:, None] - v[None, :]) * dy) / rs       # U_L - U_R
+    ul_ur = -((u[:, None] - u[None, :]) * dx + (v[:, None] - v[None, :]) * dy) / rs  # U_L - U_R
     cm = 0.5 * (c[:, None] + c[None, :])
     beta = np.minimum(eta * np.maximum(ul_ur, 0.0) / cm, 1.0)
     pi = np.where(mask & fluid[:, None], beta * rc * np.maximum(ul_ur, 0.0) / (ra * rb), 0.0)
@@ -55,12 +56,12 @@ def test_riemann_matches_its_twin(eta, hydro):
     f, ns = _cloud(11)
     on, off = _rates(f, ns, True, eta, hydro), _rates(f, ns, False)
     want_rho, want_ax, want_ay = _twin(f, eta, hydro)
-    assert all(np.isfinite(on[k]).all() for k in ("ax", "ay", "drho", "xu", "xv", "vsig"))   # every output written
+    assert all(np.isfinite(on[k]).all() for k in ("ax", "ay", "drho", "xu", "xv", "vsig"))  # every output written
     for key, want in (("drho", want_rho), ("ax", want_ax), ("ay", want_ay)):
         got = on[key] - off[key]
         scale = np.abs(want).max()
         if key != "drho" and eta == 0.0:
-            assert np.abs(got).max() == 0.0          # no momentum dissipation without the limiter's eta
+            assert np.abs(got).max() == 0.0  # no momentum dissipation without the limiter's eta
             continue
         assert scale > 0
         assert np.abs(got - want).max() < 1e-9 * scale, key
@@ -70,35 +71,51 @@ def test_hydrostatic_still_water_is_left_alone_and_momentum_is_conserved():
     x, y, ns = _lattice(n=18)
     depth = y.max() + 0.5 * DX
     rho = density_from_pressure(RHO0 * -G * (depth - y), RHO0, tait_B(C0, RHO0, GAMMA), GAMMA)
-    f = dict(x=x, y=y, u=np.zeros_like(x), v=np.zeros_like(x), rho=rho, m=RHO0 * DX * DX * np.ones_like(x),
-             kind=np.zeros(x.size, np.int8))
+    f = dict(
+        x=x,
+        y=y,
+        u=np.zeros_like(x),
+        v=np.zeros_like(x),
+        rho=rho,
+        m=RHO0 * DX * DX * np.ones_like(x),
+        kind=np.zeros(x.size, np.int8),
+    )
     rest = _rates(f, ns, True)["drho"]
     sag = _rates(f, ns, True, hydro=0.0)["drho"]
-    assert np.abs(rest).max() < 1e-9 * np.abs(sag).max()     # the hydrostatic pressure difference is taken out
-    assert np.abs(sag).max() > 1e-3                          # and without that, still water would not rest
+    assert np.abs(rest).max() < 1e-9 * np.abs(sag).max()  # the hydrostatic pressure difference is taken out
+    assert np.abs(sag).max() > 1e-3  # and without that, still water would not rest
     rng = np.random.default_rng(3)
     f["u"], f["v"] = rng.normal(0, 0.3, x.size), rng.normal(0, 0.3, x.size)
     on, off = _rates(f, ns, True), _rates(f, ns, False)
     fx, fy = f["m"] * (on["ax"] - off["ax"]), f["m"] * (on["ay"] - off["ay"])
     assert np.abs(fx).max() > 0
     assert abs(fx.sum()) < 1e-10 * np.abs(fx).sum() and abs(fy.sum()) < 1e-10 * np.abs(fy).sum()
-    power = np.sum(f["u"] * fx + f["v"] * fy)               # the momentum part only dissipates kinetic energy
+    power = np.sum(f["u"] * fx + f["v"] * fy)  # the momentum part only dissipates kinetic energy
     assert power < 0
 
 
-RIEMANN = ['physics.riemann.kind="acoustic"', 'physics.viscosity={kind="none"}',
-           'time.integrator="predictor_corrector"']
+RIEMANN = [
+    'physics.riemann.kind="acoustic"',
+    'physics.viscosity={kind="none"}',
+    'time.integrator="predictor_corrector"',
+]
 
 
 def test_a_deck_picks_it():
-    scene = build(load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", *RIEMANN,
-                                                                  "physics.riemann.limiter=5.0"]))
+    scene = build(
+        load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", *RIEMANN, "physics.riemann.limiter=5.0"])
+    )
     assert scene.terms.riemann and scene.params.riemann_eta == 5.0 and scene.params.riemann_hydro == 1000.0
 
 
-@pytest.mark.parametrize("bad, key", [('physics.viscosity={kind="artificial"}', "physics.viscosity.kind"),
-                                      ('physics.density_diffusion.kind="molteni"', "physics.density_diffusion.kind"),
-                                      ('time.integrator="verlet"', "time.integrator")])
+@pytest.mark.parametrize(
+    "bad, key",
+    [
+        ('physics.viscosity={kind="artificial"}', "physics.viscosity.kind"),
+        ('physics.density_diffusion.kind="molteni"', "physics.density_diffusion.kind"),
+        ('time.integrator="verlet"', "time.integrator"),
+    ],
+)
 def test_what_it_replaces_or_cannot_run_with_is_refused(bad, key):
     with pytest.raises(DeckError, match=key):
         build(load_deck("decks/dam_break_martin_moyce.toml", ["particles.dx=0.0057", *RIEMANN, bad]))
@@ -114,8 +131,15 @@ def test_verlet_with_delta_sph_is_refused_and_the_predictor_corrector_runs_it(ki
     with pytest.raises(DeckError, match="time.integrator"):
         build(load_deck("decks/dam_break_martin_moyce.toml", [*sets, 'time.integrator="verlet"']))
     from wcsph.engine.solver import Solver
-    solver = Solver(build(load_deck("decks/dam_break_martin_moyce.toml",
-                                    [*sets, 'time.integrator="predictor_corrector"', "output.enabled=false"])))
+
+    solver = Solver(
+        build(
+            load_deck(
+                "decks/dam_break_martin_moyce.toml",
+                [*sets, 'time.integrator="predictor_corrector"', "output.enabled=false"],
+            )
+        )
+    )
     while solver.step_no < 150:
         solver.step()
     fl = solver.state.kind == 0

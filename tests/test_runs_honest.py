@@ -2,6 +2,7 @@
 
 Two runs at once and a lock held by another process are real processes; the rest runs ``wcsph`` in this process
 (``tests/cli_call.py``)."""
+
 import json
 import subprocess
 import sys
@@ -20,8 +21,9 @@ SMALL = ["--set", "particles.dx=0.0057", "--set", "time.t_end=0.03", "--set", "o
 def _together(out, env, extra=()):
     """Two `wcsph run` into ``out`` started at the same moment: [(returncode, stderr, seconds)]."""
     cmd = [*WCSPH, "run", DAM, *SMALL, *extra, "--out", str(out), "--progress", "plain"]
-    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-             for _ in range(2)]
+    procs = [
+        subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env) for _ in range(2)
+    ]
     t0 = time.perf_counter()
     ended = {}
     while len(ended) < 2 and time.perf_counter() - t0 < 600:
@@ -37,7 +39,7 @@ def _one_run_in(out):
     assert info["status"] == "done"
     rows = [line for line in (out / "surge_front.csv").read_text().splitlines() if line[:1].isdigit()]
     t = [float(r.split(",")[0]) for r in rows]
-    assert t == sorted(t) and len(set(t)) == len(t)            # one run's rows, not two interleaved
+    assert t == sorted(t) and len(set(t)) == len(t)  # one run's rows, not two interleaved
     assert len(list(out.glob("particles_*.vtu"))) == info["frames"] == 4
     assert not (out / ".wcsph.lock").exists()
 
@@ -55,7 +57,7 @@ def test_two_runs_started_together_into_one_folder_one_runs_one_exits_2(tmp_path
     out = tmp_path / "run"
     loser = _winner_and_loser(_together(out, env_threads(1)))
     _one_run_in(out)
-    assert "kernels" not in loser[1]                             # it stopped before compiling
+    assert "kernels" not in loser[1]  # it stopped before compiling
 
 
 @pytest.mark.slow
@@ -65,7 +67,7 @@ def test_two_runs_started_together_with_a_cold_cache(tmp_path):
     res = _together(out, env)
     loser = _winner_and_loser(res)
     winner = next(r for r in res if r[0] == 0)
-    assert "compiled" in winner[1]                              # the window is the whole compile
+    assert "compiled" in winner[1]  # the window is the whole compile
     assert loser[2] < winner[2]
     _one_run_in(out)
 
@@ -76,8 +78,9 @@ def _hold(folder):
         "import sys, time; from wcsph.driver import runlock; runlock.acquire(sys.argv[1]); print('held', flush=True); "
         "time.sleep(120)"
     )
-    p = subprocess.Popen([sys.executable, "-c", code, str(folder)], stdout=subprocess.PIPE, text=True,
-                         env=env_threads(1))
+    p = subprocess.Popen(
+        [sys.executable, "-c", code, str(folder)], stdout=subprocess.PIPE, text=True, env=env_threads(1)
+    )
     assert p.stdout.readline().strip() == "held"
     return p
 
@@ -97,14 +100,17 @@ def test_a_run_resume_or_sweep_point_into_a_held_folder_exits_2_at_once_naming_t
             r = wcsph("run", DAM, *SMALL, *args)
             assert r.returncode == 2 and f"pid {holder.pid}" in r.stderr, r.stderr
             assert time.perf_counter() - t0 < 30
-        row = run_point({"folder": str(out), "sets": SMALL[1::2], "label": "p", "overrides": {}}, DAM,
-                        {"numba_threads": 1, "compare": False})
+        row = run_point(
+            {"folder": str(out), "sets": SMALL[1::2], "label": "p", "overrides": {}},
+            DAM,
+            {"numba_threads": 1, "compare": False},
+        )
         assert row["status"] == "bad_deck" and f"pid {holder.pid}" in row["message"], row
     finally:
         holder.kill()
         holder.wait()
     after = {p.name: p.read_bytes() for p in out.iterdir() if p.name not in (".wcsph.lock", "point.json")}
-    assert after == before                                       # --force deleted nothing, nothing written
+    assert after == before  # --force deleted nothing, nothing written
 
 
 def test_a_second_sweep_into_a_held_sweep_folder_exits_2(tmp_path):
@@ -118,7 +124,7 @@ def test_a_second_sweep_into_a_held_sweep_folder_exits_2(tmp_path):
     finally:
         holder.kill()
         holder.wait()
-    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".wcsph.lock"]   # no table, no points
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".wcsph.lock"]  # no table, no points
 
 
 def test_a_stale_lock_of_a_dead_process_is_taken_over(tmp_path):
@@ -205,12 +211,14 @@ def test_a_truncated_checkpoint_is_named(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("address,fragment", [("not a url::", "not a scheduler address"),
-                                              ("tcp://127.0.0.1:1", "cannot connect to a Dask scheduler")])
+@pytest.mark.parametrize(
+    "address,fragment",
+    [("not a url::", "not a scheduler address"), ("tcp://127.0.0.1:1", "cannot connect to a Dask scheduler")],
+)
 def test_a_bad_scheduler_exits_2_naming_it(tmp_path, monkeypatch, address, fragment):
     from wcsph.tools.sweep import execute
 
-    monkeypatch.setattr(execute, "CONNECT_S", 1)   # in this process: wait 1 s for the closed port, not 10
+    monkeypatch.setattr(execute, "CONNECT_S", 1)  # in this process: wait 1 s for the closed port, not 10
     sweep = tmp_path / "s.toml"
     sweep.write_text(f'name = "s"\ndeck = "{DAM}"\n[grid]\n"particles.dx" = [0.0057]\n')
     r = wcsph("sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", address)
@@ -231,7 +239,7 @@ def test_a_run_failing_at_step_1_writes_one_frame_at_t_0(tmp_path):
     assert r.returncode == 3 and "at step 1," in r.stderr, r.stderr
     times = [float(e.get("timestep")) for e in ET.parse(tmp_path / "f" / "particles.pvd").iter("DataSet")]
     assert times == [0.0] and len(list((tmp_path / "f").glob("particles_*.vtu"))) == 1
-    assert 'checks.out_of_band = "remove"' in r.stderr     # fluid at rest: c0 is not the cause
+    assert 'checks.out_of_band = "remove"' in r.stderr  # fluid at rest: c0 is not the cause
 
 
 def test_too_low_a_sound_speed_is_named_as_the_cause(tmp_path):

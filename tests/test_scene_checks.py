@@ -3,6 +3,7 @@
 Geometry (overlaps, fluid in or against walls), the wet-bed deck, the stacked hydrostatic start, gauges
 where the user put them, bounded schedules, physical ranges, gauges by name, inline-table overrides.
 """
+
 import copy
 import glob
 import math
@@ -46,8 +47,9 @@ def _closest(x, y, r, bx=None, by=None):
 def _clean(s, dx):
     """No fluid pair and no fluid-wall pair closer than dx/2."""
     f = s.kind == 0
-    return _closest(s.x[f], s.y[f], 0.5 * dx) == np.inf and \
-        _closest(s.x[f], s.y[f], 0.5 * dx, s.x[~f], s.y[~f]) == np.inf
+    return (
+        _closest(s.x[f], s.y[f], 0.5 * dx) == np.inf and _closest(s.x[f], s.y[f], 0.5 * dx, s.x[~f], s.y[~f]) == np.inf
+    )
 
 
 # --- the wet-bed deck ------------------------------------------------------------------------------------
@@ -55,12 +57,12 @@ def test_wet_bed_deck_has_no_coincident_particles_and_the_wetted_mass():
     deck = load_deck(WET)
     s = build(deck, DECKS).state
     dx, f = deck.particles.dx, s.kind == 0
-    assert _clean(s, dx)                                      # no pair closer than dx/2
-    assert _closest(s.x[f], s.y[f], 1.01 * dx) == pytest.approx(dx)   # a lattice of dx
+    assert _clean(s, dx)  # no pair closer than dx/2
+    assert _closest(s.x[f], s.y[f], 1.01 * dx) == pytest.approx(dx)  # a lattice of dx
     still, column = deck.fluid
     area = (still.x[1] - still.x[0]) * still.level + (column.x[1] - column.x[0]) * (column.y[1] - column.y[0])
     assert abs(s.m[f].sum() / (deck.particles.rho0 * area) - 1) < 0.005
-    assert f.sum() == round(area / dx ** 2)                   # every lattice cell once
+    assert f.sum() == round(area / dx**2)  # every lattice cell once
 
 
 def test_wet_bed_still_water_under_the_column_carries_its_weight():
@@ -95,15 +97,17 @@ def test_two_identical_blocks_are_refused():
 
 def test_blocks_that_touch_are_accepted_and_stacked():
     data = read_toml(MM)
-    data["fluid"] = [{"kind": "block", "x": [0.0, 0.057], "y": [0.0, 0.057]},
-                     {"kind": "block", "x": [0.0, 0.057], "y": [0.057, 0.114]}]
+    data["fluid"] = [
+        {"kind": "block", "x": [0.0, 0.057], "y": [0.0, 0.057]},
+        {"kind": "block", "x": [0.0, 0.057], "y": [0.057, 0.114]},
+    ]
     one = build(load_deck(MM)).state
     two = build(validate(data)).state
     f1, f2 = one.kind == 0, two.kind == 0
     order1 = np.lexsort((one.x[f1], one.y[f1]))
     order2 = np.lexsort((two.x[f2], two.y[f2]))
     assert np.allclose(one.x[f1][order1], two.x[f2][order2]) and np.allclose(one.y[f1][order1], two.y[f2][order2])
-    assert np.allclose(one.rho[f1][order1], two.rho[f2][order2], rtol=1e-12)   # one column, two blocks
+    assert np.allclose(one.rho[f1][order1], two.rho[f2][order2], rtol=1e-12)  # one column, two blocks
 
 
 def test_a_polyline_through_the_water_is_refused_naming_the_wall_and_the_point():
@@ -126,7 +130,7 @@ def test_water_inside_a_solid_obstacle_is_refused():
 
 def test_fluid_within_half_dx_of_a_wall_particle_is_refused():
     data = read_toml(MM)
-    x = 0.057 - 0.3 * 0.00285   # on the fluid side of the line, 0.2 dx from it: 0.45 dx from its first layer
+    x = 0.057 - 0.3 * 0.00285  # on the fluid side of the line, 0.2 dx from it: 0.45 dx from its first layer
     data["boundaries"]["walls"].append({"kind": "polyline", "points": [[x, 0.02], [x, 0.1]]})
     with pytest.raises(DeckError) as e:
         build(validate(data))
@@ -171,13 +175,16 @@ def _gauge(data, **g):
     return data
 
 
-@pytest.mark.parametrize("gauge,key,fragment", [
-    ({"kind": "probe", "name": "p", "x": 5.0, "y": 5.0}, "gauges[1]", "a probe must lie inside the domain"),
-    ({"kind": "elevation", "name": "e", "x": -3.0, "level": 0.05}, "gauges[1].x", "inside the domain"),
-    ({"kind": "probe", "name": "p", "x": -0.01, "y": 0.05}, "gauges[1]", "behind boundaries.walls[0]"),
-    ({"kind": "runup", "x_from": 9.0, "level": 0.05}, "gauges[1].x_from", "inside the domain"),
-    ({"kind": "crest", "x": [2.0, 3.0], "level": 0.05}, "gauges[1].x", "overlap the domain"),
-])
+@pytest.mark.parametrize(
+    "gauge,key,fragment",
+    [
+        ({"kind": "probe", "name": "p", "x": 5.0, "y": 5.0}, "gauges[1]", "a probe must lie inside the domain"),
+        ({"kind": "elevation", "name": "e", "x": -3.0, "level": 0.05}, "gauges[1].x", "inside the domain"),
+        ({"kind": "probe", "name": "p", "x": -0.01, "y": 0.05}, "gauges[1]", "behind boundaries.walls[0]"),
+        ({"kind": "runup", "x_from": 9.0, "level": 0.05}, "gauges[1].x_from", "inside the domain"),
+        ({"kind": "crest", "x": [2.0, 3.0], "level": 0.05}, "gauges[1].x", "overlap the domain"),
+    ],
+)
 def test_gauges_outside_the_domain_or_in_a_wall_are_refused(gauge, key, fragment):
     with pytest.raises(DeckError) as e:
         build(validate(_gauge(read_toml(MM), **gauge)))
@@ -187,7 +194,7 @@ def test_gauges_outside_the_domain_or_in_a_wall_are_refused(gauge, key, fragment
 def test_a_probe_is_sampled_where_it_is_put_with_its_support(tmp_path):
     from wcsph.driver.gauges import make_gauges
 
-    data = _gauge(read_toml(MM), kind="probe", name="wall", x=0.0, y=0.01)     # on the left wall's face
+    data = _gauge(read_toml(MM), kind="probe", name="wall", x=0.0, y=0.01)  # on the left wall's face
     _gauge(data, kind="probe", name="inside", x=0.02, y=0.03)
     _gauge(data, kind="probe", name="dry", x=0.2, y=0.15)
     deck = validate(data)
@@ -204,50 +211,60 @@ def test_a_probe_is_sampled_where_it_is_put_with_its_support(tmp_path):
         assert lines[2] == "t,p,u,v,support" and "support = kernel sum" in lines[0]
         assert f"within the kernel's support 2h = {2 * sc.derived.h:.6g} m" in lines[0]
         rows[name] = [float(v) for v in lines[-1].split(",")]
-    assert gauges["wall"].gauge.x == 0.0 and gauges["wall"].gauge.y == 0.01   # not moved
-    assert 0.3 < rows["wall"][4] < 0.7 and rows["wall"][1] > 0                # half a kernel of fluid, pressure
+    assert gauges["wall"].gauge.x == 0.0 and gauges["wall"].gauge.y == 0.01  # not moved
+    assert 0.3 < rows["wall"][4] < 0.7 and rows["wall"][1] > 0  # half a kernel of fluid, pressure
     assert 0.9 < rows["inside"][4] < 1.1
     assert math.isnan(rows["dry"][1]) and rows["dry"][4] == 0.0
 
 
 # --- bounded work and physical ranges ---------------------------------------------------------------------
-@pytest.mark.parametrize("sets,key,fragment", [
-    (["gauges[0].every=1e-300"], "gauges[0].every", "a tenth of the first time step"),
-    (["output.every=1e-12"], "output.every", "a tenth of the first time step"),
-    (["time.t_end=100.0", "output.every=5e-4"], "output.every", "at most 100,000"),
-    (["time.t_end=1000.0", "output.every=1.0", "gauges[0].every=5e-5"], "gauges[0].every", "at most 10,000,000"),
-    (["physics.eos.v_max=0.01"], "physics.eos.v_max", "below the fall speed"),
-    (["physics.eos.v_max=1e-300"], "physics.eos.v_max", "must be finite and positive"),
-    (["physics.eos.v_max=1e300"], "physics.eos.v_max", "B = inf"),
-    (["particles.rho0=1e300"], "particles.rho0", "must lie in [1, 100000]"),
-    (["physics.gravity=[0.0, -1e6]"], "physics.gravity", "must be at most 10000"),
-])
+@pytest.mark.parametrize(
+    "sets,key,fragment",
+    [
+        (["gauges[0].every=1e-300"], "gauges[0].every", "a tenth of the first time step"),
+        (["output.every=1e-12"], "output.every", "a tenth of the first time step"),
+        (["time.t_end=100.0", "output.every=5e-4"], "output.every", "at most 100,000"),
+        (["time.t_end=1000.0", "output.every=1.0", "gauges[0].every=5e-5"], "gauges[0].every", "at most 10,000,000"),
+        (["physics.eos.v_max=0.01"], "physics.eos.v_max", "below the fall speed"),
+        (["physics.eos.v_max=1e-300"], "physics.eos.v_max", "must be finite and positive"),
+        (["physics.eos.v_max=1e300"], "physics.eos.v_max", "B = inf"),
+        (["particles.rho0=1e300"], "particles.rho0", "must lie in [1, 100000]"),
+        (["physics.gravity=[0.0, -1e6]"], "physics.gravity", "must be at most 10000"),
+    ],
+)
 def test_unbounded_or_unphysical_set_ups_are_refused_before_allocation(sets, key, fragment, monkeypatch):
     import wcsph.scene.build as scene
 
     monkeypatch.setattr(scene.geometry, "block_points", lambda *a: pytest.fail("particles were made"))
     with pytest.raises(DeckError) as e:
         build(load_deck(MM, sets))
-    assert any(line.startswith(key) for line in e.value.render().splitlines()) and fragment in e.value.render(), \
+    assert any(line.startswith(key) for line in e.value.render().splitlines()) and fragment in e.value.render(), (
         e.value.render()
+    )
 
 
-@pytest.mark.parametrize("sets,fragment", [
-    (["physics.eos.v_max=0.5"], "physics.eos.v_max = 0.5: c0 = 5 m/s is below 10 sqrt(g H)"),
-    (["particles.rho0=13.0"], "particles.rho0 = 13 kg/m^3 is not a liquid's density"),
-    (["gauges[0].every=2e-5"], "is below the first time step"),
-])
+@pytest.mark.parametrize(
+    "sets,fragment",
+    [
+        (["physics.eos.v_max=0.5"], "physics.eos.v_max = 0.5: c0 = 5 m/s is below 10 sqrt(g H)"),
+        (["particles.rho0=13.0"], "particles.rho0 = 13 kg/m^3 is not a liquid's density"),
+        (["gauges[0].every=2e-5"], "is below the first time step"),
+    ],
+)
 def test_doubtful_set_ups_warn_naming_the_key(sets, fragment):
     assert any(fragment in w for w in build(load_deck(MM, sets)).warnings)
 
 
-@pytest.mark.parametrize("deck,sets,key", [
-    ("flap_waves.toml", ["wavemaker.period=1e300"], "wavemaker.period"),
-    ("flap_waves.toml", ["wavemaker.depth=1e300"], "wavemaker.depth"),
-    ("flap_waves.toml", ["wavemaker.height=1e300"], "wavemaker.height"),
-    ("solitary_piston.toml", ["wavemaker.height=1e300"], "wavemaker.height"),
-    ("solitary_piston.toml", ["wavemaker.depth=1e300"], "wavemaker.depth"),
-])
+@pytest.mark.parametrize(
+    "deck,sets,key",
+    [
+        ("flap_waves.toml", ["wavemaker.period=1e300"], "wavemaker.period"),
+        ("flap_waves.toml", ["wavemaker.depth=1e300"], "wavemaker.depth"),
+        ("flap_waves.toml", ["wavemaker.height=1e300"], "wavemaker.height"),
+        ("solitary_piston.toml", ["wavemaker.height=1e300"], "wavemaker.height"),
+        ("solitary_piston.toml", ["wavemaker.depth=1e300"], "wavemaker.depth"),
+    ],
+)
 def test_wavemaker_extremes_end_with_a_deck_error_naming_the_key(deck, sets, key):
     with pytest.raises(DeckError) as e:
         build(load_deck(DECKS / deck, sets), DECKS)
@@ -266,11 +283,11 @@ def test_gauges_are_addressable_by_name():
 
 def test_an_inline_table_sets_its_keys_and_keeps_the_others():
     base = load_deck(MM)
-    deck = load_deck(MM, ['physics={viscosity={alpha=0.1}}'])
+    deck = load_deck(MM, ["physics={viscosity={alpha=0.1}}"])
     assert deck.physics.viscosity.alpha == 0.1 and deck.physics.viscosity.eta2 == base.physics.viscosity.eta2
     assert deck.physics.xsph == base.physics.xsph and deck.physics.density_filter == base.physics.density_filter
     assert deck.physics.eos == base.physics.eos
-    switched = load_deck(MM, ['physics.viscosity={kind = "none"}'])   # a new kind: the table is replaced
+    switched = load_deck(MM, ['physics.viscosity={kind = "none"}'])  # a new kind: the table is replaced
     assert switched.physics.viscosity.kind == "none"
 
 

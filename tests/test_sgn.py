@@ -1,4 +1,5 @@
 """The SGN reference (wcsph/tools/validation/sgn.py): its exact solitary wave, mass, and the shoaling limits."""
+
 import numpy as np
 import pytest
 
@@ -45,7 +46,7 @@ def test_beach_crest_is_grid_converged_and_small_waves_follow_greens_law():
     def green_ratio(A, depth_frac):
         x, H = crest_along_slope(A * h0, h0, s, toe, dx=0.01)
         xp = toe + (1 - depth_frac) * h0 / s
-        return np.interp(xp, x, H) / (np.interp(toe, x, H) * depth_frac ** -0.25)
+        return np.interp(xp, x, H) / (np.interp(toe, x, H) * depth_frac**-0.25)
 
     assert green_ratio(0.02, 0.5) == pytest.approx(1.0, abs=0.01)
     assert 0.88 < green_ratio(0.4, 0.5) < 0.95

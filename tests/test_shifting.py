@@ -1,4 +1,5 @@
 """Particle shifting (wcsph/engine/physics/shifting.py): the kernel against its NumPy twin, and what it must do."""
+
 import numpy as np
 import pytest
 
@@ -18,9 +19,27 @@ def _search(f):
 def _shift(f, ns, kernel="cubic_spline", coef=2.0, dt=1e-3, threshold=1.5, cap=0.1):
     n = len(f["x"])
     sx, sy = np.full(n, np.nan), np.full(n, np.nan)
-    biggest = shift_vectors(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], ns.nbr, ns.nn, H,
-                            KERNELS[kernel], 0.0, coef, dt, threshold, cap, sx, sy,
-                            *(np.full(n, np.nan) for _ in range(6)))
+    biggest = shift_vectors(
+        f["x"],
+        f["y"],
+        f["u"],
+        f["v"],
+        f["rho"],
+        f["m"],
+        f["kind"],
+        ns.nbr,
+        ns.nn,
+        H,
+        KERNELS[kernel],
+        0.0,
+        coef,
+        dt,
+        threshold,
+        cap,
+        sx,
+        sy,
+        *(np.full(n, np.nan) for _ in range(6)),
+    )
     return np.stack([sx, sy], axis=1), biggest
 
 
@@ -30,14 +49,15 @@ def test_shift_matches_twin(kernel, cap):
     """Walls below, a free surface above, a jittered interior: every branch of the kernel."""
     f, ns = _search(perturbed_lattice(n=14, dx=DX, seed=3, jitter=0.25))
     got, biggest = _shift(f, ns, kernel, cap=cap)
-    want = twins.shift_vectors(f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], H, kernel, 2.0, 1e-3,
-                               1.5, cap)
+    want = twins.shift_vectors(
+        f["x"], f["y"], f["u"], f["v"], f["rho"], f["m"], f["kind"], H, kernel, 2.0, 1e-3, 1.5, cap
+    )
     assert np.abs(want).max() > 0
     assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
     assert biggest == pytest.approx(np.hypot(*want.T).max(), rel=1e-12)
     assert np.all(got[f["kind"] != 0] == 0.0)
     if cap < 0.01:
-        assert np.isclose(np.hypot(*got.T).max(), cap * H)       # the cap binds
+        assert np.isclose(np.hypot(*got.T).max(), cap * H)  # the cap binds
 
 
 def _tank(n=16, jitter=0.0, seed=0):
@@ -63,11 +83,11 @@ def test_uniform_lattice_shifts_nowhere_normal_to_bed_or_surface():
     fluid = f["kind"] == 0
     bed = fluid & (f["y"] < 2.5 * DX)
     top = fluid & (f["y"] > 15 * DX)
-    assert np.abs(s[bed | top, 1]).max() < 1e-12 * DX       # not into the bed, not out of the surface
+    assert np.abs(s[bed | top, 1]).max() < 1e-12 * DX  # not into the bed, not out of the surface
     inner = fluid & (f["x"] > 3 * DX) & (f["x"] < 13 * DX) & (f["y"] < 13 * DX)
-    assert np.abs(s[inner]).max() < 1e-12 * DX              # nothing at all away from the block's edges
+    assert np.abs(s[inner]).max() < 1e-12 * DX  # nothing at all away from the block's edges
     below = fluid & (f["y"] > 12 * DX) & (f["y"] < 15 * DX) & (f["x"] > 3 * DX) & (f["x"] < 13 * DX)
-    assert np.abs(s[below]).max() < 1e-12 * DX               # the rows below the surface (div r above the
+    assert np.abs(s[below]).max() < 1e-12 * DX  # the rows below the surface (div r above the
     # threshold, within 2h of it) see its deficit but must not drift up into it: see physics/shifting.py
 
 
@@ -80,14 +100,15 @@ def test_shifting_evens_out_a_disordered_block():
     ids = np.flatnonzero(inner)
 
     def spread():
-        c = twins.kernel_W("cubic_spline", np.hypot(f["x"][ids, None] - f["x"][None, :],
-                                                   f["y"][ids, None] - f["y"][None, :]), H) @ (f["m"] / f["rho"])
+        c = twins.kernel_W(
+            "cubic_spline", np.hypot(f["x"][ids, None] - f["x"][None, :], f["y"][ids, None] - f["y"][None, :]), H
+        ) @ (f["m"] / f["rho"])
         return np.std(c)
 
     before = spread()
     y_lo, y_hi = f["y"][fluid].min(), f["y"][fluid].max()
     for _ in range(40):
-        s, _ = _shift(f, ns, dt=5e-3)                      # D = 2 h |u| dt = 0.01 h per step
+        s, _ = _shift(f, ns, dt=5e-3)  # D = 2 h |u| dt = 0.01 h per step
         f["x"] += s[:, 0]
         f["y"] += s[:, 1]
         ns.build(f["x"], f["y"])

@@ -4,6 +4,7 @@ The RHS pass reads the carried stress tau/rho^2 and writes the one of this
 evaluation (``physics/sps.py``): ``_strain`` calls it once on zero carried stress
 and takes what it wrote; ``_full_rates`` calls it with the twin's stress carried.
 """
+
 import numpy as np
 import pytest
 
@@ -50,8 +51,10 @@ def _call_rates(x, y, u, v, rho, m, kind, ns, nu0, use_sps, tau_in, kernel="cubi
     terms = Terms(kernel=kernel, viscosity="laminar", sps=use_sps, xsph=False)
     prm = params(H, kernel, c0=C0, nu0=nu0, cs_delta2=CSD2, ci_delta2=CID2)
     out = call_rates(f, ns, terms, prm, txx=tau_in[0], txy=tau_in[1], tyy=tau_in[2])
-    return ([out[k] for k in ("ax", "ay", "drho", "xu", "xv", "vsig")],
-            [out[k] for k in ("txx_new", "txy_new", "tyy_new", "nu_t")])
+    return (
+        [out[k] for k in ("ax", "ay", "drho", "xu", "xv", "vsig")],
+        [out[k] for k in ("txx_new", "txy_new", "tyy_new", "nu_t")],
+    )
 
 
 def _strain(x, y, u, v, rho, m, kind, ns, kernel="cubic_spline"):

@@ -1,4 +1,5 @@
 """The kernel free surface (wcsph/engine/surface.py) against a NumPy twin, lattices and the gauges that use it."""
+
 import numpy as np
 import pytest
 
@@ -54,10 +55,10 @@ def test_surface_matches_numpy_twin_on_a_disordered_cloud(kernel):
 def test_dry_columns_are_nan_and_a_one_row_film_is_about_dx_thick():
     x, y, vol, kind = _block(0.2)
     k = KERNELS["cubic_spline"]
-    assert np.isnan(column_surface(x, y, vol, kind, 2.0, H, k))          # no fluid within 2h
-    xs, ys, vs, ks = _block(4 * DX, width=0.3, dx=4 * DX)                  # droplets 4 dx apart
-    assert np.isnan(column_surface(xs, ys, vs / 16, ks, 0.15, H, k))     # never half full
-    xf, yf, vf, kf = _block(DX, width=0.3)                                # one row of particles
+    assert np.isnan(column_surface(x, y, vol, kind, 2.0, H, k))  # no fluid within 2h
+    xs, ys, vs, ks = _block(4 * DX, width=0.3, dx=4 * DX)  # droplets 4 dx apart
+    assert np.isnan(column_surface(xs, ys, vs / 16, ks, 0.15, H, k))  # never half full
+    xf, yf, vf, kf = _block(DX, width=0.3)  # one row of particles
     assert 0.5 * DX < column_surface(xf, yf, vf, kf, 0.15, H, k) < 1.5 * DX
 
 
@@ -128,7 +129,7 @@ def test_mass_depth_matches_numpy_twin_and_reads_a_lattice_depth():
         fl = (kind == 0) & (q < 1)
         twin = np.sum(m[fl] / 1000.0 * 1.25 * (1 - q[fl]) ** 3 * (1 + 3 * q[fl])) / w
         assert mass_depth(x, kind, m, xp, w, 1000.0) == pytest.approx(twin, rel=1e-12)
-    assert np.isnan(mass_depth(x, kind, m, 5.0, w, 1000.0))                    # no fluid within w
+    assert np.isnan(mass_depth(x, kind, m, 5.0, w, 1000.0))  # no fluid within w
     x, y, vol, kind = _block(0.2)
     for xp in np.linspace(0.1, 0.5, 9):
         assert abs(mass_depth(x, kind, 1000.0 * vol, xp, w, 1000.0) - 0.2) < 0.01 * DX
@@ -151,11 +152,16 @@ def test_mass_gauge_follows_the_column_mass_not_the_surface_layer():
     assert abs(mass.sample(0.0, state)[1]) < 0.01 * DX
     assert mass.describe.endswith("surface = mass")
     row = np.abs(y - y.max()) < 1e-12
-    more = SimpleNamespace(x=np.r_[x, x[row]], y=np.r_[y, y[row] + DX], kind=np.r_[kind, kind[row]],
-                           m=np.r_[state.m, state.m[row]], rho=np.r_[rho, rho[row]])
+    more = SimpleNamespace(
+        x=np.r_[x, x[row]],
+        y=np.r_[y, y[row] + DX],
+        kind=np.r_[kind, kind[row]],
+        m=np.r_[state.m, state.m[row]],
+        rho=np.r_[rho, rho[row]],
+    )
     assert mass.sample(0.0, more)[1] == pytest.approx(DX, abs=1e-3 * DX)
     crowd = y.copy()
-    crowd[row] -= 0.4 * DX                                                     # the top row sinks towards the next
+    crowd[row] -= 0.4 * DX  # the top row sinks towards the next
     crowded = SimpleNamespace(x=x, y=crowd, kind=kind, m=state.m, rho=rho)
-    assert abs(kern.sample(0.0, crowded)[1]) > 0.2 * DX                          # the kernel surface drops
-    assert abs(mass.sample(0.0, crowded)[1]) < 0.01 * DX                         # the mass level stays
+    assert abs(kern.sample(0.0, crowded)[1]) > 0.2 * DX  # the kernel surface drops
+    assert abs(mass.sample(0.0, crowded)[1]) < 0.01 * DX  # the mass level stays

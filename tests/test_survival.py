@@ -1,5 +1,6 @@
 """Runs that survive: resume is bit-identical, kill -9 leaves valid files, signals checkpoint, full disks fail
 cleanly.  Signals and kill -9 go to real ``wcsph`` processes; the rest runs in this process (tests/cli_call.py)."""
+
 import json
 import os
 import random
@@ -27,13 +28,13 @@ def _pvd(out):
 
 
 def _assert_valid_folder(out):
-    entries = _pvd(out)                                 # valid XML
+    entries = _pvd(out)  # valid XML
     times = [t for t, _ in entries]
-    assert np.all(np.diff(times) > 0), times          # no duplicated times
+    assert np.all(np.diff(times) > 0), times  # no duplicated times
     for _, f in entries:
-        m = meshio.read(out / f)                        # every listed frame is whole
+        m = meshio.read(out / f)  # every listed frame is whole
         assert np.all(np.isfinite(m.points))
-    json.loads((out / "run.json").read_text())         # valid JSON
+    json.loads((out / "run.json").read_text())  # valid JSON
     if (out / "surge_front.csv").exists():
         _, g = read_csv(out / "surge_front.csv")
         assert np.all(np.diff(g["t"]) > 0)
@@ -43,13 +44,18 @@ def _assert_valid_folder(out):
 # gradient, Verlet its level n-1: the checkpoint must hold them; the gradient correction carries nothing (it is
 # rebuilt each step)
 @pytest.mark.slow
-@pytest.mark.parametrize("viscosity", [[], ["--set", 'physics.viscosity={kind="laminar_sps"}'],
-                                       ["--set", 'physics.density_diffusion.kind="antuono"', "--set",
-                                        'time.integrator="predictor_corrector"'],
-                                       ["--set", 'physics.shifting.kind="fickian"'],
-                                       ["--set", 'physics.gradient_correction.kind="kgc"'],
-                                       ["--set", 'time.integrator="verlet"', "--set", "time.verlet_every=7"]],
-                         ids=["artificial", "laminar_sps", "antuono", "shifting", "kgc", "verlet"])
+@pytest.mark.parametrize(
+    "viscosity",
+    [
+        [],
+        ["--set", 'physics.viscosity={kind="laminar_sps"}'],
+        ["--set", 'physics.density_diffusion.kind="antuono"', "--set", 'time.integrator="predictor_corrector"'],
+        ["--set", 'physics.shifting.kind="fickian"'],
+        ["--set", 'physics.gradient_correction.kind="kgc"'],
+        ["--set", 'time.integrator="verlet"', "--set", "time.verlet_every=7"],
+    ],
+    ids=["artificial", "laminar_sps", "antuono", "shifting", "kgc", "verlet"],
+)
 def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
     straight, split = tmp_path / "straight", tmp_path / "split"
     small = [*SMALL, *viscosity]
@@ -83,8 +89,9 @@ def test_resumed_run_is_bit_identical_to_a_straight_run(tmp_path, viscosity):
 def test_resume_refuses_a_changed_deck(tmp_path):
     out = tmp_path / "run"
     assert wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.01", "--out", str(out), "--quiet").returncode == 0
-    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", "physics.viscosity.alpha=0.5",
-              "--resume", str(out))
+    r = wcsph(
+        "run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", "physics.viscosity.alpha=0.5", "--resume", str(out)
+    )
     assert r.returncode == 2 and "physics.viscosity.alpha" in r.stderr and "Traceback" not in r.stderr
     r = wcsph("run", DAM, "--resume", str(tmp_path / "nothing"))
     assert r.returncode == 2 and "no such folder" in r.stderr and not (tmp_path / "nothing").exists()
@@ -97,9 +104,24 @@ def test_resume_refuses_a_changed_deck(tmp_path):
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_signal_finishes_the_step_and_checkpoints(tmp_path, sig):
     out = tmp_path / "run"
-    p = subprocess.Popen([*WCSPH, "run", DAM, *SMALL, "--set", "time.t_end=2.0", "--set",
-                          "checkpoint.every_frames=0", "--out", str(out), "--quiet"],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [
+            *WCSPH,
+            "run",
+            DAM,
+            *SMALL,
+            "--set",
+            "time.t_end=2.0",
+            "--set",
+            "checkpoint.every_frames=0",
+            "--out",
+            str(out),
+            "--quiet",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.time() + 120
     while not (out / "particles_000002.vtu").exists() and time.time() < deadline:
         time.sleep(0.05)
@@ -119,8 +141,11 @@ def test_kill_9_at_random_moments_leaves_valid_files_and_resumes(tmp_path):
     rng = random.Random(1234)
     for trial in range(3):
         out = tmp_path / f"k{trial}"
-        p = subprocess.Popen([*WCSPH, "run", DAM, *SMALL, "--set", "time.t_end=0.3", "--out", str(out), "--quiet"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        p = subprocess.Popen(
+            [*WCSPH, "run", DAM, *SMALL, "--set", "time.t_end=0.3", "--out", str(out), "--quiet"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
         deadline = time.time() + 120
         while not (out / "checkpoint.npz").exists() and time.time() < deadline:
             time.sleep(0.02)
@@ -130,12 +155,12 @@ def test_kill_9_at_random_moments_leaves_valid_files_and_resumes(tmp_path):
         _assert_valid_folder(out)
         _, meta = checkpoint.read(out / "checkpoint.npz")
         t_end = 0.3
-        if meta["solver"]["t"] >= t_end:   # the run had finished before the kill: a resume to 0.3 has nothing to
-            before = (out / "run.json").read_bytes()                     # do, and says so without writing
+        if meta["solver"]["t"] >= t_end:  # the run had finished before the kill: a resume to 0.3 has nothing to
+            before = (out / "run.json").read_bytes()  # do, and says so without writing
             r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.3", "--resume", str(out), "--quiet")
             assert r.returncode == 2 and "time.t_end" in r.stderr and "already at t" in r.stderr, r.stderr
             assert (out / "run.json").read_bytes() == before
-            t_end = 0.35                   # and a later t_end continues it
+            t_end = 0.35  # and a later t_end continues it
         r = wcsph("run", DAM, *SMALL, "--set", f"time.t_end={t_end}", "--resume", str(out), "--quiet")
         assert r.returncode == 0, r.stderr
         assert json.loads((out / "run.json").read_text())["status"] == "done"
@@ -194,8 +219,9 @@ def test_resume_accepts_a_checkpoint_from_before_a_new_deck_key_at_its_default(t
     del meta["resolved"]["checks"]["out_of_domain"]
     meta.pop("format")
     checkpoint.write(out / "checkpoint.npz", arrays, meta)
-    r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", 'checks.out_of_domain="remove"',
-              "--resume", str(out))
+    r = wcsph(
+        "run", DAM, *SMALL, "--set", "time.t_end=0.02", "--set", 'checks.out_of_domain="remove"', "--resume", str(out)
+    )
     assert r.returncode == 2 and "checks.out_of_domain" in r.stderr
     r = wcsph("run", DAM, *SMALL, "--set", "time.t_end=0.02", "--resume", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
@@ -242,21 +268,29 @@ def test_resumed_run_keeps_the_health_samples_before_its_checkpoint(tmp_path):
 @pytest.mark.slow
 def test_frames_at_chosen_times_come_at_the_first_step_after_each_and_survive_a_resume(tmp_path):
     times = [0.0123, 0.031, 0.0311, 0.035]
-    small = ["--set", "particles.dx=0.0057", "--set", "output.every=0.01", "--set", "checkpoint.every_frames=1",
-             "--set", f"output.times={times}"]
+    small = [
+        "--set",
+        "particles.dx=0.0057",
+        "--set",
+        "output.every=0.01",
+        "--set",
+        "checkpoint.every_frames=1",
+        "--set",
+        f"output.times={times}",
+    ]
     straight, split = tmp_path / "straight", tmp_path / "split"
     assert wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--out", str(straight), "--quiet").returncode == 0
     assert wcsph("run", DAM, *small, "--set", "time.t_end=0.02", "--out", str(split), "--quiet").returncode == 0
     r = wcsph("run", DAM, *small, "--set", "time.t_end=0.04", "--resume", str(split), "--quiet")
     assert r.returncode == 0, r.stderr
     got = [t for t, _ in _pvd(straight)]
-    assert got == [t for t, _ in _pvd(split)]              # the resumed run writes the same frames
+    assert got == [t for t, _ in _pvd(split)]  # the resumed run writes the same frames
     dt = json.loads((straight / "run.json").read_text())
-    dt_max = 0.04 / dt["steps"] * 3                         # a few mean steps: the first step at or after each
+    dt_max = 0.04 / dt["steps"] * 3  # a few mean steps: the first step at or after each
     for t in times[:2] + times[3:]:
         after = [g for g in got if g >= t - 1e-12]
         assert after and after[0] - t < dt_max, (t, got)
-    assert len([g for g in got if 0.031 <= g < 0.0311 + dt_max]) == 1   # two times within one step: one frame
+    assert len([g for g in got if 0.031 <= g < 0.0311 + dt_max]) == 1  # two times within one step: one frame
     regular = [g for g in got if abs(g / 0.01 - round(g / 0.01)) * 0.01 < dt_max]
     assert len(got) == len(regular) + 3 and len(regular) >= 5
     _assert_valid_folder(split)

@@ -1,5 +1,6 @@
 """``wcsph sweep``: the plan a sweep file makes, and real sweeps on the test run's one Dask cluster (conftest's
 ``dask_cluster``, 2 workers; each point still runs ``wcsph run`` in its own process, as a sweep does)."""
+
 import csv
 import json
 
@@ -13,7 +14,7 @@ from wcsph.tools.sweep.plan import label_of, literal, load_plan
 
 SWEEP = f"""
 name = "tiny"
-deck = "{DECKS / 'dam_break_martin_moyce.toml'}"
+deck = "{DECKS / "dam_break_martin_moyce.toml"}"
 [set]
 "output.enabled" = false
 "time.t_end" = 0.05
@@ -38,8 +39,10 @@ def _write(tmp_path, text=SWEEP):
     return path
 
 
-@pytest.mark.parametrize("value", [0.00114, 3, True, "mls", [0.0, 1.5], "a \"quoted\" name",
-                                   {"kind": "laminar_sps", "nu0": 1e-6, "odd key": [1, 2]}])
+@pytest.mark.parametrize(
+    "value",
+    [0.00114, 3, True, "mls", [0.0, 1.5], 'a "quoted" name', {"kind": "laminar_sps", "nu0": 1e-6, "odd key": [1, 2]}],
+)
 def test_literal_round_trips_through_set(value):
     assert parse_value(literal(value)) == value
 
@@ -83,7 +86,7 @@ def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path, d
     for row in by["ok"]:
         assert row["status"] == "done" and row["exit_code"] == "0" and row["class"] == "stable"
         assert float(row["particle_steps_per_s"]) > 0 and int(row["steps"]) > 0
-        assert 0.0 < float(row["m_rms"]) < 0.2       # scored against Martin & Moyce by wcsph compare
+        assert 0.0 < float(row["m_rms"]) < 0.2  # scored against Martin & Moyce by wcsph compare
     for row in by["cfl5"]:
         assert row["status"] == "unstable" and row["exit_code"] == "3" and row["class"] == "blown_up"
         assert "unstable at step" in row["message"]
@@ -107,9 +110,11 @@ def test_sweep_on_two_workers_records_failures_and_skips_done_points(tmp_path, d
 
 
 def test_several_grids_make_the_union_of_their_points(tmp_path):
-    text = SWEEP.replace('[grid]\n"particles.dx" = [0.0057, 0.00475]',
-                         '[[grids]]\n"particles.dx" = [0.0057, 0.00475]\n"time.cfl" = [0.1, 0.2]\n'
-                         '[[grids]]\n"physics.eos.coef" = [5.0, 10.0, 20.0]')
+    text = SWEEP.replace(
+        '[grid]\n"particles.dx" = [0.0057, 0.00475]',
+        '[[grids]]\n"particles.dx" = [0.0057, 0.00475]\n"time.cfl" = [0.1, 0.2]\n'
+        '[[grids]]\n"physics.eos.coef" = [5.0, 10.0, 20.0]',
+    )
     text = text.split("[[cases]]")[0]
     plan = load_plan(_write(tmp_path, text), out=tmp_path / "out")
     assert len(plan.points) == 4 + 3
@@ -158,7 +163,7 @@ def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(t
     first = json.loads(points[0].read_text())
     ran = json.loads((points[0].parent / "run.json").read_text())["code_sha"]
     assert first["code_sha"] == ran and len(ran) == 16
-    first["code_sha"] = "0" * 16                        # as if an older solver had run it
+    first["code_sha"] = "0" * 16  # as if an older solver had run it
     points[0].write_text(json.dumps(first))
     stamp = points[0].stat().st_mtime_ns
     again = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster))
@@ -169,7 +174,7 @@ def test_points_run_by_other_solver_code_are_marked_stale_and_rerun_on_request(t
     rows = {r["point"]: r for r in csv.DictReader((out / "table.csv").open())}
     assert rows[first["point"]]["stale"] == "1" and rows[first["point"]]["code_sha"] == "0" * 16
     assert [r["stale"] for p, r in rows.items() if p != first["point"]] == [""]
-    assert points[0].stat().st_mtime_ns == stamp        # reused, not rerun
+    assert points[0].stat().st_mtime_ns == stamp  # reused, not rerun
     fresh = wcsph("sweep", str(path), "--out", str(out), *_on(dask_cluster), "--rerun-stale")
     assert fresh.returncode == 0, fresh.stderr
     assert "1 done before, 1 to run" in fresh.stdout and "warning" not in fresh.stdout

@@ -1,5 +1,6 @@
 """The RHS as named terms: every specialisation writes every output, terms switched off are absent, the
 records the kernels get are the ones ``resolved.toml`` holds."""
+
 import itertools
 
 import numpy as np
@@ -30,28 +31,46 @@ def cloud():
 
 # every viscosity x diffusion x switch, on two kernels: 3 * 4 * 2^3 * 2 combinations would be 192 compiles;
 # each axis is covered against the others' defaults and the full cross of the cheap ones
-COMBOS = sorted({
-    *[(v, d, s, x, k) for v, d in itertools.product(("none", "artificial", "laminar"),
-                                                   ("none", "molteni", "fourtakas", "antuono"))
-      for s, x, k in [(v == "laminar", True, False)]],
-    *[("artificial", "antuono", False, x, k) for x, k in itertools.product((False, True), repeat=2)],
-    ("laminar", "antuono", True, True, True),
-})
+COMBOS = sorted(
+    {
+        *[
+            (v, d, s, x, k)
+            for v, d in itertools.product(
+                ("none", "artificial", "laminar"), ("none", "molteni", "fourtakas", "antuono")
+            )
+            for s, x, k in [(v == "laminar", True, False)]
+        ],
+        *[("artificial", "antuono", False, x, k) for x, k in itertools.product((False, True), repeat=2)],
+        ("laminar", "antuono", True, True, True),
+    }
+)
 # the fast tier (make test-fast) keeps the combinations whose kernels its other tests compile anyway (artificial
 # viscosity with XSPH, with each diffusion) and the one with every term on; each other one is a compile of its own
-FAST = {("laminar", "antuono", True, True, True)} | {("artificial", d, False, True, False)
-                                                    for d in ("none", "molteni", "fourtakas", "antuono")}
+FAST = {("laminar", "antuono", True, True, True)} | {
+    ("artificial", d, False, True, False) for d in ("none", "molteni", "fourtakas", "antuono")
+}
 
 
-@pytest.mark.parametrize("viscosity,diffusion,sps,xsph,kgc",
-                         [c if c in FAST else pytest.param(*c, marks=pytest.mark.slow) for c in COMBOS])
+@pytest.mark.parametrize(
+    "viscosity,diffusion,sps,xsph,kgc", [c if c in FAST else pytest.param(*c, marks=pytest.mark.slow) for c in COMBOS]
+)
 def test_every_specialisation_writes_every_output(cloud, viscosity, diffusion, sps, xsph, kgc):
     """Outputs start as NaN: each one a specialisation leaves unwritten stays NaN (numba's prange once dropped
     the writes made through a tuple argument; this is the test that caught it)."""
     f, ns, grad, L = cloud
     terms = Terms(viscosity=viscosity, sps=sps, xsph=xsph, diffusion=diffusion, kgc=kgc, gradient="lagged")
-    prm = params(H, alpha=0.3, eps=0.5, nu0=1e-3, cs_delta2=(0.12 * DX) ** 2, ci_delta2=0.0066 * DX * DX,
-                 ddt=2 * 0.1 * H * 12.0, ddt_hydro=1000.0 / 144.0, gx=G[0], gy=G[1])
+    prm = params(
+        H,
+        alpha=0.3,
+        eps=0.5,
+        nu0=1e-3,
+        cs_delta2=(0.12 * DX) ** 2,
+        ci_delta2=0.0066 * DX * DX,
+        ddt=2 * 0.1 * H * 12.0,
+        ddt_hydro=1000.0 / 144.0,
+        gx=G[0],
+        gy=G[1],
+    )
     out = call_rates(f, ns, terms, prm, grx=grad[0], gry=grad[1], kgc=L if kgc else None)
     written = ["ax", "ay", "drho", "xu", "xv", "vsig"]
     if sps:
@@ -62,7 +81,7 @@ def test_every_specialisation_writes_every_output(cloud, viscosity, diffusion, s
         assert np.all(np.isfinite(out[key])), key
     fluid = f["kind"] == FLUID
     assert np.all(out["ax"][~fluid] == 0.0) and np.all(out["xu"][~fluid] == f["u"][~fluid])
-    assert np.abs(out["ay"][fluid] - G[1]).max() > 1.0    # the pair terms are there
+    assert np.abs(out["ay"][fluid] - G[1]).max() > 1.0  # the pair terms are there
 
 
 def _pair(cloud, a, b, prm_a, prm_b, **carried):
@@ -101,9 +120,15 @@ def test_each_set_of_terms_compiles_once():
 
 
 def test_resolved_toml_holds_every_number_the_kernels_get(tmp_path):
-    deck = load_deck("decks/dam_break_martin_moyce.toml",
-                     ["particles.dx=0.0057", 'physics.viscosity={kind="laminar_sps"}',
-                      'physics.density_diffusion.kind="antuono"', 'time.integrator="predictor_corrector"'])
+    deck = load_deck(
+        "decks/dam_break_martin_moyce.toml",
+        [
+            "particles.dx=0.0057",
+            'physics.viscosity={kind="laminar_sps"}',
+            'physics.density_diffusion.kind="antuono"',
+            'time.integrator="predictor_corrector"',
+        ],
+    )
     scene = build(deck)
     solver = Solver(scene)
     text = tomli_w.dumps(resolved(scene.deck, scene.derived))

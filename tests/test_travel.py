@@ -1,5 +1,6 @@
 """The waves-that-travel measurements: the solitary wave imposed at t = 0 (wcsph/tools/validation/travel.py), the
 volume profile it is measured by, and the SGN reference of the shoaling deck (wcsph/tools/validation/shoaling.py)."""
+
 import math
 
 import numpy as np
@@ -29,7 +30,7 @@ def test_profile_is_the_brute_force_kernel_sum():
     brute = np.array([np.sum(vol * _w1(np.abs(xg - x) / 0.03) / 0.03) for xg in prof.x])
     assert prof.of(x, vol) == pytest.approx(brute, rel=1e-12, abs=1e-15)
     q = np.linspace(0.0, 2.0, 20001)
-    assert 2.0 * np.trapezoid(_w1(q), q) == pytest.approx(1.0, rel=1e-6)       # unit integral
+    assert 2.0 * np.trapezoid(_w1(q), q) == pytest.approx(1.0, rel=1e-6)  # unit integral
 
 
 def test_imposed_solitary_wave_has_the_theorys_volume_crest_and_velocity():
@@ -51,7 +52,7 @@ def test_imposed_solitary_wave_has_the_theorys_volume_crest_and_velocity():
     under = fl & (np.abs(s.x - xc) < 0.5 * deck.particles.dx)
     assert s.u[under] == pytest.approx(c * H / (h0 + H), rel=0.01)
     far = fl & (s.x > xc + 8.0 / k)
-    assert np.abs(s.u[far]).max() < 1e-3 * c                                   # still water ahead of it
+    assert np.abs(s.u[far]).max() < 1e-3 * c  # still water ahead of it
 
 
 def test_shoaling_reference_starts_as_the_goring_wave_on_the_flat():
@@ -108,7 +109,7 @@ def test_connected_gauge_reads_the_water_on_the_bed_not_the_spray_above_it():
         assert column_surface(*args, xp, d.h, k) == pytest.approx(0.1, abs=0.25 * d.dx)
     gx, gy = np.meshgrid(xp + (np.arange(4) - 1.5) * d.dx, 0.1 + 3 * d.h + np.arange(3) * d.dx)
     xs, ys = np.r_[x, gx.ravel()], np.r_[y, gy.ravel()]
-    vs, ks = np.r_[vol, np.full(gx.size, d.dx ** 2)], np.r_[kind, np.zeros(gx.size, np.int8)]
+    vs, ks = np.r_[vol, np.full(gx.size, d.dx**2)], np.r_[kind, np.zeros(gx.size, np.int8)]
     assert column_surface(xs, ys, vs, ks, xp, d.h, k) > 0.1 + 3 * d.h
     assert connected_surface(xs, ys, vs, ks, xp, d.h, k, bed) == pytest.approx(0.1, abs=0.25 * d.dx)
 
@@ -119,12 +120,15 @@ def test_connected_gauge_runs_in_a_deck_and_reads_still_water_as_level(tmp_path)
     from wcsph.driver.simulation import run
     from wcsph.tools.reference import read_csv
 
-    data = {"name": "tank", "particles": {"dx": 0.01},
-            "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
-            "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
-            "time": {"t_end": 0.03}, "output": {"every": 0.03, "enabled": False},
-            "gauges": [{"kind": "elevation", "name": "c", "x": 0.1, "every": 0.01, "surface": "connected",
-                        "level": 0.1}]}
+    data = {
+        "name": "tank",
+        "particles": {"dx": 0.01},
+        "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
+        "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
+        "time": {"t_end": 0.03},
+        "output": {"every": 0.03, "enabled": False},
+        "gauges": [{"kind": "elevation", "name": "c", "x": 0.1, "every": 0.01, "surface": "connected", "level": 0.1}],
+    }
     info = run(build(validate(data)), tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     notes, rows = read_csv(tmp_path / "c.csv")
@@ -140,14 +144,18 @@ def test_profile_gauge_writes_the_surface_along_a_range_without_frames(tmp_path)
     from wcsph.driver.simulation import run
     from wcsph.tools.reference import read_csv
 
-    data = {"name": "tank", "particles": {"dx": 0.01},
-            "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
-            "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
-            "time": {"t_end": 0.03}, "output": {"every": 0.03, "enabled": False},
-            "gauges": [{"kind": "profile", "name": "p", "x": [0.04, 0.16], "spacing": 0.02, "every": 0.01,
-                        "level": 0.1},
-                       {"kind": "profile", "name": "pc", "x": [0.04, 0.16], "every": 0.01, "level": 0.1,
-                        "surface": "connected"}]}
+    data = {
+        "name": "tank",
+        "particles": {"dx": 0.01},
+        "fluid": [{"kind": "block", "x": [0.0, 0.2], "y": [0.0, 0.1]}],
+        "boundaries": {"walls": [{"kind": "tank", "x": [0.0, 0.2], "y": [0.0, 0.15]}]},
+        "time": {"t_end": 0.03},
+        "output": {"every": 0.03, "enabled": False},
+        "gauges": [
+            {"kind": "profile", "name": "p", "x": [0.04, 0.16], "spacing": 0.02, "every": 0.01, "level": 0.1},
+            {"kind": "profile", "name": "pc", "x": [0.04, 0.16], "every": 0.01, "level": 0.1, "surface": "connected"},
+        ],
+    }
     info = run(build(validate(data)), tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     _, rows = read_csv(tmp_path / "p.csv")
@@ -181,7 +189,7 @@ def test_coarse_shoaling_follows_sgn_with_the_shipped_gradient_correction(tmp_pa
     assert all(abs(g["kernel"]["arrival_lag"]) < 0.3 for g in res["gauges"]), [g["kernel"] for g in res["gauges"]]
     for name in ("g1", "g2", "g3"):
         assert abs(by[name]["kernel"]["crest_vs_sgn"]) < 0.08, (name, by[name]["kernel"])
-    assert by["g1"]["crest_sgn_over_h0"] > 1.25 * deck.wavemaker.height / deck.wavemaker.depth   # it shoals
+    assert by["g1"]["crest_sgn_over_h0"] > 1.25 * deck.wavemaker.height / deck.wavemaker.depth  # it shoals
 
 
 @pytest.mark.parametrize("start", ["initial", "paddle"])
@@ -192,9 +200,9 @@ def test_a_longer_flume_moves_the_water_bed_and_far_wall_and_keeps_the_start(sta
     far = x0 + 70.0 * h0
     assert max(f.x[1] for f in deck.fluid) == pytest.approx(far)
     pts = np.array(deck.boundaries.walls[0].points)
-    assert pts[:, 0].max() == pytest.approx(far) and np.sum(np.isclose(pts[:, 0], far)) == 2   # bed end, far wall
+    assert pts[:, 0].max() == pytest.approx(far) and np.sum(np.isclose(pts[:, 0], far)) == 2  # bed end, far wall
     if start == "initial":
-        assert pts[0].tolist() == [x0, pts[0][1]] and pts[1].tolist() == [x0, 0.0]     # the wall at the paddle
+        assert pts[0].tolist() == [x0, pts[0][1]] and pts[1].tolist() == [x0, 0.0]  # the wall at the paddle
         scene = build(deck, DECK.parent)
         fl = scene.state.kind == 0
         assert scene.state.x[fl].min() > x0 and scene.state.x[fl].max() < far

@@ -5,6 +5,7 @@ Each page's fenced blocks run in order in a scratch folder that sees the project
 interpreter, and ``toml`` blocks whose first line is ``# file: NAME`` are written to NAME first. ``COARSE``
 adds ``--set`` options to a page's ``wcsph run`` lines where the shipped resolution would be too slow here.
 """
+
 import os
 import re
 import subprocess
@@ -36,8 +37,9 @@ def test_tutorial_runs_as_written(name, tmp_path):
     for sub in ("decks", "examples"):
         (tmp_path / sub).symlink_to(ROOT / sub)
     bindir = str(Path(sys.executable).parent)
-    env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""), NUMBA_NUM_THREADS="1",
-               PYTHONPATH=str(ROOT))
+    env = dict(
+        os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""), NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT)
+    )
     ran = 0
     for lang, body in blocks(page):
         if lang == "toml":
@@ -72,8 +74,11 @@ def _outputs_are_documented(run):
     import json
 
     page = (ROOT / "docs" / "reference" / "outputs.md").read_text()
-    files = {re.sub(r"_\d{6}\.vtu$", "_000000.vtu", p.name) for p in run.iterdir()
-             if not p.name.startswith("render_") and p.suffix != ".png"}
+    files = {
+        re.sub(r"_\d{6}\.vtu$", "_000000.vtu", p.name)
+        for p in run.iterdir()
+        if not p.name.startswith("render_") and p.suffix != ".png"
+    }
     assert {"particles.pvd", "run.json", "resolved.toml", "checkpoint.npz", "metrics.json"} <= files
     missing = [f for f in sorted(files) if f not in page]
     import meshio

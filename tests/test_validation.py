@@ -1,6 +1,7 @@
 """Physics against data, coarse versions of the paper's cases: a hydrostatic tank, the dam break and the square
 column against Martin & Moyce, the flap wavemaker against linear theory, the beach against the SGN equations
 (the solitary piston's is in test_wavemakers.py)."""
+
 import numpy as np
 import pytest
 
@@ -25,7 +26,7 @@ def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
     samples = []
     while solver.t < 1.0:
         solver.step()
-        if solver.t > 0.7 and solver.step_no % 20 == 0:   # average out the remaining acoustic ringing
+        if solver.t > 0.7 and solver.step_no % 20 == 0:  # average out the remaining acoustic ringing
             fl = s.kind == 0
             order = np.argsort(s.id[fl])
             samples.append((s.x[fl][order].copy(), s.y[fl][order].copy(), s.p[fl][order].copy()))
@@ -52,8 +53,10 @@ def test_hydrostatic_tank_settles_to_rho_g_depth(layout):
 def test_coarse_dam_break_against_martin_moyce(tmp_path, integrator):
     # a/dx = 20 (the paper's resolution is a/dx = 50: `make validate`); Verlet (one RHS per step) meets the goal
     # the predictor-corrector meets
-    deck = load_deck(DECKS / "dam_break_martin_moyce.toml", ["particles.dx=0.00285", "output.enabled=false",
-                                                             f'time.integrator="{integrator}"'])
+    deck = load_deck(
+        DECKS / "dam_break_martin_moyce.toml",
+        ["particles.dx=0.00285", "output.enabled=false", f'time.integrator="{integrator}"'],
+    )
     info = run(build(deck), tmp_path, Reporter("quiet"))
     assert info["status"] == "done"
     _, d = read_csv(tmp_path / "surge_front.csv")
@@ -105,20 +108,23 @@ def test_flap_waves_near_the_paddle_against_linear_theory(flap_run):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("variant, rms, shifted", [
-    # the shipped default, a/20 with alpha = 0.3: measured 3.2 % as run, 2.8 % after +0.025 (`make pareto`)
-    ("default", 0.05, 0.04),
-    # the paper's laminar + SPS at the same a/20: the front leads (8.1 % as run) but its shape is the
-    # experiment's (1.3 % after +0.12); at the paper's dx = 0.5 cm: 11.8 % and 1.3 % after +0.175
-    ("laminar_sps", None, 0.03),
-])
+@pytest.mark.parametrize(
+    "variant, rms, shifted",
+    [
+        # the shipped default, a/20 with alpha = 0.3: measured 3.2 % as run, 2.8 % after +0.025 (`make pareto`)
+        ("default", 0.05, 0.04),
+        # the paper's laminar + SPS at the same a/20: the front leads (8.1 % as run) but its shape is the
+        # experiment's (1.3 % after +0.12); at the paper's dx = 0.5 cm: 11.8 % and 1.3 % after +0.175
+        ("laminar_sps", None, 0.03),
+    ],
+)
 def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shifted):
     # case 2 (Issa's square column a = 30 cm in a 90 cm tank) at the deck's a/20, against Martin & Moyce's
     # n = 1 data up to Z = 3, scored as `make validate` scores the paper's settings
     from wcsph.deck.load import read_toml, variant_overrides
 
     sets = ["output.enabled=false"]
-    if variant == "laminar_sps":   # the paper variant's viscosity, at the deck's a/20 rather than the variant's dx
+    if variant == "laminar_sps":  # the paper variant's viscosity, at the deck's a/20 rather than the variant's dx
         paper = variant_overrides(read_toml(DECKS / "dam_break_issa.toml"), "paper")
         sets += [s for s in paper if s.startswith("physics.viscosity=")]
     deck = load_deck(DECKS / "dam_break_issa.toml", sets)
@@ -129,14 +135,14 @@ def test_coarse_square_column_against_martin_moyce(tmp_path, variant, rms, shift
     a = deck.fluid[0].x[1] - deck.fluid[0].x[0]
     T, Z = nondimensional(d["t"], d["x_front"], a, deck.fluid[0].y[1])
     assert np.all(Z <= 1 + 2 * T + 0.03)  # Ritter's dry-bed front bounds it
-    assert Z.max() > 2.9                  # past the last scored point (Z = 3) within t_end
+    assert Z.max() > 2.9  # past the last scored point (Z = 3) within t_end
     s = score(T, Z, reference=deck.reference.file, z_max=deck.reference.z_max)
     assert s.points >= 10
     print(f"square column {variant}: rms {s.rms:.2%}, {s.rms_shifted:.2%} after {s.shift:+.3f}")
     if rms is not None:
         assert s.rms < rms, s
     assert s.rms_shifted < shifted, s
-    assert 0.0 <= s.shift < 0.25, s       # the simulated front leads the gate-released experiment
+    assert 0.0 <= s.shift < 0.25, s  # the simulated front leads the gate-released experiment
 
 
 @pytest.mark.validation

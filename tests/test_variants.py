@@ -1,4 +1,5 @@
 """Deck variants: ``[variants.NAME]`` overrides chosen with ``--variant NAME``, before any ``--set``."""
+
 import pytest
 
 from tests.cli_call import wcsph
@@ -11,8 +12,12 @@ SHIPPED = sorted(p for p in DECKS.glob("*.toml"))
 
 def _deck(tmp_path):
     text = (DECKS / "dam_break_martin_moyce.toml").read_text()
-    text = text.replace("[particles]", '[variants.coarse]\n"particles.dx" = 0.0057\n"physics.viscosity.alpha" = 0.5\n'
-                                       '[variants.fine]\n"particles.dx" = 0.00057\n\n[particles]', 1)
+    text = text.replace(
+        "[particles]",
+        '[variants.coarse]\n"particles.dx" = 0.0057\n"physics.viscosity.alpha" = 0.5\n'
+        '[variants.fine]\n"particles.dx" = 0.00057\n\n[particles]',
+        1,
+    )
     path = tmp_path / "deck.toml"
     path.write_text(text)
     return path

@@ -10,6 +10,7 @@ the water's weight.  Bad positions are refused naming the key.  The compare scor
 signals against the Buchner (2002) CSV's own numbers.  mDBC (3 lattice layers: walls as thick as 2h) holds
 the same still water to the same bounds, and its ghost-node fit is exact for a linear density field.
 """
+
 import numpy as np
 import pytest
 
@@ -26,27 +27,38 @@ SIDE_Z = (0.05, 0.10, 0.15)
 
 
 #: the boundary tables: DBC as the decks ship it, and mDBC with walls as thick as the kernel's support
-WALLS = {"dbc": {"kind": "dbc", "layers": 2, "layout": "staggered"},
-         "mdbc": {"kind": "mdbc", "layers": 3, "layout": "lattice"}}
+WALLS = {
+    "dbc": {"kind": "dbc", "layers": 2, "layout": "staggered"},
+    "mdbc": {"kind": "mdbc", "layers": 3, "layout": "lattice"},
+}
 
 
 def _tank(gauges, t_end=1.0, dx=0.01, boundary="dbc"):
-    return {"name": "still", "particles": {"dx": dx, "h_over_dx": 1.3},
-            "fluid": [{"kind": "still_water", "x": [0.0, L], "level": LEVEL}],
-            "boundaries": {**WALLS[boundary],
-                           "walls": [{"kind": "tank", "x": [0.0, L], "y": [0.0, TOP]}]},
-            "physics": {"viscosity": {"kind": "artificial", "alpha": 0.3},
-                        "density_filter": {"kind": "mls", "every": 30}},
-            "time": {"t_end": t_end, "cfl": 0.2}, "output": {"every": t_end, "enabled": False}, "gauges": gauges}
+    return {
+        "name": "still",
+        "particles": {"dx": dx, "h_over_dx": 1.3},
+        "fluid": [{"kind": "still_water", "x": [0.0, L], "level": LEVEL}],
+        "boundaries": {**WALLS[boundary], "walls": [{"kind": "tank", "x": [0.0, L], "y": [0.0, TOP]}]},
+        "physics": {"viscosity": {"kind": "artificial", "alpha": 0.3}, "density_filter": {"kind": "mls", "every": 30}},
+        "time": {"t_end": t_end, "cfl": 0.2},
+        "output": {"every": t_end, "enabled": False},
+        "gauges": gauges,
+    }
 
 
-SENSORS = ([{"kind": "wall_pressure", "name": f"right_{z:g}", "at": [L, z]} for z in SIDE_Z]
-           + [{"kind": "wall_pressure", "name": f"left_{z:g}", "at": [0.0, z], "every": 0.005} for z in SIDE_Z]
-           + [{"kind": "wall_pressure", "name": "floor", "at": [0.2, 0.0]},
-              {"kind": "wall_pressure", "name": "panel", "segment": [[L, 0.05], [L, 0.15]]}])
-FORCES = [{"kind": "force", "name": "f_right", "segment": [[L, 0.0], [L, TOP]]},
-          {"kind": "force", "name": "f_left", "segment": [[0.0, TOP], [0.0, 0.0]], "every": 0.005},
-          {"kind": "force", "name": "f_floor", "segment": [[0.0, 0.0], [L, 0.0]]}]
+SENSORS = (
+    [{"kind": "wall_pressure", "name": f"right_{z:g}", "at": [L, z]} for z in SIDE_Z]
+    + [{"kind": "wall_pressure", "name": f"left_{z:g}", "at": [0.0, z], "every": 0.005} for z in SIDE_Z]
+    + [
+        {"kind": "wall_pressure", "name": "floor", "at": [0.2, 0.0]},
+        {"kind": "wall_pressure", "name": "panel", "segment": [[L, 0.05], [L, 0.15]]},
+    ]
+)
+FORCES = [
+    {"kind": "force", "name": "f_right", "segment": [[L, 0.0], [L, TOP]]},
+    {"kind": "force", "name": "f_left", "segment": [[0.0, TOP], [0.0, 0.0]], "every": 0.005},
+    {"kind": "force", "name": "f_floor", "segment": [[0.0, 0.0], [L, 0.0]]},
+]
 #: the depth below the still level each sensor's hydrostatic pressure is of (the panel's mean: its middle's)
 DEPTH = {**{f"{s}_{z:g}": LEVEL - z for s in ("right", "left") for z in SIDE_Z}, "floor": LEVEL, "panel": LEVEL - 0.1}
 
@@ -60,6 +72,7 @@ def still(tmp_path_factory, request):
     def late(name, col):
         _, g = read_csv(out / f"{name}.csv")
         return float(np.mean(g[col][g["t"] > 0.6]))
+
     return late
 
 
@@ -72,7 +85,7 @@ def test_every_wall_sensor_reads_hydrostatic_pressure_in_still_water(still, name
 
 @pytest.mark.slow
 def test_force_on_a_side_wall_is_the_hydrostatic_thrust(still):
-    thrust = RHO_G * LEVEL ** 2 / 2       # h = LEVEL, the still level above the floor
+    thrust = RHO_G * LEVEL**2 / 2  # h = LEVEL, the still level above the floor
     assert still("f_right", "fx") / thrust == pytest.approx(1.0, abs=0.01)
     assert still("f_right", "fn") / thrust == pytest.approx(1.0, abs=0.01)
     assert still("f_left", "fx") / thrust == pytest.approx(-1.0, abs=0.01)
@@ -86,23 +99,31 @@ def test_floor_and_walls_carry_the_weight(still):
 
 
 def test_a_dry_sensor_reads_nan(tmp_path):
-    gauges = [{"kind": "wall_pressure", "name": "dry", "at": [L, 0.28]},
-              {"kind": "wall_pressure", "name": "wet", "at": [L, 0.1]}]
+    gauges = [
+        {"kind": "wall_pressure", "name": "dry", "at": [L, 0.28]},
+        {"kind": "wall_pressure", "name": "wet", "at": [L, 0.1]},
+    ]
     run(build(validate(_tank(gauges, t_end=0.02, dx=0.02)), tmp_path), tmp_path, Reporter("quiet"))
     _, dry = read_csv(tmp_path / "dry.csv")
     _, wet = read_csv(tmp_path / "wet.csv")
     assert np.isnan(dry["p"]).all() and (dry["wet"] == 0).all()
-    assert np.isfinite(wet["p"]).all() and len(wet["t"]) > 5   # every step: more rows than the run's one frame
+    assert np.isfinite(wet["p"]).all() and len(wet["t"]) > 5  # every step: more rows than the run's one frame
 
 
 BAD = [
     ({"kind": "wall_pressure", "name": "s", "at": [0.2, 0.1]}, "gauges[0].at", "must lie on a wall face"),
     ({"kind": "wall_pressure", "name": "s", "at": [0.41, 0.1]}, "gauges[0].at", "must lie on a wall face"),
     ({"kind": "wall_pressure", "name": "s"}, "gauges[0].at", "give one of at"),
-    ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "segment": [[L, 0.0], [L, 0.1]]}, "gauges[0].at",
-     "give one of at"),
-    ({"kind": "wall_pressure", "name": "s", "segment": [[L, 0.1], [0.2, 0.0]]}, "gauges[0].segment",
-     "along one wall face"),
+    (
+        {"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "segment": [[L, 0.0], [L, 0.1]]},
+        "gauges[0].at",
+        "give one of at",
+    ),
+    (
+        {"kind": "wall_pressure", "name": "s", "segment": [[L, 0.1], [0.2, 0.0]]},
+        "gauges[0].segment",
+        "along one wall face",
+    ),
     ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "offset": 0.1}, "gauges[0].offset", "at most 2h"),
     ({"kind": "wall_pressure", "name": "s", "at": [L, 0.1], "spacing": 0.01}, "gauges[0].spacing", "only used"),
     ({"kind": "force", "name": "f", "segment": [[0.1, 0.1], [0.3, 0.1]]}, "gauges[0].segment", "along one wall"),
@@ -132,8 +153,9 @@ def test_a_sensor_off_the_wall_exits_2_without_traceback(tmp_path):
 def _ref(**kw):
     from wcsph.deck.loads import WallPressureReference
 
-    return WallPressureReference(kind="wall_pressure", file="buchner_2002_dambreak2d_wall_pressure.csv",
-                                 height=1.0, gauge="p", **kw)
+    return WallPressureReference(
+        kind="wall_pressure", file="buchner_2002_dambreak2d_wall_pressure.csv", height=1.0, gauge="p", **kw
+    )
 
 
 def test_scoring_the_data_against_itself_meets_every_goal():
@@ -169,12 +191,19 @@ def test_a_paddle_at_rest_carries_the_hydrostatic_thrust_and_no_power(tmp_path):
     of the thrust); a tank's side wall shares its corner and reads within 1 %."""
     data = _tank([{"kind": "force", "name": "paddle", "paddle": True}], dx=0.02)
     data["boundaries"]["walls"] = [{"kind": "polyline", "points": [[-0.1, 0.0], [L, 0.0], [L, TOP]]}]
-    data["wavemaker"] = {"kind": "piston_regular", "x0": 0.0, "y": [0.0, TOP], "height": 0.01, "period": 1.0,
-                         "depth": LEVEL, "start": 5.0}
+    data["wavemaker"] = {
+        "kind": "piston_regular",
+        "x0": 0.0,
+        "y": [0.0, TOP],
+        "height": 0.01,
+        "period": 1.0,
+        "depth": LEVEL,
+        "start": 5.0,
+    }
     run(build(validate(data), tmp_path), tmp_path, Reporter("quiet"))
     _, g = read_csv(tmp_path / "paddle.csv")
     late = g["t"] > 0.6
-    assert np.mean(g["fx"][late]) / (RHO_G * LEVEL ** 2 / 2) == pytest.approx(-1.0, abs=0.06)
+    assert np.mean(g["fx"][late]) / (RHO_G * LEVEL**2 / 2) == pytest.approx(-1.0, abs=0.06)
     assert np.all(g["power"] == 0.0)
 
 
@@ -194,15 +223,16 @@ def test_mdbc_fit_is_exact_for_a_linear_density_field_and_falls_back_to_shepard(
     x, y = np.r_[fx.ravel(), wx, 0.0], np.r_[fy.ravel(), wy, -0.5 * dx + 1.0]
     kind = np.r_[np.full(fx.size, FLUID), np.full(wx.size + 1, WALL)].astype(np.int8)
     rho = np.where(kind == FLUID, rho0 * (1 + a * y + b * x), rho0)
-    lone = x.size - 1                           # a wall particle far away, with one fluid particle near its ghost
+    lone = x.size - 1  # a wall particle far away, with one fluid particle near its ghost
     x, y, rho, kind = np.r_[x, 0.0], np.r_[y, 1.0 + 0.6 * dx], np.r_[rho, 1003.0], np.r_[kind, FLUID].astype(np.int8)
     m = np.where(kind == FLUID, rho * dx * dx, rho0 * dx * dx)
     pid = np.arange(x.size)
     ox, oy = np.full(x.size, np.nan), np.full(x.size, np.nan)
-    ox[kind == WALL], oy[kind == WALL] = 0.0, 2.0 * 0.5 * dx     # mirror through y = 0 (and y = 1 for the lone one)
+    ox[kind == WALL], oy[kind == WALL] = 0.0, 2.0 * 0.5 * dx  # mirror through y = 0 (and y = 1 for the lone one)
     p, c, pr2 = np.zeros(x.size), np.zeros(x.size), np.zeros(x.size)
-    shepard, dry = ghost_density(x, y, rho, m, kind, pid, ox, oy, h, KERNELS["cubic_spline"], rho0, 1e5, 7.0, 30.0,
-                                 False, p, c, pr2)
+    shepard, dry = ghost_density(
+        x, y, rho, m, kind, pid, ox, oy, h, KERNELS["cubic_spline"], rho0, 1e5, 7.0, 30.0, False, p, c, pr2
+    )
     walls = np.nonzero(kind == WALL)[0][:-1]
     assert np.allclose(rho[walls], rho0 * (1 + a * y[walls] + b * x[walls]), rtol=1e-9)
     assert (shepard, dry) == (1, 0) and rho[lone] == pytest.approx(1003.0)
@@ -218,11 +248,16 @@ def test_mdbc_refuses_walls_thinner_than_the_kernel(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("physics", [
-    {"viscosity": {"kind": "artificial", "alpha": 0.3}},
-    {"viscosity": {"kind": "laminar_sps", "nu0": 1e-3, "stress": "exact"}},   # lagged: the gauge sees the next one
-    {"viscosity": {"kind": "morris", "nu0": 1e-3}},
-    {"viscosity": {"kind": "none"}, "riemann": {"kind": "acoustic"}}], ids=["artificial", "sps", "morris", "riemann"])
+@pytest.mark.parametrize(
+    "physics",
+    [
+        {"viscosity": {"kind": "artificial", "alpha": 0.3}},
+        {"viscosity": {"kind": "laminar_sps", "nu0": 1e-3, "stress": "exact"}},  # lagged: the gauge sees the next one
+        {"viscosity": {"kind": "morris", "nu0": 1e-3}},
+        {"viscosity": {"kind": "none"}, "riemann": {"kind": "acoustic"}},
+    ],
+    ids=["artificial", "sps", "morris", "riemann"],
+)
 def test_the_walls_forces_sum_to_minus_the_fluids_momentum_change_from_them(physics):
     """Fluid-fluid pair forces cancel (the momentum equation is antisymmetric), so the force gauges on every face
     of the tank together must equal minus sum_a m_a (a_a - g) of the RHS itself, on a stirred state."""
@@ -279,4 +314,4 @@ def test_compare_scores_a_buchner_run_folder_and_prints_the_goals(tmp_path):
     for word in ("impact_met: yes", "plateau_met: yes", "impact_goal: 0.05", "plateau_goal: 0.1", "peak_ratio"):
         assert word in r.stdout, r.stdout
     m = json.loads((tmp_path / "metrics.json").read_text())["metrics"]
-    assert abs(m["plateau_error"]) < 0.01   # the impact moves by up to a bin (0.02) and the scatter at the rise
+    assert abs(m["plateau_error"]) < 0.01  # the impact moves by up to a bin (0.02) and the scatter at the rise

@@ -1,4 +1,5 @@
 """The warm-up's module list is derived from the package: every module with a numba kernel is in it."""
+
 import re
 from pathlib import Path
 
@@ -39,7 +40,7 @@ def test_dispatchers_come_from_every_kernel_module():
     from wcsph.engine.params import Terms
     from wcsph.engine.rhs import rates_for
 
-    rates_for(Terms())          # the RHS is compiled per set of terms: once made, the warm-up counts it
+    rates_for(Terms())  # the RHS is compiled per set of terms: once made, the warm-up counts it
     owners = {d.py_func.__module__ for d in _dispatchers()}
     assert all(isinstance(d, numba.core.registry.CPUDispatcher) for d in _dispatchers())
     assert _modules_with_kernels() <= owners
@@ -47,5 +48,6 @@ def test_dispatchers_come_from_every_kernel_module():
 
 def test_no_tool_module_is_imported():
     names = {m.__name__ for m in solver_modules()}
-    assert not any(n.split(".")[1] in ("cli", "validation", "pareto", "sweep", "docsgen", "render", "bench")
-                   for n in names)
+    assert not any(
+        n.split(".")[1] in ("cli", "validation", "pareto", "sweep", "docsgen", "render", "bench") for n in names
+    )

@@ -1,4 +1,5 @@
 """Wavemakers and wave geometry: laws, strict motion files, paddle placement, sweep checks, a solitary wave."""
+
 import math
 
 import numpy as np
@@ -23,14 +24,17 @@ def _motion_deck(tmp_path, text, motion="piston"):
     return validate(data, ["particles.dx=0.02"])
 
 
-@pytest.mark.parametrize("text,fragment", [
-    ("x,t\n0,0\n1,0.1\n", "header 't,x'"),
-    ("t,x\n0,0\n", "at least two data rows"),
-    ("t,x\n0,0\n1,abc\n", "line 3 '1,abc': two numbers expected"),
-    ("t,x\n0,0\n1,nan\n", "values must be finite"),
-    ("t,x\n0,0\n1,0.1\n1,0.2\n", "time must increase strictly"),
-    ("t,x\n0,0\n1,0.1,7\n", "two numbers expected"),
-])
+@pytest.mark.parametrize(
+    "text,fragment",
+    [
+        ("x,t\n0,0\n1,0.1\n", "header 't,x'"),
+        ("t,x\n0,0\n", "at least two data rows"),
+        ("t,x\n0,0\n1,abc\n", "line 3 '1,abc': two numbers expected"),
+        ("t,x\n0,0\n1,nan\n", "values must be finite"),
+        ("t,x\n0,0\n1,0.1\n1,0.2\n", "time must increase strictly"),
+        ("t,x\n0,0\n1,0.1,7\n", "two numbers expected"),
+    ],
+)
 def test_motion_file_is_parsed_strictly(tmp_path, text, fragment):
     deck = _motion_deck(tmp_path, text)
     with pytest.raises(DeckError) as e:
@@ -129,8 +133,9 @@ def test_wave_beyond_what_exists_is_refused_and_inconsistent_depth_warns():
     del data["gauges"][1]  # its mass window would reach the larger stroke
     flap = validate(data, ["particles.dx=0.4", "wavemaker.height=2.9"])  # Miche: 2.75 m for T = 4.7 s in 4 m
     assert any("Miche" in w for w in build(flap).warnings)
-    assert not any("Miche" in w for w in build(validate(read_toml(DECKS / "flap_waves.toml"),
-                                                         ["particles.dx=0.4"])).warnings)
+    assert not any(
+        "Miche" in w for w in build(validate(read_toml(DECKS / "flap_waves.toml"), ["particles.dx=0.4"])).warnings
+    )
 
 
 @pytest.mark.parametrize("motion", ["piston", "flap"])
@@ -176,8 +181,14 @@ def test_paddle_placement_matches_a_rigid_motion():
 
 def test_paddle_that_would_hit_the_tank_wall_is_refused():
     data = read_toml(DECKS / "dam_break_martin_moyce.toml")
-    data["wavemaker"] = {"kind": "piston_regular", "x0": 0.01, "y": [0.0, 0.15], "height": 0.05, "period": 1.0,
-                         "depth": 0.114}
+    data["wavemaker"] = {
+        "kind": "piston_regular",
+        "x0": 0.01,
+        "y": [0.0, 0.15],
+        "height": 0.05,
+        "period": 1.0,
+        "depth": 0.114,
+    }
     data["fluid"][0]["x"] = [0.01, 0.06]
     with pytest.raises(DeckError) as e:
         build(validate(data))
@@ -191,9 +202,9 @@ def test_still_water_fills_above_a_sloping_bed():
     fl = s.kind == 0
     bed = [np.asarray(deck.boundaries.walls[0].points, float)]
     dist = geometry.signed_distance(s.x[fl], s.y[fl], bed)
-    assert dist.min() >= 0.5 * dx - 1e-9          # clear of the bed, on the water side
+    assert dist.min() >= 0.5 * dx - 1e-9  # clear of the bed, on the water side
     assert s.y[fl].max() < 0.2 and s.x[fl].min() > 0.0 and s.x[fl].max() < 7.0
-    area = 4.0 * 0.2 + 0.5 * 3.0 * 0.2           # flat part + the wet triangle of the 1:15 slope
+    area = 4.0 * 0.2 + 0.5 * 3.0 * 0.2  # flat part + the wet triangle of the 1:15 slope
     assert fl.sum() * dx * dx == pytest.approx(area, rel=0.06)
     assert np.count_nonzero(s.kind == 2) > 0
 
@@ -209,8 +220,9 @@ COARSE_BOUNDS = {"rayleigh": ((0.93, 1.05), (0.98, 1.04), 0.13), "boussinesq": (
 @pytest.mark.slow
 # the Boussinesq form is a validation-grade run of its own (make test-validation); make test keeps the Rayleigh
 # form's, the same deck, gauges and scoring
-@pytest.mark.parametrize("form", [f if f == "rayleigh" else pytest.param(f, marks=pytest.mark.validation)
-                                  for f in sorted(COARSE_BOUNDS)])
+@pytest.mark.parametrize(
+    "form", [f if f == "rayleigh" else pytest.param(f, marks=pytest.mark.validation) for f in sorted(COARSE_BOUNDS)]
+)
 def test_coarse_solitary_wave(tmp_path, form):
     """dx = h0/10 (the shipped deck: h0/15, `make validate`)."""
     from wcsph.driver.progress import Reporter
@@ -235,7 +247,7 @@ def test_the_depth_at_the_paddle_is_the_bed_under_it_not_the_lowest_wall():
     from wcsph.scene.paddle_checks import _bed_under
 
     walls = [np.array([[-0.2, 1.0], [-0.2, 0.0], [0.5, 0.0], [0.5, -0.1], [3.0, -0.1], [5.0, 0.5]])]
-    assert _bed_under(walls, 0.2, 0.3) == 0.0            # on the shelf
-    assert _bed_under(walls, 1.0, 0.3) == -0.1           # beyond the step
+    assert _bed_under(walls, 0.2, 0.3) == 0.0  # on the shelf
+    assert _bed_under(walls, 1.0, 0.3) == -0.1  # beyond the step
     assert _bed_under(walls, 4.0, 0.3) == pytest.approx(0.2)  # on the slope
     assert _bed_under(walls, 9.0, 0.3) is None

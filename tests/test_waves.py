@@ -1,4 +1,5 @@
 """Wave theory against the reference values computed from ANALYTIC.md (decks/reference)."""
+
 import math
 
 import numpy as np
@@ -54,11 +55,11 @@ def test_flap_scoring_separates_the_first_harmonic_from_crest_to_trough():
     t = np.arange(0.0, 30.0, 0.02)
     th = 2 * np.pi * t / T
     ramp = np.clip(t / T, 0.0, 1.0)
-    eta = ramp * (a1 * np.sin(th) + a2 * np.sin(2 * th + 0.7)) - 0.03   # a bound-like 2nd harmonic, a set-down
+    eta = ramp * (a1 * np.sin(th) + a2 * np.sin(2 * th + 0.7)) - 0.03  # a bound-like 2nd harmonic, a set-down
     waves = waves_at(t, eta, 0.2 * 2 * a1)
     start = waves[1][0]
     assert first_harmonic(t, eta, start, T) == pytest.approx(2 * a1, rel=1e-6)
-    assert waves[1][1] > 2 * a1 + 0.01            # crest-to-trough holds the 2nd harmonic too
+    assert waves[1][1] > 2 * a1 + 0.01  # crest-to-trough holds the 2nd harmonic too
     assert waves[1][2] == pytest.approx(T, rel=2e-3)
 
 
@@ -106,9 +107,9 @@ def test_a_paddles_linear_wave_settles_to_biesels_and_its_front_moves_at_the_gro
     t, eta = law.linear_wave(x, 150.0)
     late = t > 100.0
     assert np.max(np.abs(eta[late] - 0.5 * H * np.cos(omega * t[late] - k * x))) < 0.005 * H
-    x = 60.0                                      # the front: the envelope at half height after x / c_g
+    x = 60.0  # the front: the envelope at half height after x / c_g
     t, eta = law.linear_wave(x, 80.0)
     env = np.array([np.max(np.abs(eta[(t > s - T / 2) & (t < s + T / 2)])) for s in t[::50]])
     t_half = t[::50][np.argmax(env > 0.25 * H)]
-    assert abs(t_half - (x / cg + 0.5 * T)) < 1.5 * T   # at the phase speed it would be 18 s earlier
+    assert abs(t_half - (x / cg + 0.5 * T)) < 1.5 * T  # at the phase speed it would be 18 s earlier
     assert abs(x / (omega / k) + 0.5 * T - t_half) > 4 * T

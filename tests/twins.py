@@ -3,6 +3,7 @@
 They share no code with wcsph's kernels: formulas are written again from the
 docstrings / the paper, so a slip in one is caught by the other.
 """
+
 import numpy as np
 
 SIG_CUBIC = 10.0 / (7.0 * np.pi)
@@ -47,7 +48,7 @@ def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gam
     dx, dy, r, mask = pairs(x, y, 2 * h)
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
-    gx, gy = dW * dx / rs, dW * dy / rs                  # grad_a W_ab
+    gx, gy = dW * dx / rs, dW * dy / rs  # grad_a W_ab
     W = np.where(mask, kernel_W(kernel, rs, h), 0.0)
     dux = u[:, None] - u[None, :]
     duy = v[:, None] - v[None, :]
@@ -71,8 +72,8 @@ def rates(x, y, u, v, rho, m, kind, h, kernel, alpha, eta2, eps, g, rho0, B, gam
     Pi = np.where(vdotr < 0, -alpha * c_ab * mu / rho_ab, 0.0)
     pres = p[:, None] / rho[:, None] ** 2 + p[None, :] / rho[None, :] ** 2
     cx, cy = gx, gy
-    if L is not None:                                         # (L_a + L_b)/2 applied to grad_a W_ab
-        Lab = 0.5 * (L[:, None] + L[None, :])                 # (n, n, 2, 2)
+    if L is not None:  # (L_a + L_b)/2 applied to grad_a W_ab
+        Lab = 0.5 * (L[:, None] + L[None, :])  # (n, n, 2, 2)
         cx = Lab[..., 0, 0] * gx + Lab[..., 0, 1] * gy
         cy = Lab[..., 1, 0] * gx + Lab[..., 1, 1] * gy
     ax = -np.sum(m[None, :] * (pres * cx + Pi * gx), axis=1) + g[0]
@@ -96,9 +97,9 @@ def density_gradient(x, y, rho, m, kind, h, kernel):
     mask = mask & fluid[None, :]
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
-    grad = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)         # grad_a W_ab, (n, n, 2)
+    grad = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)  # grad_a W_ab, (n, n, 2)
     V = m / rho
-    rel = -np.stack([dx, dy], axis=-1)                               # r_b - r_a
+    rel = -np.stack([dx, dy], axis=-1)  # r_b - r_a
     out = np.zeros((len(x), 2))
     for a in np.flatnonzero(fluid):
         M = np.einsum("b,bi,bj->ij", V, rel[a], grad[a])
@@ -142,7 +143,7 @@ def mls(x, y, rho, m, kind, h, kernel):
     V = m / rho
     out = rho.copy()
     for a in np.flatnonzero(kind == 0):
-        P = np.stack([np.ones(len(x)), dx[a], dy[a]])          # basis at x_ab
+        P = np.stack([np.ones(len(x)), dx[a], dy[a]])  # basis at x_ab
         A = (P * (W[a] * V)) @ P.T
         beta = np.linalg.solve(A, [1.0, 0.0, 0.0])
         out[a] = np.sum(m * (beta @ P) * W[a])
@@ -168,7 +169,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, h, kernel, coef, dt, threshold, cap)
     rs = np.where(mask, r, 1.0)
     dW = np.where(mask, kernel_dWdr(kernel, rs, h), 0.0)
     V = m / rho
-    gradW = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)         # grad_a W_ab, (n, n, 2)
+    gradW = np.stack([dW * dx / rs, dW * dy / rs], axis=-1)  # grad_a W_ab, (n, n, 2)
     fluid = kind == 0
     gc = np.einsum("b,abi->ai", V * fluid, gradW)
     gw = np.einsum("b,abi->ai", V * ~fluid, gradW)
@@ -182,7 +183,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, h, kernel, coef, dt, threshold, cap)
             if on and np.linalg.norm(normal) > 0:
                 nn = normal / np.linalg.norm(normal)
                 s = s - (s @ nn) * nn
-        flat = np.linalg.norm(gc[a] + gw[a]) == 0.0                 # a surface particle with no normal
+        flat = np.linalg.norm(gc[a] + gw[a]) == 0.0  # a surface particle with no normal
         if (surface[a] and (div_r[a] < 0.5 * threshold or flat)) or (near and np.linalg.norm(gw[a]) > 0):
             s = np.zeros(2)
         if np.linalg.norm(s) > cap * h:

@@ -14,6 +14,7 @@ could not be written (disk full, no permission), 6 stopped at time.max_steps
 with a checkpoint written, 1 anything else.  Errors are one clear message, never a traceback
 (set WCSPH_DEBUG=1 to see one).
 """
+
 import json
 import os
 import sys
@@ -23,9 +24,11 @@ import click
 
 from wcsph.errors import DeckError, InstabilityError, Interrupted, ScoreError, StepLimit
 
-SET_HELP = ("override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal); a gauge by name: "
-            "--set gauges.NAME.x=1.5; an inline table sets the keys it names and keeps the others (a new kind "
-            "replaces the table)")
+SET_HELP = (
+    "override a deck value, e.g. --set particles.dx=0.002 (repeatable; TOML literal); a gauge by name: "
+    "--set gauges.NAME.x=1.5; an inline table sets the keys it names and keeps the others (a new kind "
+    "replaces the table)"
+)
 
 
 def _fail(message, code):
@@ -40,8 +43,11 @@ def _guard(fn):
         try:
             return fn(*args, **kwargs)
         except DeckError as e:  # a command line's own mistake (--time, RUN_DIR) is no deck's
-            label = "deck error" if any(not (str(k).startswith("-") or str(k).isupper()) for k, _, _ in e.problems) \
+            label = (
+                "deck error"
+                if any(not (str(k).startswith("-") or str(k).isupper()) for k, _, _ in e.problems)
                 else "error"
+            )
             _fail(f"{label}:\n" + "\n".join("  " + line for line in e.render().splitlines()), 2)
         except InstabilityError as e:
             _fail(f"error: run {e}", 3)
@@ -102,16 +108,24 @@ def _prepare_out(out, deck, force, resume):
     except OSError as e:
         _fail(f"error: cannot write into {out}: {e.strerror}", 5)
     # every file this run would write, where one is there already (a gauge's CSV may be a user's own file)
-    ours = [p for p in [out / f for f in OWN_FILES] + sorted(out.glob("particles_*.vtu"))
-            + [out / f"{g.name}.csv" for g in deck.gauges] if p.exists()]
+    ours = [
+        p
+        for p in [out / f for f in OWN_FILES]
+        + sorted(out.glob("particles_*.vtu"))
+        + [out / f"{g.name}.csv" for g in deck.gauges]
+        if p.exists()
+    ]
     if resume:
         if not (out / "checkpoint.npz").exists():
             _fail(f"error: --resume {out}: no checkpoint.npz there", 2)
         return
     if ours and not force:
-        _fail(f"error: {out} holds files this run would write ({', '.join(p.name for p in ours[:3])}"
-              f"{', ...' if len(ours) > 3 else ''}): an earlier run's; use --force to replace them "
-              f"or --out to choose another folder", 2)
+        _fail(
+            f"error: {out} holds files this run would write ({', '.join(p.name for p in ours[:3])}"
+            f"{', ...' if len(ours) > 3 else ''}): an earlier run's; use --force to replace them "
+            f"or --out to choose another folder",
+            2,
+        )
     if force:
         for path in ours:
             path.unlink()
@@ -129,11 +143,20 @@ def _prepare_out(out, deck, force, resume):
 @click.option("--variant", default=None, metavar="NAME", help=VARIANT_HELP)
 @click.option("--out", type=click.Path(file_okay=False), help="output folder [runs/<deck name>/]")
 @click.option("--force", is_flag=True, help="replace an earlier run in the output folder")
-@click.option("--resume", type=click.Path(file_okay=False), default=None, metavar="DIR",
-              help="continue the run in DIR from its checkpoint (time.t_end may be extended with --set)")
+@click.option(
+    "--resume",
+    type=click.Path(file_okay=False),
+    default=None,
+    metavar="DIR",
+    help="continue the run in DIR from its checkpoint (time.t_end may be extended with --set)",
+)
 @click.option("--quiet", is_flag=True, help="print nothing but errors")
-@click.option("--progress", type=click.Choice(["auto", "bar", "plain"]), default="auto",
-              help="progress display [auto: a bar on a terminal, a line per frame otherwise]")
+@click.option(
+    "--progress",
+    type=click.Choice(["auto", "bar", "plain"]),
+    default="auto",
+    help="progress display [auto: a bar on a terminal, a line per frame otherwise]",
+)
 @_guard
 def run(deck, sets, variant, out, force, resume, quiet, progress):
     """Run DECK (a TOML file) and write VTU frames, gauges and run.json."""
@@ -190,8 +213,12 @@ def check(deck, sets, variant):
         ("mass", f"{k.mass_fluid:.6g} kg/m (fluid particle, rho0 dx^2)"),
         ("first dt", f"{k.dt0:.4g} s (CFL {d.time.cfl:g}, {d.time.dt_criterion})"),
         ("steps", f"~{k.steps_estimate:,} to t_end = {d.time.t_end:g} s"),
-        ("frames", f"{int(d.time.t_end / d.output.every) + 1} (every {d.output.every:g} s)" if d.output.enabled
-                   else f"none (output disabled; health checked every {d.output.every:g} s)"),
+        (
+            "frames",
+            f"{int(d.time.t_end / d.output.every) + 1} (every {d.output.every:g} s)"
+            if d.output.enabled
+            else f"none (output disabled; health checked every {d.output.every:g} s)",
+        ),
         ("domain", "x {:.4g}..{:.4g}, y {:.4g}..{:.4g} m".format(*k.domain)),
     ]
     for key, value in rows:
@@ -216,32 +243,66 @@ def schema(out):
 
 @main.command()
 @click.argument("run_dir", type=click.Path(path_type=Path))
-@click.option("--time", "times", type=float, multiple=True, required=True, metavar="T",
-              help="physical time [s] to show; the nearest frame is used (repeatable)")
-@click.option("--field", default="pressure", show_default=True, metavar="NAME",
-              help="colour by pressure, density, velocity (magnitude), kind or id")
+@click.option(
+    "--time",
+    "times",
+    type=float,
+    multiple=True,
+    required=True,
+    metavar="T",
+    help="physical time [s] to show; the nearest frame is used (repeatable)",
+)
+@click.option(
+    "--field",
+    default="pressure",
+    show_default=True,
+    metavar="NAME",
+    help="colour by pressure, density, velocity (magnitude), kind or id",
+)
 @click.option("--fluid-only", is_flag=True, help="leave out the wall and paddle particles")
-@click.option("--out", type=click.Path(path_type=Path), default=None, metavar="PATH",
-              help="a .png file (one time; several get _t<time>) or a folder [RUN_DIR]")
-@click.option("--clim", type=float, nargs=2, default=None, metavar="LO HI",
-              help="colour range [min..max over the fluid of all chosen frames]")
-@click.option("--size", type=int, nargs=2, default=(1200, 500), show_default=True, metavar="W H",
-              help="image size in pixels")
-@click.option("--window", type=float, nargs=4, default=None, metavar="X0 X1 Y0 Y1",
-              help="draw only this rectangle [m] (e.g. the breaking zone) [every particle]")
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=None,
+    metavar="PATH",
+    help="a .png file (one time; several get _t<time>) or a folder [RUN_DIR]",
+)
+@click.option(
+    "--clim",
+    type=float,
+    nargs=2,
+    default=None,
+    metavar="LO HI",
+    help="colour range [min..max over the fluid of all chosen frames]",
+)
+@click.option(
+    "--size", type=int, nargs=2, default=(1200, 500), show_default=True, metavar="W H", help="image size in pixels"
+)
+@click.option(
+    "--window",
+    type=float,
+    nargs=4,
+    default=None,
+    metavar="X0 X1 Y0 Y1",
+    help="draw only this rectangle [m] (e.g. the breaking zone) [every particle]",
+)
 @_guard
 def render(run_dir, times, field, fluid_only, out, clim, size, window):
     """Draw the frames of RUN_DIR nearest to the --time values as PNG images."""
     from wcsph.tools.render import render_frames
 
-    render_frames(run_dir, times, field=field, fluid_only=fluid_only, out=out,
-                  clim=clim, size=size, log=click.echo, window=window)
+    render_frames(
+        run_dir, times, field=field, fluid_only=fluid_only, out=out, clim=clim, size=size, log=click.echo, window=window
+    )
 
 
 @main.command()
 @click.argument("run_dir", metavar="RUN", type=click.Path(file_okay=False, path_type=Path))
-@click.option("--partial", is_flag=True, help="score a run that did not finish (metrics.json says complete: false "
-              "and the time reached)")
+@click.option(
+    "--partial",
+    is_flag=True,
+    help="score a run that did not finish (metrics.json says complete: false and the time reached)",
+)
 @_guard
 def compare(run_dir, partial):
     """Score the finished run in RUN against the reference its deck names; writes RUN/metrics.json."""
@@ -249,10 +310,15 @@ def compare(run_dir, partial):
 
     out = score_run(run_dir, partial=partial)
     if not out["complete"]:
-        click.echo(f"warning: {run_dir} is not done ({out['status']}, t = {out['t_reached']:.6g} of "
-                   f"{out['t_end']:g} s): these scores are of a partial run", err=True)
-    click.echo(f"{run_dir}: against {out['reference']['kind']}" +
-               (f" ({out['reference'].get('file')})" if out["reference"].get("file") else ""))
+        click.echo(
+            f"warning: {run_dir} is not done ({out['status']}, t = {out['t_reached']:.6g} of "
+            f"{out['t_end']:g} s): these scores are of a partial run",
+            err=True,
+        )
+    click.echo(
+        f"{run_dir}: against {out['reference']['kind']}"
+        + (f" ({out['reference'].get('file')})" if out["reference"].get("file") else "")
+    )
     for key, value in out["metrics"].items():
         if isinstance(value, float):
             click.echo(f"  {key:>24}: {value:.6g}")
@@ -265,10 +331,18 @@ def compare(run_dir, partial):
 
 @main.command()
 @click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="sweep folder [the sweep file's out, or runs/<name>]")
-@click.option("--scheduler", default=None, metavar="ADDRESS",
-              help="run on an existing Dask cluster (e.g. tcp://host:8786) instead of a local one")
+@click.option(
+    "--out",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="sweep folder [the sweep file's out, or runs/<name>]",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="run on an existing Dask cluster (e.g. tcp://host:8786) instead of a local one",
+)
 @click.option("--workers", type=click.IntRange(1, 1024), default=None, help="local workers [cores // threads]")
 @click.option("--threads", type=click.IntRange(1, 256), default=None, help="numba threads per point [1]")
 @click.option("--rerun-failed", is_flag=True, help="run again the points that did not finish done")

@@ -65,8 +65,10 @@ class StepLimit(Exception):
 
     def __init__(self, step, time, max_steps):
         self.step, self.time = step, time
-        super().__init__(f"time.max_steps = {max_steps} reached at step {step}, t = {time:.6g} s, before time.t_end; "
-                         f"checkpoint written, continue with --resume and a larger --set time.max_steps=...")
+        super().__init__(
+            f"time.max_steps = {max_steps} reached at step {step}, t = {time:.6g} s, before time.t_end; "
+            f"checkpoint written, continue with --resume and a larger --set time.max_steps=..."
+        )
 
 
 class ScoreError(Exception):

@@ -6,6 +6,7 @@ Override values are parsed as TOML literals (``0.002``, ``true``,
 ``"mls"``, ``[0.0, 1.0]``); a bare word is taken as a string.  Nothing is
 ever evaluated as code.
 """
+
 import difflib
 import re
 import types
@@ -40,8 +41,7 @@ def _tokens(path):
     out = []
     for part in path.split("."):
         if not _KEY.match(part):
-            raise DeckError((path, MISSING, "an override key must look like table.key, list[0].key or "
-                             "gauges.NAME.key"))
+            raise DeckError((path, MISSING, "an override key must look like table.key, list[0].key or gauges.NAME.key"))
         m = re.match(r"^([\w-]+)\[(\d+)\]$", part)
         if m:
             out += [m.group(1), int(m.group(2))]
@@ -56,8 +56,14 @@ def _by_name(items, name, path, value):
     if name in names:
         return names.index(name)
     known = ", ".join(str(n) for n in names if n) or "none"
-    raise DeckError((path, value, f"no entry named '{name}' in this list (its names: {known}); entries are "
-                     "addressed by name (gauges.NAME.key) or index (list[0].key)"))
+    raise DeckError(
+        (
+            path,
+            value,
+            f"no entry named '{name}' in this list (its names: {known}); entries are "
+            "addressed by name (gauges.NAME.key) or index (list[0].key)",
+        )
+    )
 
 
 def _merge(old, new):
@@ -124,7 +130,7 @@ def literal(value):
     """A value as the TOML literal an override parses back to (tables inline)."""
     if isinstance(value, dict):
         return "{ " + ", ".join(f"{_bare(k)} = {literal(v)}" for k, v in value.items()) + " }"
-    return tomli_w.dumps({"v": value}).strip()[len("v = "):]
+    return tomli_w.dumps({"v": value}).strip()[len("v = ") :]
 
 
 def _bare(key):
@@ -150,8 +156,18 @@ def load_deck(path, overrides=(), variant=None):
         return validate(data, sets + list(overrides))
     except DeckError as e:  # name the variant where its own keys are the trouble
         keys = tuple(item.split("=", 1)[0] for item in sets)
-        raise DeckError([(k, v, f"{a} (from --variant {variant}: the deck's [variants.{variant}])"
-                          if str(k).startswith(keys) else a) for k, v, a in e.problems]) from None
+        raise DeckError(
+            [
+                (
+                    k,
+                    v,
+                    f"{a} (from --variant {variant}: the deck's [variants.{variant}])"
+                    if str(k).startswith(keys)
+                    else a,
+                )
+                for k, v, a in e.problems
+            ]
+        ) from None
 
 
 def variant_decks(path, overrides=()):
@@ -180,8 +196,14 @@ def validate(data, overrides=()):
         key, text = item.split("=", 1)
         key = key.strip()
         if key.split(".")[0] == "derived":
-            raise DeckError((key, text.strip(), "[derived] is what wcsph computes and writes into resolved.toml; "
-                             "it is ignored on load: set the deck key it comes from (c0: physics.eos.coef)"))
+            raise DeckError(
+                (
+                    key,
+                    text.strip(),
+                    "[derived] is what wcsph computes and writes into resolved.toml; "
+                    "it is ignored on load: set the deck key it comes from (c0: physics.eos.coef)",
+                )
+            )
         apply_override(data, key, parse_value(text.strip()))
         if key.endswith(".kind"):
             kinds.append((key[: -len(".kind")], text.strip()))
@@ -238,8 +260,11 @@ def _walk(loc):
             node = inner
             continue
         models = [m for m in members if isinstance(m, type) and issubclass(m, BaseModel)]
-        tagged = [m for m in models if "kind" in m.model_fields and tok in typing.get_args(
-            _unwrap(m.model_fields["kind"].annotation))]
+        tagged = [
+            m
+            for m in models
+            if "kind" in m.model_fields and tok in typing.get_args(_unwrap(m.model_fields["kind"].annotation))
+        ]
         if len(models) > 1 and tagged:  # a discriminator tag in the loc, not a key
             node = tagged[0]
             continue
@@ -260,13 +285,18 @@ def _tags(loc):
         if isinstance(tok, int):
             node = next((typing.get_args(m)[0] for m in members if typing.get_origin(m) is list), None)
             continue
-        model = next((m for m in members if isinstance(m, type) and issubclass(m, BaseModel)
-                      and tok in m.model_fields), None)
+        model = next(
+            (m for m in members if isinstance(m, type) and issubclass(m, BaseModel) and tok in m.model_fields), None
+        )
         node = model.model_fields[tok].annotation if model is not None else None
         if node is None:
             return ""
-    kinds = [a for m in _members(node) if isinstance(m, type) and issubclass(m, BaseModel) and "kind" in m.model_fields
-             for a in typing.get_args(_unwrap(m.model_fields["kind"].annotation))]
+    kinds = [
+        a
+        for m in _members(node)
+        if isinstance(m, type) and issubclass(m, BaseModel) and "kind" in m.model_fields
+        for a in typing.get_args(_unwrap(m.model_fields["kind"].annotation))
+    ]
     return ", ".join(repr(k) for k in kinds)
 
 
@@ -300,8 +330,14 @@ def _problems(exc):
             tag = ctx.get("tag", value if not isinstance(value, dict) else value.get("kind", MISSING))
             out.append((path + ".kind", tag, f"kind must be one of {tags}"))
         elif kind == "string_pattern_mismatch":
-            out.append((path, value, "must be a file name: letters, digits, '.', '_' and '-', starting with a letter "
-                        "or digit (it names the run's folder or a gauge's CSV)"))
+            out.append(
+                (
+                    path,
+                    value,
+                    "must be a file name: letters, digits, '.', '_' and '-', starting with a letter "
+                    "or digit (it names the run's folder or a gauge's CSV)",
+                )
+            )
         elif kind == "literal_error":
             out.append((path, value, f"must be one of {err.get('ctx', {}).get('expected', '')}"))
         else:

@@ -9,6 +9,7 @@ Cross-checks that need several keys at once (h/dx, c0 against 10 v_max, fluid
 inside the tank, output interval against t_end, memory) and the derived constants
 live in :mod:`wcsph.scene.build`; the value types every key is built from in :mod:`wcsph.deck.types`.
 """
+
 from typing import Annotated, Any, Literal
 
 from pydantic import Field, Strict
@@ -23,9 +24,11 @@ class Particles(Model):
     """Particle lattice and the fluid's reference density."""
 
     dx: Annotated[float, Strict(), Field(ge=1e-6, le=100.0)] = Field(
-        description="lattice spacing dx = dz [m], 1e-6 to 100")
+        description="lattice spacing dx = dz [m], 1e-6 to 100"
+    )
     h_over_dx: Annotated[float, Strict(), Field(ge=1.0, le=2.5)] = Field(
-        1.3, description="smoothing length h = h_over_dx * dx (SPHysics: 0.92*sqrt(2) = 1.30)")
+        1.3, description="smoothing length h = h_over_dx * dx (SPHysics: 0.92*sqrt(2) = 1.30)"
+    )
     rho0: Pos = Field(1000.0, description="reference density rho0 [kg/m^3]")
 
 
@@ -43,15 +46,19 @@ class StillWater(Model):
 
     kind: Literal["still_water"]
     x: Span = Field(description="[x0, x1]: from the paddle face to the far end [m]")
-    level: Float = Field(description="still-water level y [m]; filled with the whole number of dx rows nearest to it "
-                                     "above the bed (a warning where those miss it by over 1 % of dx)")
+    level: Float = Field(
+        description="still-water level y [m]; filled with the whole number of dx rows nearest to it "
+        "above the bed (a warning where those miss it by over 1 % of dx)"
+    )
     hydrostatic: Bool = Field(True, description="initial density from rho0 g (level - y) through inverse Tait")
     fill: Literal["bed", "lattice"] = Field(
-        "bed", description='"bed": each lattice column holds the whole number of particles nearest its depth, evenly '
-        'spread from dx/2 off the bed (dx/2 over a sloping one) to the surface, so it holds its depth exactly; '
+        "bed",
+        description='"bed": each lattice column holds the whole number of particles nearest its depth, evenly '
+        "spread from dx/2 off the bed (dx/2 over a sloping one) to the surface, so it holds its depth exactly; "
         '"lattice": the points of the dx lattice at least dx/2 from every wall (over a slope this leaves voids '
-        'of up to dx under the water: 10 % of the water over a 1:34.7 slope at dx = h0/10). The same over a '
-        'flat bed')
+        "of up to dx under the water: 10 % of the water over a 1:34.7 slope at dx = h0/10). The same over a "
+        "flat bed",
+    )
 
 
 Fluid = Annotated[Block | StillWater, Field(discriminator="kind")]
@@ -80,12 +87,15 @@ class Boundaries(Model):
     """Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007), or modified ones (mDBC)."""
 
     kind: Literal["dbc", "mdbc"] = Field(
-        "dbc", description='"dbc": wall densities from the continuity equation (Crespo et al. 2007, the paper); '
+        "dbc",
+        description='"dbc": wall densities from the continuity equation (Crespo et al. 2007, the paper); '
         '"mdbc": from the fluid at each wall particle\'s ghost node, its mirror image through the face, by a '
-        'first-order corrected kernel fit (English et al. 2022); the paddle keeps dbc')
+        "first-order corrected kernel fit (English et al. 2022); the paddle keeps dbc",
+    )
     layers: Annotated[int, Strict(), Field(ge=1, le=6)] = Field(2, description="number of particle layers")
     layout: Literal["staggered", "lattice"] = Field(
-        "staggered", description="staggered: layers dx/2 apart, shifted dx/2 (the paper); lattice: dx apart")
+        "staggered", description="staggered: layers dx/2 apart, shifted dx/2 (the paper); lattice: dx apart"
+    )
     clamp_density: Bool = Field(True, description="keep boundary density >= rho0 (SPHysics 2D)")
     walls: Annotated[list[Wall], Field(min_length=1)]
 
@@ -95,23 +105,30 @@ class Time(Model):
     t_end: Pos = Field(description="physical end time [s]")
     cfl: Annotated[float, Strict(), Field(ge=1e-3, le=10.0)] = Field(0.2, description="CFL coefficient, 0.001 to 10")
     dt_criterion: Literal["monaghan", "courant"] = Field(
-        "monaghan", description="monaghan: CFL min(sqrt(h/|f|), h/(c + max|mu|)) (the paper, SPHysics); courant: CFL "
-        "h/(c + |u|)")
+        "monaghan",
+        description="monaghan: CFL min(sqrt(h/|f|), h/(c + max|mu|)) (the paper, SPHysics); courant: CFL h/(c + |u|)",
+    )
     integrator: Literal["predictor_corrector", "verlet"] = Field(
-        "predictor_corrector", description="predictor_corrector: two RHS evaluations per step (the paper, SPHysics "
-        "2D); verlet: one per step, with a first-order step every verlet_every (DualSPHysics)")
+        "predictor_corrector",
+        description="predictor_corrector: two RHS evaluations per step (the paper, SPHysics "
+        "2D); verlet: one per step, with a first-order step every verlet_every (DualSPHysics)",
+    )
     verlet_every: Annotated[int, Strict(), Field(ge=1, le=1000)] = Field(
-        40, description="verlet: the corrective step's interval in steps (DualSPHysics: 40)")
+        40, description="verlet: the corrective step's interval in steps (DualSPHysics: 40)"
+    )
     dt_floor: Annotated[float, Strict(), Field(gt=0.0, lt=1.0)] = Field(
-        1e-3, description="stop if dt < dt_floor * (first-step estimate)")
+        1e-3, description="stop if dt < dt_floor * (first-step estimate)"
+    )
     max_steps: Annotated[int, Strict(), Field(ge=1)] = Field(50_000_000, description="hard cap on steps")
 
 
 class Output(Model):
     every: Pos = Field(description="physical time between frames [s]")
     times: Annotated[list[Pos], Field(max_length=10_000)] = Field(
-        [], description="frames also at these times [s] (each at the first step at or after it), besides every "
-        "output.every; the health checks keep the output.every schedule")
+        [],
+        description="frames also at these times [s] (each at the first step at or after it), besides every "
+        "output.every; the health checks keep the output.every schedule",
+    )
     enabled: Bool = Field(True, description="false: no VTU frames (benchmarks)")
 
 
@@ -119,24 +136,35 @@ class Checkpoint(Model):
     """Restart files (``checkpoint.npz``): every N frames, at the end, and on SIGINT / SIGTERM."""
 
     every_frames: Annotated[int, Strict(), Field(ge=0)] = Field(
-        10, description="write a checkpoint every N frames (0: only at the end and on a signal)")
+        10, description="write a checkpoint every N frames (0: only at the end and on a signal)"
+    )
 
 
 class Checks(Model):
     rho_band: Span = Field([0.8, 1.25], description="stop if a fluid density leaves [lo, hi] * rho0")
-    noisy: Pos = Field(0.1, description="a run whose mean pressure noise (median over fluid particles of |p minus "
-                       "its kernel mean|, over rho0 v_max^2; sampled every output.every) exceeds this is classed noisy")
+    noisy: Pos = Field(
+        0.1,
+        description="a run whose mean pressure noise (median over fluid particles of |p minus "
+        "its kernel mean|, over rho0 v_max^2; sampled every output.every) exceeds this is classed noisy",
+    )
     noise_stop: Pos = Field(0.5, description="stop (exit 3) when the pressure noise of a sample exceeds this")
-    leak_stop: Fraction = Field(0.01, description="stop (exit 3) when more than this fraction of the fluid "
-                                "particles is through a wall (removed ones that went through one included); any at "
-                                "all class the run leaking (with a warning)")
+    leak_stop: Fraction = Field(
+        0.01,
+        description="stop (exit 3) when more than this fraction of the fluid "
+        "particles is through a wall (removed ones that went through one included); any at "
+        "all class the run leaking (with a warning)",
+    )
     out_of_domain: Literal["stop", "remove"] = Field(
-        "stop", description="a fluid particle outside the domain: stop the run (exit 3), or remove it and go on "
+        "stop",
+        description="a fluid particle outside the domain: stop the run (exit 3), or remove it and go on "
         "(listed in removed.csv, counted in run.json; DualSPHysics' excluded particles). Wall and paddle particles "
-        "outside it always stop the run")
+        "outside it always stop the run",
+    )
     out_of_band: Literal["stop", "remove"] = Field(
-        "stop", description="a fluid density outside rho_band: stop the run (exit 3), or remove the particle and go "
-        "on (listed in removed.csv, counted in run.json; DualSPHysics' RhopOut)")
+        "stop",
+        description="a fluid density outside rho_band: stop the run (exit 3), or remove the particle and go "
+        "on (listed in removed.csv, counted in run.json; DualSPHysics' RhopOut)",
+    )
 
 
 # --- wavemakers ------------------------------------------------------------------------------
@@ -153,7 +181,8 @@ class PistonSolitary(_Paddle):
     height: Pos = Field(description="solitary wave height H0 [m]")
     depth: Pos = Field(description="still-water depth h0 at the paddle [m]")
     wavenumber: Literal["boussinesq", "rayleigh"] = Field(
-        "boussinesq", description="k = sqrt(3H/4d^3) (Goring) or sqrt(3H/(4d^2(d+H))) (Guizien & Barthelemy)")
+        "boussinesq", description="k = sqrt(3H/4d^3) (Goring) or sqrt(3H/(4d^2(d+H))) (Guizien & Barthelemy)"
+    )
     k_lambda: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(
         3.8, description="initial crest offset k*lambda"
     )
@@ -183,8 +212,9 @@ class MotionFile(_Paddle):
 
     kind: Literal["file"]
     path: Text = Field(description="CSV file, relative to the deck")
-    motion: Literal["piston", "flap"] = Field("piston", description="piston: the file's x moves the paddle; flap: "
-                                              "its theta turns it about (x0, y[0])")
+    motion: Literal["piston", "flap"] = Field(
+        "piston", description="piston: the file's x moves the paddle; flap: its theta turns it about (x0, y[0])"
+    )
 
 
 Wavemaker = Annotated[PistonSolitary | PistonRegular | FlapRegular | MotionFile, Field(discriminator="kind")]
@@ -213,9 +243,13 @@ class SurgeFront(Model):
     every: Pos = Field(description="physical time between samples [s]")
 
 
-SurfaceMethod = Annotated[Literal["kernel", "top"], Field(
-    description='"kernel": where the fluid volume fraction (kernel sum of m/rho) is 1/2; '
-                '"top": the highest fluid particle + dx/2')]
+SurfaceMethod = Annotated[
+    Literal["kernel", "top"],
+    Field(
+        description='"kernel": where the fluid volume fraction (kernel sum of m/rho) is 1/2; '
+        '"top": the highest fluid particle + dx/2'
+    ),
+]
 
 
 class Elevation(Model):
@@ -226,13 +260,17 @@ class Elevation(Model):
     every: Pos
     x: Float = Field(description="gauge position [m]")
     level: Float | None = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
-    surface: Annotated[Literal["kernel", "top", "mass", "connected"], Field(
-        description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
-                    'fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface '
-                    'particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at '
-                    'the start, clear of walls and the paddle\'s travel; "connected": the kernel surface of the '
-                    'water standing on the bed, stepping up from it (walls counted), not spray or a jet above an '
-                    'air gap')] = "kernel"
+    surface: Annotated[
+        Literal["kernel", "top", "mass", "connected"],
+        Field(
+            description='"kernel" or "top" as for crests; "mass": the start\'s elevation plus the change of the '
+            "fluid mass per unit length over rho0 at x (smoothed over width), blind to how the surface "
+            "particles arrange: for mean levels (set-up, set-down); x -/+ width must be under water at "
+            'the start, clear of walls and the paddle\'s travel; "connected": the kernel surface of the '
+            "water standing on the bed, stepping up from it (walls counted), not spray or a jet above an "
+            "air gap"
+        ),
+    ] = "kernel"
     width: Pos | None = Field(None, description='surface = "mass": the smoothing radius [m]; default 4 h')
 
 
@@ -245,9 +283,8 @@ class Profile(Model):
     every: Pos
     x: Span = Field(description="[x0, x1] [m]")
     spacing: Pos | None = Field(None, description="between positions [m]; default dx")
-    level: Float | None = Field(None, description="still-water level [m]; default: the still_water block's, "
-                                   "as filled")
-    surface: Literal["kernel", "connected"] = Field("kernel", description='as for elevation gauges')
+    level: Float | None = Field(None, description="still-water level [m]; default: the still_water block's, as filled")
+    surface: Literal["kernel", "connected"] = Field("kernel", description="as for elevation gauges")
 
 
 class Probe(Model):
@@ -283,8 +320,9 @@ class Runup(Model):
     level: Float | None = None
 
 
-Gauge = Annotated[SurgeFront | Elevation | Profile | Probe | Crest | Runup | WallPressure | Force,
-                  Field(discriminator="kind")]
+Gauge = Annotated[
+    SurgeFront | Elevation | Profile | Probe | Crest | Runup | WallPressure | Force, Field(discriminator="kind")
+]
 
 
 # --- reference data a run is scored against (wcsph compare) --------------------------------------
@@ -319,9 +357,10 @@ class BreakingReference(Model):
     kind: Literal["breaking"]
 
 
-Reference = Annotated[SurgeReference | SolitaryReference | WaveHeightReference | BreakingReference
-                      | WallPressureReference,
-                      Field(discriminator="kind")]
+Reference = Annotated[
+    SurgeReference | SolitaryReference | WaveHeightReference | BreakingReference | WallPressureReference,
+    Field(discriminator="kind"),
+]
 
 
 class Deck(Model):
@@ -343,6 +382,8 @@ class Deck(Model):
         [], description="damping zones, a numerical beach: [[damping]] x = [start, end], rate"
     )
     variants: dict[str, dict[str, Any]] = Field(
-        {}, description="named sets of overrides (key path = value, as --set); `wcsph run DECK --variant NAME` "
-        "applies one before any --set, e.g. the paper's resolution beside a cheaper default")
+        {},
+        description="named sets of overrides (key path = value, as --set); `wcsph run DECK --variant NAME` "
+        "applies one before any --set, e.g. the paper's resolution beside a cheaper default",
+    )
     derived: dict | None = Field(None, description="written by wcsph into resolved.toml; ignored on load")

@@ -4,6 +4,7 @@ filter and diffusion, particle shifting and kernel gradient correction.
 Part of the deck schema of :mod:`wcsph.deck.model`, kept in its own module because it is the part that
 grows with the method; the value types are in :mod:`wcsph.deck.types`.
 """
+
 from typing import Annotated, Literal
 
 from pydantic import Field, Strict
@@ -44,12 +45,15 @@ class LaminarSPS(Model):
     cs: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(0.12, description="Smagorinsky constant")
     ci: Annotated[float, Strict(), Field(ge=0.0, le=1.0)] = Field(0.0066, description="Blin's C_I")
     delta: Literal["dx", "half_diagonal"] = Field(
-        "dx", description="filter width: dx (the paper) or sqrt(dx^2 + dz^2)/2 (SPHysics 2D as read)")
+        "dx", description="filter width: dx (the paper) or sqrt(dx^2 + dz^2)/2 (SPHysics 2D as read)"
+    )
     sps: Bool = Field(True, description="false: laminar term only")
     stress: Literal["lagged", "exact"] = Field(
-        "lagged", description="lagged: the SPS stress of the previous RHS evaluation, summed in the same "
+        "lagged",
+        description="lagged: the SPS stress of the previous RHS evaluation, summed in the same "
         "neighbour pass (half a step old; ~1.1x the cost of artificial viscosity); exact: this evaluation's, "
-        "from a second neighbour pass (~1.7x)")
+        "from a second neighbour pass (~1.7x)",
+    )
     eta2: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.01, description="eta^2 / h^2")
 
 
@@ -81,8 +85,10 @@ class DensityDiffusion(Model):
     kind: Literal["none", "molteni", "fourtakas", "antuono"] = "none"
     delta: Annotated[float, Strict(), Field(gt=0.0, le=1.0)] = Field(0.1, description="delta (usual: 0.1)")
     gradient: Literal["lagged", "exact"] = Field(
-        "lagged", description="antuono: the density gradient of the previous RHS evaluation, summed in the same "
-        "neighbour pass (half a step old), or this evaluation's, from a pass of its own")
+        "lagged",
+        description="antuono: the density gradient of the previous RHS evaluation, summed in the same "
+        "neighbour pass (half a step old), or this evaluation's, from a pass of its own",
+    )
 
 
 class Shifting(Model):
@@ -92,8 +98,10 @@ class Shifting(Model):
     kind: Literal["none", "fickian"] = "none"
     A: Annotated[float, Strict(), Field(gt=0.0, le=10.0)] = Field(2.0, description="the coefficient A (usual: 1 to 6)")
     threshold: Annotated[float, Strict(), Field(gt=0.0, lt=2.0)] = Field(
-        1.5, description="div r below this (2 inside the fluid in 2D): at the free surface, shifted along it only; "
-        "below half of it: not shifted")
+        1.5,
+        description="div r below this (2 inside the fluid in 2D): at the free surface, shifted along it only; "
+        "below half of it: not shifted",
+    )
     cap: Annotated[float, Strict(), Field(gt=0.0, le=0.5)] = Field(0.1, description="largest shift per step, in h")
 
 
@@ -104,8 +112,10 @@ class GradientCorrection(Model):
 
     kind: Literal["none", "kgc"] = "none"
     blend: Span = Field(
-        [0.8, 0.95], description="kernel completeness sum_b V_b W_ab (1 inside the fluid, about 1/2 on the free "
-        "surface) below lo: no correction; above hi: full; linear between")
+        [0.8, 0.95],
+        description="kernel completeness sum_b V_b W_ab (1 inside the fluid, about 1/2 on the free "
+        "surface) below lo: no correction; above hi: full; linear between",
+    )
 
 
 class Riemann(Model):
@@ -116,11 +126,15 @@ class Riemann(Model):
 
     kind: Literal["none", "acoustic"] = "none"
     limiter: Annotated[float, Strict(), Field(ge=0.0, le=1e3)] = Field(
-        3.0, description="eta of the low-dissipation limiter beta = min(eta max(U_L - U_R, 0) / c, 1) on the "
-        "momentum dissipation (Zhang et al.: 3; 0: none; large: the plain acoustic solver's beta = 1)")
+        3.0,
+        description="eta of the low-dissipation limiter beta = min(eta max(U_L - U_R, 0) / c, 1) on the "
+        "momentum dissipation (Zhang et al.: 3; 0: none; large: the plain acoustic solver's beta = 1)",
+    )
     hydrostatic: Bool = Field(
-        True, description="true: the continuity dissipation acts on the pressure less its hydrostatic part, so "
-        "still water stays hydrostatic; false: on the whole pressure difference (still water sags)")
+        True,
+        description="true: the continuity dissipation acts on the pressure less its hydrostatic part, so "
+        "still water stays hydrostatic; false: on the whole pressure difference (still water sags)",
+    )
 
 
 class Physics(Model):

@@ -3,6 +3,7 @@
 Strict: a TOML integer is not silently a float where a float is asked for, nor a string a number;
 ``Model`` forbids unknown keys and infinities and validates defaults too.
 """
+
 from typing import Annotated
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, Strict

@@ -6,6 +6,7 @@ outside the deck's band ``checks.rho_band`` (times rho0), or a particle outside
 the domain.  The driver turns the code into a message naming the step, the
 time, the particle id, the quantity and its value.
 """
+
 import math
 from enum import IntEnum
 
@@ -15,12 +16,13 @@ from wcsph.engine.kinds import FLUID
 
 class Check(IntEnum):
     """What ``first_bad`` found (its first return value)."""
+
     OK = 0
-    POSITION = 1        # non-finite position
-    VELOCITY = 2        # non-finite velocity
-    DENSITY = 3         # non-finite density
-    DENSITY_BAND = 4    # density outside checks.rho_band
-    OUTSIDE = 5         # position outside the domain
+    POSITION = 1  # non-finite position
+    VELOCITY = 2  # non-finite velocity
+    DENSITY = 3  # non-finite density
+    DENSITY_BAND = 4  # density outside checks.rho_band
+    OUTSIDE = 5  # position outside the domain
 
 
 #: what the driver's message says for each code

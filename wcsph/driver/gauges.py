@@ -5,6 +5,7 @@ header row; each sample is one line, flushed at once, so a crash loses at most
 the line being written and the file only ever grows.  Gauge kinds live in
 :data:`GAUGES`, a registry keyed by the deck's ``gauges[].kind``.
 """
+
 import numpy as np
 
 from wcsph.driver.loads import Force, WallPressure
@@ -64,8 +65,10 @@ class SurgeFront:
         self.dx = derived.dx
         self.half_dx = 0.5 * derived.dx
         self.walls = [np.asarray(w, float) for w in (walls or [])]
-        self.describe = ("surge front: max x of fluid particles + dx/2, or the line of a wall the front particle "
-                         "touches (within dx of it) (x from the deck origin)")
+        self.describe = (
+            "surge front: max x of fluid particles + dx/2, or the line of a wall the front particle "
+            "touches (within dx of it) (x from the deck origin)"
+        )
 
     def sample(self, t, state):
         if not self.walls:
@@ -107,6 +110,7 @@ def _theory(derived, deck):
             if x not in series:
                 series[x] = law.linear_wave(x - x0, deck.time.t_end)
             return float(np.interp(t, *series[x]))
+
         return eta
     return None
 
@@ -136,12 +140,17 @@ class Elevation:
         w = derived.wavemaker
         if self.theory and w.get("kind") == "piston_solitary":  # the time origin, beside the column (docs/waves.md)
             sp = deck.wavemaker
-            self.units = self.units[:2] + (f"m; the Goring wave, crest at x0 + c (t - start) - lam with "
-                                           f"x0 = {sp.x0:g} m, "
-                                           f"start = {sp.start:g} s, c = {w['celerity']:.6g} m/s, "
-                                           f"lam = {w['lam']:.6g} m",)
-        how = {"kernel": "fluid volume fraction 1/2 (kernel sum)", "top": "top fluid particle within dx, + dx/2",
-               "connected": "the first volume fraction 1/2 (fluid and walls) stepping up from the bed"}
+            self.units = self.units[:2] + (
+                f"m; the Goring wave, crest at x0 + c (t - start) - lam with "
+                f"x0 = {sp.x0:g} m, "
+                f"start = {sp.start:g} s, c = {w['celerity']:.6g} m/s, "
+                f"lam = {w['lam']:.6g} m",
+            )
+        how = {
+            "kernel": "fluid volume fraction 1/2 (kernel sum)",
+            "top": "top fluid particle within dx, + dx/2",
+            "connected": "the first volume fraction 1/2 (fluid and walls) stepping up from the bed",
+        }
         if self.method == "connected":
             if initial is None:
                 raise ValueError("a connected elevation gauge needs the scene's initial state")
@@ -152,10 +161,14 @@ class Elevation:
                 raise ValueError("a mass elevation gauge needs the scene's initial state")
             self.eta0 = self._kernel(initial)
             self.d0 = mass_depth(initial.x, initial.kind, initial.m, self.x, self.width, self.rho0)
-            how["mass"] = (f"the start's kernel surface {self.eta0:+.6g} m plus the change of the fluid mass per "
-                           f"unit length / rho0, Wendland-smoothed over {self.width:g} m")
-        self.describe = (f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, "
-                         f"{how[self.method]} (NaN: dry); surface = {self.method}")
+            how["mass"] = (
+                f"the start's kernel surface {self.eta0:+.6g} m plus the change of the fluid mass per "
+                f"unit length / rho0, Wendland-smoothed over {self.width:g} m"
+            )
+        self.describe = (
+            f"free-surface elevation above y = {self.level:g} m at x = {self.x:g} m, "
+            f"{how[self.method]} (NaN: dry); surface = {self.method}"
+        )
 
     def _kernel(self, state):
         return (
@@ -168,8 +181,12 @@ class Elevation:
         elif self.method == "mass":
             eta = self.eta0 + mass_depth(state.x, state.kind, state.m, self.x, self.width, self.rho0) - self.d0
         elif self.method == "connected":
-            eta = connected_surface(state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel,
-                                    self.bed) - self.level
+            eta = (
+                connected_surface(
+                    state.x, state.y, state.m / state.rho, state.kind, self.x, self.h, self.kernel, self.bed
+                )
+                - self.level
+            )
         else:
             _, top = _top_in_window(state.x, state.y, state.kind, self.x - self.dx, self.x + self.dx)
             eta = top + 0.5 * self.dx - self.level if np.isfinite(top) else np.nan
@@ -188,14 +205,30 @@ class Probe:
         self.name, self.every = spec.name, spec.every
         self.x, self.y = spec.x, spec.y
         self.h, self.kernel = derived.h, KERNELS[deck.physics.kernel.kind] if deck is not None else 0
-        self.describe = (f"pressure and velocity at ({self.x:.6g}, {self.y:.6g}) m, where the deck puts the probe: "
-                         f"Shepard-interpolated over the fluid within the kernel's support 2h = {2 * self.h:.6g} m "
-                         "(NaN when no fluid is within it); support = kernel sum of the fluid volume m/rho there "
-                         "(1 inside the fluid, about 1/2 on a wall face or the free surface, 0 dry)")
+        self.describe = (
+            f"pressure and velocity at ({self.x:.6g}, {self.y:.6g}) m, where the deck puts the probe: "
+            f"Shepard-interpolated over the fluid within the kernel's support 2h = {2 * self.h:.6g} m "
+            "(NaN when no fluid is within it); support = kernel sum of the fluid volume m/rho there "
+            "(1 inside the fluid, about 1/2 on a wall face or the free surface, 0 dry)"
+        )
 
     def sample(self, t, state):
-        return (t,) + tuple(_probe_at(state.x, state.y, state.kind, state.p, state.u, state.v, state.m, state.rho,
-                                        self.x, self.y, self.h, self.kernel))
+        return (t,) + tuple(
+            _probe_at(
+                state.x,
+                state.y,
+                state.kind,
+                state.p,
+                state.u,
+                state.v,
+                state.m,
+                state.rho,
+                self.x,
+                self.y,
+                self.h,
+                self.kernel,
+            )
+        )
 
 
 class Crest:
@@ -271,15 +304,27 @@ class Profile:
     def sample(self, t, state):
         vol = state.m / state.rho
         if self.method == "connected":
-            eta = [connected_surface(state.x, state.y, vol, state.kind, x, self.h, self.kernel, b) if np.isfinite(b)
-                   else np.nan for x, b in zip(self.xs, self.beds)]
+            eta = [
+                connected_surface(state.x, state.y, vol, state.kind, x, self.h, self.kernel, b)
+                if np.isfinite(b)
+                else np.nan
+                for x, b in zip(self.xs, self.beds)
+            ]
         else:
             eta = surface_along(state.x, state.y, vol, state.kind, self.xs, self.h, self.kernel)
         return (t,) + tuple(np.asarray(eta, float) - self.level)
 
 
-GAUGES = {"surge_front": SurgeFront, "elevation": Elevation, "profile": Profile, "probe": Probe, "crest": Crest,
-          "runup": Runup, "wall_pressure": WallPressure, "force": Force}
+GAUGES = {
+    "surge_front": SurgeFront,
+    "elevation": Elevation,
+    "profile": Profile,
+    "probe": Probe,
+    "crest": Crest,
+    "runup": Runup,
+    "wall_pressure": WallPressure,
+    "force": Force,
+}
 
 
 def still_level(deck):
@@ -300,8 +345,14 @@ class GaugeFile:
         self.gauge = gauge
         self.path = path
         self.next_t = next_t
-        self.f = open_rows(path, f"wcsph gauge '{gauge.name}': {gauge.describe}", gauge.columns, gauge.units,
-                           resume_t, fill=getattr(gauge, "fill", None))
+        self.f = open_rows(
+            path,
+            f"wcsph gauge '{gauge.name}': {gauge.describe}",
+            gauge.columns,
+            gauge.units,
+            resume_t,
+            fill=getattr(gauge, "fill", None),
+        )
 
     def due(self, t):
         return self.gauge.every is None or t >= self.next_t - 1e-12

@@ -28,6 +28,7 @@ The class of a run (``run.json["health"]["class"]``), worst first:
   noisy     the mean pressure noise of the samples exceeded ``checks.noisy``
   stable    none of these
 """
+
 import math
 
 import numpy as np
@@ -89,7 +90,7 @@ class Health:
         self.walls = wall_lines(deck)
         b = deck.boundaries
         self.depth = 0.5 * b.layers * (d.dx if b.layout == "lattice" else 0.5 * d.dx)
-        self.p_scale = d.rho0 * d.v_max ** 2
+        self.p_scale = d.rho0 * d.v_max**2
         self.n_fluid = d.n_fluid
         self.noise = []
         self.leaked = []
@@ -109,9 +110,16 @@ class Health:
         self.leaked.append(n_through + gone)
         if n_through + gone > self.leak_stop * self.n_fluid:  # the first such particle still here is named
             first = int(s.id[np.flatnonzero(fluid)[np.argmax(through)]]) if n_through else -1
-            return first, LEAK, n_through + gone, (
-                f"{n_through + gone} of {self.n_fluid} fluid particles" + (f" ({gone} of them removed)" if gone else "")
-                + f", over checks.leak_stop = {self.leak_stop:g} of them")
+            return (
+                first,
+                LEAK,
+                n_through + gone,
+                (
+                    f"{n_through + gone} of {self.n_fluid} fluid particles"
+                    + (f" ({gone} of them removed)" if gone else "")
+                    + f", over checks.leak_stop = {self.leak_stop:g} of them"
+                ),
+            )
         if not math.isfinite(noise) or noise > self.noise_stop:
             worst = int(s.id[np.argmax(np.where(fluid, np.abs(s.tmp), -1.0))])  # s.tmp: p - <p> from the measure
             return (
@@ -143,10 +151,22 @@ class Health:
             cls = "noisy"
         else:
             cls = "stable"
-        return {"class": cls, "pressure_noise_mean": round(mean, 6),
-                "pressure_noise_max": round(float(noise.max()), 6) if noise.size else 0.0,
-                "noisy_threshold": self.noisy, "leaked_max": leaked_max,
-                "leaked_final": self.leaked[-1] if self.leaked else 0, "samples": int(noise.size),
-                **({"removed": self.outflow.removed, "removed_through_walls": self.outflow.through,
-                    "removed_mass": self.outflow.mass, "removed_out_of_band": self.outflow.density}
-                   if self.outflow is not None else {})}
+        return {
+            "class": cls,
+            "pressure_noise_mean": round(mean, 6),
+            "pressure_noise_max": round(float(noise.max()), 6) if noise.size else 0.0,
+            "noisy_threshold": self.noisy,
+            "leaked_max": leaked_max,
+            "leaked_final": self.leaked[-1] if self.leaked else 0,
+            "samples": int(noise.size),
+            **(
+                {
+                    "removed": self.outflow.removed,
+                    "removed_through_walls": self.outflow.through,
+                    "removed_mass": self.outflow.mass,
+                    "removed_out_of_band": self.outflow.density,
+                }
+                if self.outflow is not None
+                else {}
+            ),
+        }

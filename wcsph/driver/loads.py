@@ -13,6 +13,7 @@ the momentum equation (``engine/rhs.py``: pressure with Pi_ab or the Riemann sol
 Morris viscosity, SPS), weighted by the share of b in the segment (``scene.wall_gauges.behind``), per unit width
 [N/m]; and the power sum_b F_b . u_b [W/m] of the paddle.  Evaluated on the state at the end of the step.
 """
+
 import math
 
 import numpy as np
@@ -49,17 +50,40 @@ class WallPressure:
         self.rho0, self.gx, self.gy, self.dry = derived.rho0, derived.gx, derived.gy, spec.dry_below
         self.columns = ("t", "p", "wet")
         self.units = ("s", "Pa", "1")
-        where = (f"at ({self.pts[0, 0]:.6g}, {self.pts[0, 1]:.6g}) m" if spec.at is not None
-                 else f"mean over {len(self.pts)} points along {spec.segment} m (a dry point reads 0)")
-        self.describe = (f"wall pressure {where}: Shepard mean of the fluid pressures within 2h of the point "
-                         f"{self.offset:.6g} m off the face (and off a corner's other face), each corrected "
-                         "hydrostatically to the face, p_i + rho0 g . (r_sensor - r_i); NaN when dry (fluid kernel "
-                         f"completeness below {self.dry:g}); wet = the fraction of the points that are wet")
+        where = (
+            f"at ({self.pts[0, 0]:.6g}, {self.pts[0, 1]:.6g}) m"
+            if spec.at is not None
+            else f"mean over {len(self.pts)} points along {spec.segment} m (a dry point reads 0)"
+        )
+        self.describe = (
+            f"wall pressure {where}: Shepard mean of the fluid pressures within 2h of the point "
+            f"{self.offset:.6g} m off the face (and off a corner's other face), each corrected "
+            "hydrostatically to the face, p_i + rho0 g . (r_sensor - r_i); NaN when dry (fluid kernel "
+            f"completeness below {self.dry:g}); wet = the fraction of the points that are wet"
+        )
 
     def sample(self, t, state):
-        vals = [wall_sample(state.x, state.y, state.kind, state.p, state.m, state.rho, xo, yo, xs, ys, self.h,
-                            self.kernel, self.rho0, self.gx, self.gy, self.dry)[0]
-                for (xo, yo), (xs, ys) in zip(self.samples, self.pts)]
+        vals = [
+            wall_sample(
+                state.x,
+                state.y,
+                state.kind,
+                state.p,
+                state.m,
+                state.rho,
+                xo,
+                yo,
+                xs,
+                ys,
+                self.h,
+                self.kernel,
+                self.rho0,
+                self.gx,
+                self.gy,
+                self.dry,
+            )[0]
+            for (xo, yo), (xs, ys) in zip(self.samples, self.pts)
+        ]
         vals = np.asarray(vals)
         wet = np.isfinite(vals)
         if not wet.any():
@@ -68,8 +92,37 @@ class WallPressure:
 
 
 @njit
-def pair_forces(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, weight, h, kernel, alpha, nu0, eta2, period,
-                art, lam, mor, sps, riem, r_eta, xlo, xhi, ylo, yhi):
+def pair_forces(
+    x,
+    y,
+    u,
+    v,
+    rho,
+    pr2,
+    c,
+    m,
+    kind,
+    txx,
+    txy,
+    tyy,
+    weight,
+    h,
+    kernel,
+    alpha,
+    nu0,
+    eta2,
+    period,
+    art,
+    lam,
+    mor,
+    sps,
+    riem,
+    r_eta,
+    xlo,
+    xhi,
+    ylo,
+    yhi,
+):
     """(Fx, Fy, power) on the weighted boundary particles from the fluid (the RHS's pair terms, negated: pressure
     with Pi_ab or the Riemann solver's dissipation, laminar, Morris, SPS)."""
     bs = np.nonzero(weight > 0.0)[0]
@@ -100,8 +153,9 @@ def pair_forces(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, weight, h, kern
                 coef += artificial(alpha, mu_ab(h, vdotr, inv_r2e), c[a], c[b], inv_rho_ab)
             if riem:
                 cmean = 0.5 * (c[a] + c[b])
-                coef += riemann_dissipation(r_eta, vdotr, math.sqrt(r2), 0.5 * (rho[a] + rho[b]) * cmean, cmean,
-                                            rho[a], rho[b])
+                coef += riemann_dissipation(
+                    r_eta, vdotr, math.sqrt(r2), 0.5 * (rho[a] + rho[b]) * cmean, cmean, rho[a], rho[b]
+                )
             px, py = pressure(mb, coef, f, dx, dy)
             ax = -px
             ay = -py
@@ -117,7 +171,7 @@ def pair_forces(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, weight, h, kern
                 tx, ty = sps_divergence(mb, f, txx[a] + txx[b], txy[a] + txy[b], tyy[a] + tyy[b], dx, dy)
                 ax += tx
                 ay += ty
-            wb = weight[b] * m[a]        # the force on b is minus the one on a
+            wb = weight[b] * m[a]  # the force on b is minus the one on a
             fx -= wb * ax
             fy -= wb * ay
             power -= wb * (ax * u[b] + ay * v[b])
@@ -134,8 +188,14 @@ class Force:
         self.name, self.every = spec.name, spec.every
         terms, prm = engine_records(deck, derived)
         self.prm, self.h = prm, derived.h
-        self.flags = (terms.viscosity == "artificial", terms.viscosity == "laminar", terms.viscosity == "morris",
-                      bool(terms.sps), bool(terms.riemann), prm.riemann_eta)
+        self.flags = (
+            terms.viscosity == "artificial",
+            terms.viscosity == "laminar",
+            terms.viscosity == "morris",
+            bool(terms.sps),
+            bool(terms.riemann),
+            prm.riemann_eta,
+        )
         if initial is None:
             raise ValueError("a force gauge needs the scene's initial state")
         by_id = np.zeros(int(initial.id.max()) + 1)
@@ -148,14 +208,18 @@ class Force:
             by_id[initial.id] = w
             self.normal = face_along(spec.segment, faces(deck), derived.dx).normal
             self.columns, self.units = ("t", "fx", "fy", "fn"), ("s", "N/m", "N/m", "N/m")
-            what = (f"the wall segment {spec.segment} m ({int(np.count_nonzero(w))} boundary particles behind it, "
-                    "a corner's shared by its faces); fn: the component pushing into the wall")
+            what = (
+                f"the wall segment {spec.segment} m ({int(np.count_nonzero(w))} boundary particles behind it, "
+                "a corner's shared by its faces); fn: the component pushing into the wall"
+            )
         self.by_id = by_id
         self.moving = spec.paddle
         self.kgc = terms.kgc
-        self.describe = (f"force per unit width on {what}: minus the sum over the fluid of the pair forces of "
-                         "the momentum equation from those particles (pressure with Pi_ab, viscosity, SPS)"
-                         + ("; with the kernel gradient correction the plain gradient" if terms.kgc else ""))
+        self.describe = (
+            f"force per unit width on {what}: minus the sum over the fluid of the pair forces of "
+            "the momentum equation from those particles (pressure with Pi_ab, viscosity, SPS)"
+            + ("; with the kernel gradient correction the plain gradient" if terms.kgc else "")
+        )
 
     def sample(self, t, state):
         s, p = state, self.prm
@@ -165,8 +229,29 @@ class Force:
             return (t, np.nan, np.nan, np.nan)
         r = 2.0 * self.h
         box = (s.x[sel].min() - r, s.x[sel].max() + r, s.y[sel].min() - r, s.y[sel].max() + r)
-        fx, fy, power = pair_forces(s.x, s.y, s.u, s.v, s.rho, s.pr2, s.c, s.m, s.kind, s.txx, s.txy, s.tyy,
-                                    weight, p.h, p.kernel, p.alpha, p.nu0, p.eta2, p.period, *self.flags, *box)
+        fx, fy, power = pair_forces(
+            s.x,
+            s.y,
+            s.u,
+            s.v,
+            s.rho,
+            s.pr2,
+            s.c,
+            s.m,
+            s.kind,
+            s.txx,
+            s.txy,
+            s.tyy,
+            weight,
+            p.h,
+            p.kernel,
+            p.alpha,
+            p.nu0,
+            p.eta2,
+            p.period,
+            *self.flags,
+            *box,
+        )
         if self.moving:
             return (t, fx, fy, power)
         return (t, fx, fy, -(fx * self.normal[0] + fy * self.normal[1]))

@@ -14,16 +14,27 @@ particles still through walls do (:class:`wcsph.driver.health.Health`), so a wal
 that leaks still stops the run.  Wall and paddle particles outside the domain
 always stop it.
 """
+
 import numpy as np
 
 from wcsph.engine.kinds import FLUID
 from wcsph.io.rows import REMOVED, open_rows
 
-NAME = REMOVED   # the file this module writes
+NAME = REMOVED  # the file this module writes
 
 COLUMNS = ("t", "step", "id", "x", "y", "u", "v", "rho", "through_wall", "out_of_band")
-UNITS = ("s", "-", "-", "m", "m", "m/s", "m/s", "kg/m^3", "1 if through a wall, else 0",
-         "1 if its density left checks.rho_band, else 0 (it left the domain)")
+UNITS = (
+    "s",
+    "-",
+    "-",
+    "m",
+    "m",
+    "m/s",
+    "m/s",
+    "kg/m^3",
+    "1 if through a wall, else 0",
+    "1 if its density left checks.rho_band, else 0 (it left the domain)",
+)
 
 
 def outside(state, domain):
@@ -44,9 +55,15 @@ class Outflow:
     """``removed.csv`` and the counts of the particles removed so far (restored from a checkpoint on resume)."""
 
     def __init__(self, path, resume_t=None, counts=None):
-        self.f = open_rows(path, 'wcsph: fluid particles removed on leaving the domain (checks.out_of_domain = '
-                           '"remove") or the density band (checks.out_of_band = "remove")', COLUMNS, UNITS, resume_t,
-                           fill=("0",))  # a file from before out_of_band: its rows left the domain
+        self.f = open_rows(
+            path,
+            "wcsph: fluid particles removed on leaving the domain (checks.out_of_domain = "
+            '"remove") or the density band (checks.out_of_band = "remove")',
+            COLUMNS,
+            UNITS,
+            resume_t,
+            fill=("0",),
+        )  # a file from before out_of_band: its rows left the domain
         counts = counts or {}
         self.removed = int(counts.get("removed", 0))
         self.through = int(counts.get("through_walls", 0))
@@ -63,8 +80,10 @@ class Outflow:
         for i in idx:
             wall = bool(through(s.x[i], s.y[i]))
             self.through += wall
-            self.f.write(f"{solver.t:.9g},{solver.step_no},{s.id[i]},{s.x[i]:.9g},{s.y[i]:.9g},{s.u[i]:.9g},"
-                         f"{s.v[i]:.9g},{s.rho[i]:.9g},{int(wall)},{int(why == 'density')}\n")
+            self.f.write(
+                f"{solver.t:.9g},{solver.step_no},{s.id[i]},{s.x[i]:.9g},{s.y[i]:.9g},{s.u[i]:.9g},"
+                f"{s.v[i]:.9g},{s.rho[i]:.9g},{int(wall)},{int(why == 'density')}\n"
+            )
         self.f.flush()
         self.removed += idx.size
         self.density += idx.size if why == "density" else 0
@@ -73,8 +92,7 @@ class Outflow:
         return idx.size
 
     def counts(self):
-        return {"removed": self.removed, "through_walls": self.through, "mass": self.mass,
-                "out_of_band": self.density}
+        return {"removed": self.removed, "through_walls": self.through, "mass": self.mass, "out_of_band": self.density}
 
     def close(self):
         self.f.close()

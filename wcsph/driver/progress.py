@@ -4,6 +4,7 @@ On a terminal: a rich progress bar with simulated time, steps/s and ETA.  In a
 batch script (no TTY): one plain line per frame.  ``--quiet``: nothing but
 errors (no warnings either: run.json lists the deck's).  All of it goes to stderr, so stdout stays clean for scripts.
 """
+
 import sys
 import time
 
@@ -60,8 +61,11 @@ class Reporter:
     def frame(self, index, t, step, dt, limiter, mps):
         if self.mode == "plain":
             label = f"frame {index:5d}" if index is not None else "t" + " " * 10
-            print(f"{label}  t = {t:.6f} s  step {step:8d}  dt = {dt:.3e} s ({limiter})  "
-                  f"{mps:.2f} M particle-steps/s", file=self.stream, flush=True)
+            print(
+                f"{label}  t = {t:.6f} s  step {step:8d}  dt = {dt:.3e} s ({limiter})  {mps:.2f} M particle-steps/s",
+                file=self.stream,
+                flush=True,
+            )
 
     def stop(self):
         if self._progress is not None:

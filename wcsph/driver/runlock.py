@@ -6,6 +6,7 @@ message a second run gets.  A run that ends removes the file (while holding the 
 it meanwhile finds it gone and opens it anew).  A second ``wcsph run``, sweep point or ``--resume`` into the same folder
 exits 2 at once, before it writes or deletes anything there.
 """
+
 import fcntl
 import os
 import time
@@ -40,15 +41,21 @@ def acquire(folder, option="--out"):
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             pid = _holder(fd)
-            for _ in range(40):   # the holder writes its pid just after it takes the lock: give it that moment
+            for _ in range(40):  # the holder writes its pid just after it takes the lock: give it that moment
                 if pid is not None:
                     break
                 time.sleep(0.025)
                 pid = _holder(fd)
             os.close(fd)
             who = f"pid {pid}" if pid else "another process"
-            raise DeckError((option, str(folder), f"another wcsph run ({who}) is writing into this folder (it "
-                             f"holds {path}); wait for it to end, or choose another folder")) from None
+            raise DeckError(
+                (
+                    option,
+                    str(folder),
+                    f"another wcsph run ({who}) is writing into this folder (it "
+                    f"holds {path}); wait for it to end, or choose another folder",
+                )
+            ) from None
         try:
             same = os.stat(path).st_ino == os.fstat(fd).st_ino
         except FileNotFoundError:

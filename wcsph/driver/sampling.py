@@ -1,4 +1,5 @@
 """Shepard sampling of the fluid at a point: the probes' (``gauges.py``) and the wall sensors' (``loads.py``)."""
+
 import numpy as np
 
 from wcsph.engine._jit import njit

@@ -18,6 +18,7 @@ SIGINT / SIGTERM finish the step, write a frame and a checkpoint, and raise
 :class:`Interrupted`; reaching ``time.max_steps`` before ``t_end`` does the same and
 raises :class:`StepLimit`.  ``resume=True`` continues from ``checkpoint.npz``.
 """
+
 import signal
 import time
 import zipfile
@@ -95,8 +96,8 @@ class Run:
         self.frames = 0
         self.step_wall = 0.0
         self.next_frame = self.deck.output.every
-        self.times = sorted(set(self.deck.output.times))   # frames at chosen times, besides the schedule
-        self.next_time = 0                                  # the index of the next of them
+        self.times = sorted(set(self.deck.output.times))  # frames at chosen times, besides the schedule
+        self.next_time = 0  # the index of the next of them
         self.stop_signal = None
         self.outflow = None
 
@@ -121,22 +122,39 @@ class Run:
 
     def _checkpoint(self, solver, gauges):
         arrays, scalars = solver.snapshot()
-        meta = dict(solver=scalars, frames=self.frames, next_frame=self.next_frame, next_time=self.next_time,
-                    gauges={g.gauge.name: g.next_t for g in gauges}, pvd=self.pvd.entries,
-                    step_wall=self.step_wall, resolved=resolved(self.deck, self.d),
-                    health=dict(noise=[float(v) for v in self.health.noise], leaked=list(self.health.leaked)),
-                    outflow=self.outflow.counts() if self.outflow is not None else None)
+        meta = dict(
+            solver=scalars,
+            frames=self.frames,
+            next_frame=self.next_frame,
+            next_time=self.next_time,
+            gauges={g.gauge.name: g.next_t for g in gauges},
+            pvd=self.pvd.entries,
+            step_wall=self.step_wall,
+            resolved=resolved(self.deck, self.d),
+            health=dict(noise=[float(v) for v in self.health.noise], leaked=list(self.health.leaked)),
+            outflow=self.outflow.counts() if self.outflow is not None else None,
+        )
         checkpoint.write(self.out / checkpoint.NAME, arrays, meta)
 
     def _info(self, solver, status, **extra):
         steps = solver.step_no
         mps = self.d.n_particles * (steps - self.first_step) / self.step_wall if self.step_wall > 0 else 0.0
-        info = dict(self.info, status=status, steps=steps, t=solver.t, frames=self.frames,
-                    wall_s=round(time.perf_counter() - self.t_start, 3), step_wall_s=round(self.step_wall, 3),
-                    compile_s=round(self.compile_s, 3), particle_steps_per_s=round(mps, 1),
-                    dt_limited_by=dict(solver.limiter_counts), neighbour_rebuilds=solver.rebuilds,
-                    mls_shepard_fallbacks=solver.filter_fallbacks, resumed_at_step=self.resumed_at,
-                    health=self.health.summary(stopped_by=extra.get("failed_quantity") if status == "failed" else None))
+        info = dict(
+            self.info,
+            status=status,
+            steps=steps,
+            t=solver.t,
+            frames=self.frames,
+            wall_s=round(time.perf_counter() - self.t_start, 3),
+            step_wall_s=round(self.step_wall, 3),
+            compile_s=round(self.compile_s, 3),
+            particle_steps_per_s=round(mps, 1),
+            dt_limited_by=dict(solver.limiter_counts),
+            neighbour_rebuilds=solver.rebuilds,
+            mls_shepard_fallbacks=solver.filter_fallbacks,
+            resumed_at_step=self.resumed_at,
+            health=self.health.summary(stopped_by=extra.get("failed_quantity") if status == "failed" else None),
+        )
         info.update(extra)
         atomic.write_json(self.out / "run.json", info)
         return info
@@ -161,12 +179,27 @@ class Run:
         except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
             if isinstance(e, OSError) and not isinstance(e, zipfile.BadZipFile) and e.errno is not None:
                 raise
-            raise DeckError(("--resume", str(self.out), f"its {checkpoint.NAME} cannot be read, it is damaged or "
-                             f"truncated ({type(e).__name__}: {e}); the run cannot continue from it")) from None
+            raise DeckError(
+                (
+                    "--resume",
+                    str(self.out),
+                    f"its {checkpoint.NAME} cannot be read, it is damaged or "
+                    f"truncated ({type(e).__name__}: {e}); the run cannot continue from it",
+                )
+            ) from None
         diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
         if diffs:
-            raise DeckError([(k, b, f"differs from the checkpointed run ({a!r}); only time.t_end and "
-                              f"time.max_steps may change on --resume") for k, a, b in diffs[:5]])
+            raise DeckError(
+                [
+                    (
+                        k,
+                        b,
+                        f"differs from the checkpointed run ({a!r}); only time.t_end and "
+                        f"time.max_steps may change on --resume",
+                    )
+                    for k, a, b in diffs[:5]
+                ]
+            )
         solver.restore(arrays, meta["solver"])
         t_ck = solver.t
         if self.deck.time.t_end <= t_ck * (1 + 1e-12):
@@ -189,8 +222,15 @@ class Run:
         for f in self.out.glob("particles_*.vtu"):
             if f.name not in {e[1] for e in self.pvd.entries}:
                 f.unlink()
-        gauges = make_gauges(self.deck, self.d, self.out, resume_t=t_ck, next_t=meta["gauges"],
-                             initial=self.initial, walls=wall_lines(self.deck))
+        gauges = make_gauges(
+            self.deck,
+            self.d,
+            self.out,
+            resume_t=t_ck,
+            next_t=meta["gauges"],
+            initial=self.initial,
+            walls=wall_lines(self.deck),
+        )
         self._start_outflow(resume_t=t_ck, counts=meta.get("outflow"))
         self.rep.say(f"resuming at step {solver.step_no}, t = {t_ck:.6g} s, from {path}")
         return gauges
@@ -214,8 +254,10 @@ class Run:
         for stale in self.out.glob(".*.tmp"):  # left by a process killed mid-write
             stale.unlink()
         text = resolved_text(self.scene)
-        rep.say(f"{deck.name}: {d.n_particles:,} particles ({d.n_fluid:,} fluid), h = {d.h:.4g} m, "
-                f"c0 = {d.c0:.4g} m/s, first dt ~ {d.dt0:.3g} s")
+        rep.say(
+            f"{deck.name}: {d.n_particles:,} particles ({d.n_fluid:,} fluid), h = {d.h:.4g} m, "
+            f"c0 = {d.c0:.4g} m/s, first dt ~ {d.dt0:.3g} s"
+        )
         for w in self.scene.warnings:
             rep.warn(w)
         rep.say("preparing numba kernels (compiling on a first run, cached afterwards) ...")
@@ -224,8 +266,9 @@ class Run:
         layer, threads = _jit.threading_info()
         self.info = dict(base_info(deck, d, text, threads, layer), warnings=list(self.scene.warnings))
         # the state at t = 0, before the solver sorts it or a checkpoint overwrites it: mass gauges measure from it
-        self.initial = SimpleNamespace(**{k: getattr(self.scene.state, k).copy()
-                                          for k in ("x", "y", "kind", "m", "rho", "id")})
+        self.initial = SimpleNamespace(
+            **{k: getattr(self.scene.state, k).copy() for k in ("x", "y", "kind", "m", "rho", "id")}
+        )
         solver = Solver(self.scene)
         self.health = Health(self.scene)
         gauges = self._start_resumed(solver) if self.resume else self._start_fresh(solver)
@@ -274,11 +317,14 @@ class Run:
                     if code == 4:
                         detail += _band_advice(s, d, deck)
                     if code == 5 and s.kind[i] == FLUID and self.health.through(s.x[i], s.y[i]):
-                        detail += (f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
-                                   "particles were through walls at the last health sample): a wall of more layers "
-                                   f"holds better than boundaries.layers = {deck.boundaries.layers}")
-                    raise InstabilityError(solver.step_no, solver.t, int(s.id[i]), QUANTITY[code], float(value),
-                                           detail, t_last_good=t_n)
+                        detail += (
+                            f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
+                            "particles were through walls at the last health sample): a wall of more layers "
+                            f"holds better than boundaries.layers = {deck.boundaries.layers}"
+                        )
+                    raise InstabilityError(
+                        solver.step_no, solver.t, int(s.id[i]), QUANTITY[code], float(value), detail, t_last_good=t_n
+                    )
                 for g in gauges:
                     if g.due(solver.t):
                         g.write(solver.t, s)
@@ -287,23 +333,25 @@ class Run:
                 if solver.t >= self.next_frame - 1e-12 or last:
                     sick = self.health.sample(solver)
                     if sick:
-                        raise InstabilityError(solver.step_no, solver.t, *sick[:3],
-                                               sick[3] + _sound_advice(solver.state, d, deck))
+                        raise InstabilityError(
+                            solver.step_no, solver.t, *sick[:3], sick[3] + _sound_advice(solver.state, d, deck)
+                        )
                     self._frame(solver)
                     while self.next_frame <= solver.t + 1e-12:
                         self.next_frame += every
                     self._past_times(solver.t)
                     mps = d.n_particles * (solver.step_no - self.first_step) / self.step_wall / 1e6
                     limiter = max(solver.limiter_counts, key=solver.limiter_counts.get)
-                    rep.frame(self.frames - 1 if deck.output.enabled else None, solver.t, solver.step_no, dt,
-                              limiter, mps)
+                    rep.frame(
+                        self.frames - 1 if deck.output.enabled else None, solver.t, solver.step_no, dt, limiter, mps
+                    )
                     frames_since_ck += 1
                     if ck_every and frames_since_ck >= ck_every and not last:
                         self._checkpoint(solver, gauges)
                         frames_since_ck = 0
                     self._info(solver, "running")
                 elif self.next_time < len(self.times) and solver.t >= self.times[self.next_time] - 1e-12:
-                    self._frame(solver)                   # a chosen time's frame, between the schedule's
+                    self._frame(solver)  # a chosen time's frame, between the schedule's
                     self._past_times(solver.t)
                 if self.stop_signal is not None:
                     raise Interrupted(self.stop_signal)
@@ -313,8 +361,14 @@ class Run:
                 self._frame(solver, level_n=True, t=exc.t_last_good)  # (at step 1 that state is frame 0 already)
             elif exc.quantity in ("pressure noise", LEAK):
                 self._frame(solver)  # the state that was judged, for a look in ParaView
-            self._info(solver, "failed", reason=str(exc), failed_step=exc.step, failed_particle=exc.particle,
-                       failed_quantity=exc.quantity)
+            self._info(
+                solver,
+                "failed",
+                reason=str(exc),
+                failed_step=exc.step,
+                failed_particle=exc.particle,
+                failed_quantity=exc.quantity,
+            )
             raise
         except (Interrupted, StepLimit) as exc:
             rep.stop()
@@ -328,21 +382,32 @@ class Run:
         info = self._info(solver, "done")
         h = info["health"]
         if h["class"] == "noisy":
-            rep.warn(f"the run is noisy: mean pressure noise {h['pressure_noise_mean']:.3g} over checks.noisy = "
-                     f"{h['noisy_threshold']:g} (add viscosity or a density filter, or lower time.cfl)")
+            rep.warn(
+                f"the run is noisy: mean pressure noise {h['pressure_noise_mean']:.3g} over checks.noisy = "
+                f"{h['noisy_threshold']:g} (add viscosity or a density filter, or lower time.cfl)"
+            )
         elif h["class"] == "leaking":
-            rep.warn(f"fluid leaked through a wall: up to {h['leaked_max']} particles (add boundary layers "
-                     f"or lower time.cfl)")
+            rep.warn(
+                f"fluid leaked through a wall: up to {h['leaked_max']} particles (add boundary layers "
+                f"or lower time.cfl)"
+            )
         if h.get("removed"):
             band = h.get("removed_out_of_band", 0)
-            what = (f"were removed, {h['removed'] - band} on leaving the domain and {band} the density band"
-                    if band else "left the domain and were removed")
-            rep.warn(f"{h['removed']} fluid particles {what} ({h['removed_mass']:.4g} kg/m, "
-                     f"{h['removed_through_walls']} of them through a wall first; listed in {REMOVED})")
+            what = (
+                f"were removed, {h['removed'] - band} on leaving the domain and {band} the density band"
+                if band
+                else "left the domain and were removed"
+            )
+            rep.warn(
+                f"{h['removed']} fluid particles {what} ({h['removed_mass']:.4g} kg/m, "
+                f"{h['removed_through_walls']} of them through a wall first; listed in {REMOVED})"
+            )
         limits = ", ".join(f"{k} {v}" for k, v in solver.limiter_counts.items())
-        rep.say(f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
-                f"(stepping {self.step_wall:.1f} s, {info['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s, "
-                f"compile {self.compile_s:.1f} s); dt limited by: {limits}; {self.frames} frames in {self.out}")
+        rep.say(
+            f"done: {solver.step_no} steps to t = {solver.t:.6g} s in {info['wall_s']:.1f} s "
+            f"(stepping {self.step_wall:.1f} s, {info['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s, "
+            f"compile {self.compile_s:.1f} s); dt limited by: {limits}; {self.frames} frames in {self.out}"
+        )
         return info
 
 
@@ -367,8 +432,10 @@ def _sound_advice(s, d, deck):
         why = f"c0 is under 10 sqrt(g H) = {static:.4g} m/s"
     else:
         return ""
-    return (f"; {why}: c0 = {d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now "
-            f"{deck.physics.eos.coef:g}) or physics.eos.v_max (now {d.v_max:.4g} m/s)")
+    return (
+        f"; {why}: c0 = {d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now "
+        f"{deck.physics.eos.coef:g}) or physics.eos.v_max (now {d.v_max:.4g} m/s)"
+    )
 
 
 def _band_advice(s, d, deck):

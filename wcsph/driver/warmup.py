@@ -5,6 +5,7 @@ the filter on, which touches every kernel with the real argument types.  The
 time this takes is the run's ``compile_s``; whether numba had to compile
 (cache misses) is reported so a first run can say so.
 """
+
 import time
 
 import numba

@@ -15,6 +15,7 @@ default, set before numba creates its thread pool.
 Every kernel is compiled with ``cache=True`` (a second run does not recompile)
 and without ``fastmath`` so that results do not depend on the thread count.
 """
+
 import os
 
 if "GOMP_SPINCOUNT" not in os.environ:  # a user's bounded spin (libgomp) is honoured as given

@@ -14,6 +14,7 @@ ODE and measure the order.
 
 Verlet: see ``verlet``.
 """
+
 from wcsph.engine._jit import njit, prange
 from wcsph.engine.kinds import FLUID
 from wcsph.engine.physics.eos import tait_one
@@ -45,8 +46,9 @@ def clamp_boundary_density(rho, kind, rho_min):
 
 
 @njit(parallel=True)
-def advance(x0, y0, u0, v0, rho_n, xu, xv, ax, ay, drho, half_dt, kind, clamp, rho0, B, gamma, c0,
-            x, y, u, v, rho, p, c, pr2):
+def advance(
+    x0, y0, u0, v0, rho_n, xu, xv, ax, ay, drho, half_dt, kind, clamp, rho0, B, gamma, c0, x, y, u, v, rho, p, c, pr2
+):
     """Every field from level n by dt/2 times its rate (predictor, corrector), then the EOS.
 
     Fused into one pass (one thread launch) on purpose; ``half_step`` is the
@@ -91,8 +93,9 @@ def wrap_x(x, xmin, period):
 
 
 @njit(parallel=True)
-def verlet(x, y, u, v, rho, u1, v1, rho1, xu, xv, ax, ay, drho, dt, corrective, kind, clamp, rho0, B, gamma, c0,
-           p, c, pr2):
+def verlet(
+    x, y, u, v, rho, u1, v1, rho1, xu, xv, ax, ay, drho, dt, corrective, kind, clamp, rho0, B, gamma, c0, p, c, pr2
+):
     """One Verlet step (Verlet 1967; Monaghan 2005; DualSPHysics' scheme) from the rates at level n, then the EOS.
 
         u^{n+1}   = u^{n-1} + 2 dt F^n          rho^{n+1} = rho^{n-1} + 2 dt D^n

@@ -8,6 +8,7 @@ Kernels are selected inside the numba loops by a small integer taken from
 :data:`KERNELS` (a registry keyed by the deck's ``physics.kernel.kind``);
 the branch is loop-invariant.
 """
+
 import math
 
 from wcsph.engine._jit import njit

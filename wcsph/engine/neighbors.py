@@ -14,6 +14,7 @@ If a particle has more neighbours than the list has columns, ``build_list``
 reports the true maximum and the driver grows the list and rebuilds (the
 JAX-MD overflow idea): nothing is silently dropped.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -181,7 +182,7 @@ class NeighborSearch:
         """Build the neighbour list for sorted particles, growing it if it overflowed."""
         g = self.grid
         while True:
-            big = build_list(x, y, self.cell, self.start, g.ncx, g.ncy, self.radius ** 2, g.period, self.nbr, self.nn)
+            big = build_list(x, y, self.cell, self.start, g.ncx, g.ncy, self.radius**2, g.period, self.nbr, self.nn)
             if big <= self.nbr.shape[1]:
                 return big
             self.nbr = np.zeros((x.shape[0], int(big * 1.25) + 4), np.uint32)

@@ -23,6 +23,7 @@ Crespo et al. 2007).  Gather form: each particle writes only its own entries, so
 under ``prange`` and bit-identical for any thread count.  ``vsig[a] = max_b |mu_ab|`` feeds the viscous
 time-step criterion.
 """
+
 import functools
 import math
 
@@ -39,7 +40,7 @@ from wcsph.engine.physics.sps import sps_divergence, tau
 from wcsph.engine.physics.viscosity import artificial, laminar, morris, mu_ab
 from wcsph.engine.physics.xsph import xsph_weight
 
-_BUILT = []   # every RHS compiled in this process (the warm-up counts their cache misses)
+_BUILT = []  # every RHS compiled in this process (the warm-up counts their cache misses)
 
 
 def compiled():
@@ -50,10 +51,19 @@ def compiled():
 @functools.cache
 def rates_for(terms):
     """The compiled RHS for ``terms`` (a ``params.Terms``; only the fields that shape the loop count)."""
-    return _make(KERNELS[terms.kernel], terms.viscosity == "artificial", terms.viscosity == "laminar",
-                 terms.viscosity == "laminar" and terms.sps, terms.xsph, PSI[terms.diffusion],
-                 terms.diffusion == "antuono" and terms.gradient == "lagged", terms.kgc, terms.periodic,
-                 terms.viscosity == "morris", terms.riemann)
+    return _make(
+        KERNELS[terms.kernel],
+        terms.viscosity == "artificial",
+        terms.viscosity == "laminar",
+        terms.viscosity == "laminar" and terms.sps,
+        terms.xsph,
+        PSI[terms.diffusion],
+        terms.diffusion == "antuono" and terms.gradient == "lagged",
+        terms.kgc,
+        terms.periodic,
+        terms.viscosity == "morris",
+        terms.riemann,
+    )
 
 
 @functools.cache
@@ -66,8 +76,40 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
     # from a tuple argument (tests/test_terms.py checks that every output is written); and ``rates`` is plain
     # Python because a jitted caller would hold this closure's dispatcher, which defeats the on-disk cache.
     @njit(parallel=True)
-    def _loop(x, y, u, v, rho, pr2, c, m, kind, txx, txy, tyy, grx, gry, lxx, lxy, lyy, nbr, nn, prm,
-              ax, ay, drho, xu, xv, vsig, txx_new, txy_new, tyy_new, nu_t, grx_new, gry_new):
+    def _loop(
+        x,
+        y,
+        u,
+        v,
+        rho,
+        pr2,
+        c,
+        m,
+        kind,
+        txx,
+        txy,
+        tyy,
+        grx,
+        gry,
+        lxx,
+        lxy,
+        lyy,
+        nbr,
+        nn,
+        prm,
+        ax,
+        ay,
+        drho,
+        xu,
+        xv,
+        vsig,
+        txx_new,
+        txy_new,
+        tyy_new,
+        nu_t,
+        grx_new,
+        gry_new,
+    ):
         h, period, eta2, alpha, nu0, eps, ddt = prm.h, prm.period, prm.eta2, prm.alpha, prm.nu0, prm.eps, prm.ddt
         gx, gy, cs_delta2, ci_delta2, ddt_hydro = prm.gx, prm.gy, prm.cs_delta2, prm.ci_delta2, prm.ddt_hydro
         support2 = 4.0 * h * h
@@ -106,7 +148,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                 if r2 >= support2:
                     continue
                 r = math.sqrt(r2)
-                w, f = kernel_wf(KERNEL, r * inv_h, h)   # W_ab and grad_a W_ab = f r_ab
+                w, f = kernel_wf(KERNEL, r * inv_h, h)  # W_ab and grad_a W_ab = f r_ab
                 dux = ua - u[b]
                 duy = va - v[b]
                 vdotr = dux * dx + duy * dy
@@ -119,7 +161,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                     if fluid and kind[b] == FLUID:
                         dp = pa - pr2[b] * rb * rb - (r_gx * dx + r_gy * dy)
                         d_rho += riemann_continuity(mb, rhoa, rb, dp, rc, r, f)
-                if DDT and fluid and kind[b] == FLUID:   # fluid pairs: boundary densities are not hydrostatic
+                if DDT and fluid and kind[b] == FLUID:  # fluid pairs: boundary densities are not hydrostatic
                     if DDT == 1:
                         psi = psi_molteni(rhoa, rho[b])
                     elif DDT == 2:
@@ -127,7 +169,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                     else:
                         psi = psi_antuono(rhoa, rho[b], grx[a] + grx[b], gry[a] + gry[b], dx, dy)
                     d_rho += diffusion(ddt, mb, rho[b], psi, f)
-                    if LAG:     # this evaluation's density gradient, for the next one
+                    if LAG:  # this evaluation's density gradient, for the next one
                         vf = mb / rho[b] * f
                         mxx, mxy, myy = moment_add(mxx, mxy, myy, vf, dx, dy)
                         gsx, gsy = difference_add(gsx, gsy, vf, rho[b] - rhoa, dx, dy)
@@ -143,8 +185,17 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                 if RIEMANN:
                     pi_ab += riemann_dissipation(r_eta, vdotr, r, rc, cmean, rhoa, rb)
                 if KGC:
-                    px, py = pressure_corrected(mb, coef, pi_ab, f, dx, dy, 0.5 * (lxx[a] + lxx[b]),
-                                                0.5 * (lxy[a] + lxy[b]), 0.5 * (lyy[a] + lyy[b]))
+                    px, py = pressure_corrected(
+                        mb,
+                        coef,
+                        pi_ab,
+                        f,
+                        dx,
+                        dy,
+                        0.5 * (lxx[a] + lxx[b]),
+                        0.5 * (lxy[a] + lxy[b]),
+                        0.5 * (lyy[a] + lyy[b]),
+                    )
                 else:
                     px, py = pressure(mb, coef + pi_ab if ART or RIEMANN else coef, f, dx, dy)
                 fx -= px
@@ -158,12 +209,12 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                     fx += lam * dux
                     fy += lam * duy
                 if SPS:
-                    tx, ty = sps_divergence(mb, f, txx[a] + txx[b], txy[a] + txy[b],
-                                            tyy[a] + tyy[b], dx, dy)
+                    tx, ty = sps_divergence(mb, f, txx[a] + txx[b], txy[a] + txy[b], tyy[a] + tyy[b], dx, dy)
                     fx += tx
                     fy += ty
-                    dudx, dudy, dvdx, dvdy = velocity_gradient_add(dudx, dudy, dvdx, dvdy, mb / rb * f,
-                                                                   -dux, -duy, dx, dy)
+                    dudx, dudy, dvdx, dvdy = velocity_gradient_add(
+                        dudx, dudy, dvdx, dvdy, mb / rb * f, -dux, -duy, dx, dy
+                    )
                 if XSPH and kind[b] == FLUID:
                     wx = xsph_weight(mb, w, inv_rho_ab)
                     sx -= wx * dux
@@ -175,7 +226,7 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
             if SPS:
                 if fluid:
                     t_xx, t_xy, t_yy, nt = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)
-                    inv_rho = 1.0 / rhoa                   # tau() gives tau / rho; carried: tau / rho^2
+                    inv_rho = 1.0 / rhoa  # tau() gives tau / rho; carried: tau / rho^2
                     txx_new[a] = t_xx * inv_rho
                     txy_new[a] = t_xy * inv_rho
                     tyy_new[a] = t_yy * inv_rho

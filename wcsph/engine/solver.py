@@ -17,6 +17,7 @@ bounds that motion by the sum of dt * max|U| per step.
 The solver never reads the deck: the scene gives it ``Terms`` (which terms; ``rhs.rates_for`` compiles
 the RHS for them), ``Params`` (every number) and the wavemaker's law, all derived once.
 """
+
 import numpy as np
 
 from wcsph.engine.boundaries.mdbc import ghost_density
@@ -60,8 +61,8 @@ class Solver:
         self.t = 0.0
         self.dt = 0.0
         self.limiter_counts = dict.fromkeys(LIMITER_NAMES, 0)
-        self.moved = np.inf          # bound on the motion since the last list build [m]
-        self.expect = 0.0            # motion expected in the next step [m]
+        self.moved = np.inf  # bound on the motion since the last list build [m]
+        self.expect = 0.0  # motion expected in the next step [m]
         self.rebuilds = 0
         self.law = scene.law
         if self.law is not None:
@@ -69,7 +70,7 @@ class Solver:
             self.hinge = (p.hinge_x, p.hinge_y)
             self._place(0.0)
         n = self.state.n
-        self.xb = np.empty(n)        # positions at the last list build (checkpoints rebuild the same list)
+        self.xb = np.empty(n)  # positions at the last list build (checkpoints rebuild the same list)
         self.yb = np.empty(n)
         self.filter_fallbacks = 0
         self.damping = scene.damping
@@ -91,8 +92,26 @@ class Solver:
         """mDBC: the wall particles' densities (and p, c, p / rho^2) from their ghost nodes."""
         if self.ghosts:
             s, p = self.state, self.prm
-            ghost_density(s.x, s.y, s.rho, s.m, s.kind, s.id, self.ghosts[0], self.ghosts[1], p.h, p.kernel,
-                          p.rho0, p.B, p.gamma, p.c0, self.terms.clamp, s.p, s.c, s.pr2)
+            ghost_density(
+                s.x,
+                s.y,
+                s.rho,
+                s.m,
+                s.kind,
+                s.id,
+                self.ghosts[0],
+                self.ghosts[1],
+                p.h,
+                p.kernel,
+                p.rho0,
+                p.B,
+                p.gamma,
+                p.c0,
+                self.terms.clamp,
+                s.p,
+                s.c,
+                s.pr2,
+            )
 
     def _rates(self):
         """One evaluation of the RHS at the current state, with the passes its terms need before it."""
@@ -115,7 +134,7 @@ class Solver:
         if not self.terms.kgc:
             return
         s, ns = self.state, self.search
-        if self._kgc[0].shape[0] != s.n:   # made on the first call (and after a removal): off costs nothing
+        if self._kgc[0].shape[0] != s.n:  # made on the first call (and after a removal): off costs nothing
             self._kgc = (np.empty(s.n), np.empty(s.n), np.empty(s.n))
         correction_matrix(s.arrays(), (ns.nbr, ns.nn), self.prm, self._kgc)
 
@@ -126,13 +145,57 @@ class Solver:
     def _advance(self, half_dt):
         """Every field from level n by half_dt times its current rate, then the EOS."""
         s, p = self.state, self.prm
-        advance(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.xu, s.xv, s.ax, s.ay, s.drho, half_dt, s.kind,
-                self.terms.clamp, p.rho0, p.B, p.gamma, p.c0, s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+        advance(
+            s.x0,
+            s.y0,
+            s.u0,
+            s.v0,
+            s.rho_n,
+            s.xu,
+            s.xv,
+            s.ax,
+            s.ay,
+            s.drho,
+            half_dt,
+            s.kind,
+            self.terms.clamp,
+            p.rho0,
+            p.B,
+            p.gamma,
+            p.c0,
+            s.x,
+            s.y,
+            s.u,
+            s.v,
+            s.rho,
+            s.p,
+            s.c,
+            s.pr2,
+        )
 
     def _finish(self):
         s, p = self.state, self.prm
-        finish(s.x0, s.y0, s.u0, s.v0, s.rho_n, s.kind, self.terms.clamp, p.rho0, p.B, p.gamma, p.c0,
-               s.x, s.y, s.u, s.v, s.rho, s.p, s.c, s.pr2)
+        finish(
+            s.x0,
+            s.y0,
+            s.u0,
+            s.v0,
+            s.rho_n,
+            s.kind,
+            self.terms.clamp,
+            p.rho0,
+            p.B,
+            p.gamma,
+            p.c0,
+            s.x,
+            s.y,
+            s.u,
+            s.v,
+            s.rho,
+            s.p,
+            s.c,
+            s.pr2,
+        )
 
     def _shift(self, dt):
         """Particle shifting at level n+1 (``physics/shifting.py``); the list stays valid: ``moved`` counts it."""
@@ -140,8 +203,27 @@ class Solver:
         work = self._shift_work
         if work is None or work[0].shape[0] != s.n:  # only runs that shift pay for these (and after a removal)
             work = self._shift_work = tuple(np.empty(s.n) for _ in range(6))
-        biggest = shift_vectors(s.x, s.y, s.u, s.v, s.rho, s.m, s.kind, ns.nbr, ns.nn, p.h, p.kernel,
-                                p.period, p.shift_A, dt, p.shift_threshold, p.shift_cap, s.shx, s.shy, *work)
+        biggest = shift_vectors(
+            s.x,
+            s.y,
+            s.u,
+            s.v,
+            s.rho,
+            s.m,
+            s.kind,
+            ns.nbr,
+            ns.nn,
+            p.h,
+            p.kernel,
+            p.period,
+            p.shift_A,
+            dt,
+            p.shift_threshold,
+            p.shift_cap,
+            s.shx,
+            s.shy,
+            *work,
+        )
         s.x += s.shx
         s.y += s.shy
         self.moved += biggest
@@ -209,7 +291,7 @@ class Solver:
             raise ValueError(f"checkpoint holds {arrays['x'].shape[0]} particles, the deck makes {s.n}")
         for name in FIELD_NAMES:
             getattr(s, name)[:] = arrays[name]
-        for name in CARRIED:   # absent from checkpoints of versions before the lagged SPS stress / gradient
+        for name in CARRIED:  # absent from checkpoints of versions before the lagged SPS stress / gradient
             getattr(s, name)[:] = arrays[name] if name in arrays else 0.0
         self.xb[:] = arrays["x_build"]
         self.yb[:] = arrays["y_build"]
@@ -227,8 +309,9 @@ class Solver:
 
     def _limit(self):
         s, p = self.state, self.prm
-        return step_limit(s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind, p.h, p.cfl, self.criterion,
-                          self._nu_max())
+        return step_limit(
+            s.ax, s.ay, s.u, s.v, s.xu, s.xv, s.c, s.vsig, s.kind, p.h, p.cfl, self.criterion, self._nu_max()
+        )
 
     def step(self):
         s = self.state
@@ -241,39 +324,69 @@ class Solver:
         self._correct()
         self._rates()
         dt, which, who, umax = self._limit()
-        if not self.verlet and self.moved + 0.5 * dt * umax >= half_skin:   # rare: motion grew faster than expected
+        if not self.verlet and self.moved + 0.5 * dt * umax >= half_skin:  # rare: motion grew faster than expected
             self.prepare()
             s.save_level()
-            self._correct()                     # the particles were permuted
+            self._correct()  # the particles were permuted
             self._rates()
             dt, which, who, umax = self._limit()
         if not dt >= self.prm.dt_min:
             pid = int(s.id[who]) if who >= 0 else -1
-            raise InstabilityError(self.step_no, self.t, pid, "time step dt", float(dt),
-                                   f"below the floor {self.prm.dt_min:.3g} s = time.dt_floor x first dt; "
-                                   f"limited by the {LIMITER_NAMES[which]} criterion", t_last_good=self.t)
+            raise InstabilityError(
+                self.step_no,
+                self.t,
+                pid,
+                "time step dt",
+                float(dt),
+                f"below the floor {self.prm.dt_min:.3g} s = time.dt_floor x first dt; "
+                f"limited by the {LIMITER_NAMES[which]} criterion",
+                t_last_good=self.t,
+            )
         self.limiter_counts[LIMITER_NAMES[which]] += 1
         if self.verlet:
             p = self.prm
-            verlet(s.x, s.y, s.u, s.v, s.rho, s.u1, s.v1, s.rho1, s.xu, s.xv, s.ax, s.ay, s.drho, dt,
-                   self.step_no % p.verlet_every == 0, s.kind, self.terms.clamp, p.rho0, p.B, p.gamma, p.c0,
-                   s.p, s.c, s.pr2)
+            verlet(
+                s.x,
+                s.y,
+                s.u,
+                s.v,
+                s.rho,
+                s.u1,
+                s.v1,
+                s.rho1,
+                s.xu,
+                s.xv,
+                s.ax,
+                s.ay,
+                s.drho,
+                dt,
+                self.step_no % p.verlet_every == 0,
+                s.kind,
+                self.terms.clamp,
+                p.rho0,
+                p.B,
+                p.gamma,
+                p.c0,
+                s.p,
+                s.c,
+                s.pr2,
+            )
             self._place(self.t + dt)
-            motion = dt * umax + 0.5 * dt * dt * max_rate(s.ax, s.ay)   # the step's displacement, bounded
+            motion = dt * umax + 0.5 * dt * dt * max_rate(s.ax, s.ay)  # the step's displacement, bounded
             umax_half = umax
         else:
             half = 0.5 * dt
-            self._advance(half)                      # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
-            self._place(self.t + half)               # the wavemaker follows its law exactly
-            self._rates()                            # RHS at n + 1/2
-            self._advance(half)                      # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
-            self._finish()                           # phi^{n+1} = 2 phi^{n+1/2} - phi^n
+            self._advance(half)  # predictor: phi^{n+1/2} = phi^n + dt/2 RHS(phi^n)
+            self._place(self.t + half)  # the wavemaker follows its law exactly
+            self._rates()  # RHS at n + 1/2
+            self._advance(half)  # corrector: phi^{n+1/2} = phi^n + dt/2 RHS(phi^{n+1/2})
+            self._finish()  # phi^{n+1} = 2 phi^{n+1/2} - phi^n
             self._place(self.t + dt)
             umax_half = max_rate(s.xu, s.xv)
             motion = dt * umax_half
-        for start, end, rate in self.damping:     # numerical beaches: fluid velocity relaxed to rest
+        for start, end, rate in self.damping:  # numerical beaches: fluid velocity relaxed to rest
             damp(s.x, s.u, s.v, s.kind, start, end, rate, dt)
-            if self.verlet:                       # both levels: u^{n+1} = u^{n-1} + 2 dt a would bring it back
+            if self.verlet:  # both levels: u^{n+1} = u^{n-1} + 2 dt a would bring it back
                 damp(s.x, s.u1, s.v1, s.kind, start, end, rate, dt)
         self.moved += motion
         if self.terms.shifting:
@@ -281,7 +394,7 @@ class Solver:
         if self.period > 0.0:
             wrap_x(s.x, self.xmin, self.period)
         self.expect = 1.5 * motion if self.verlet else 1.5 * dt * max(umax, umax_half)
-        self._walls()                             # mDBC: the end state's wall densities, for frames and gauges
+        self._walls()  # mDBC: the end state's wall densities, for frames and gauges
         self.dt = dt
         self.t += dt
         self.step_no += 1

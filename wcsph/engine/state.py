@@ -4,6 +4,7 @@
 permutes exactly these, output and checkpoints write exactly these.  All other
 arrays (pressure, rates, level-n copies) are scratch recomputed every step.
 """
+
 from typing import NamedTuple
 
 import numpy as np
@@ -12,16 +13,16 @@ from wcsph.engine.kinds import FLUID
 
 #: (name, dtype) of every persistent field, in one place
 FIELDS = (
-    ("x", np.float64),      # position [m]
+    ("x", np.float64),  # position [m]
     ("y", np.float64),
-    ("u", np.float64),      # velocity [m/s]
+    ("u", np.float64),  # velocity [m/s]
     ("v", np.float64),
-    ("rho", np.float64),    # density [kg/m^3]
-    ("m", np.float64),      # mass [kg per m of span]
+    ("rho", np.float64),  # density [kg/m^3]
+    ("m", np.float64),  # mass [kg per m of span]
     ("x_ref", np.float64),  # reference (rest) position, followed by paddle particles [m]
     ("y_ref", np.float64),
-    ("kind", np.int8),      # kinds.Kind: 0 fluid, 1 wall, 2 paddle
-    ("id", np.int64),       # stable particle id (order of creation)
+    ("kind", np.int8),  # kinds.Kind: 0 fluid, 1 wall, 2 paddle
+    ("id", np.int64),  # stable particle id (order of creation)
 )
 FIELD_NAMES = tuple(name for name, _ in FIELDS)
 
@@ -38,28 +39,51 @@ CARRIED = STRESS + GRADIENT + PREVIOUS
 LEVEL_N = ("x0", "y0", "u0", "v0", "rho_n")
 
 #: scratch arrays (float64), one per name
-SCRATCH = ("p", "c", "pr2", "txx_new", "txy_new", "tyy_new", "nu_t", "ax", "ay", "drho", "xu", "xv", "vsig",
-           "x0", "y0", "u0", "v0", "rho_n", "tmp", "grx_new", "gry_new", "shx", "shy")
-
+SCRATCH = (
+    "p",
+    "c",
+    "pr2",
+    "txx_new",
+    "txy_new",
+    "tyy_new",
+    "nu_t",
+    "ax",
+    "ay",
+    "drho",
+    "xu",
+    "xv",
+    "vsig",
+    "x0",
+    "y0",
+    "u0",
+    "v0",
+    "rho_n",
+    "tmp",
+    "grx_new",
+    "gry_new",
+    "shx",
+    "shy",
+)
 
 
 class Arrays(NamedTuple):
     """What the pair kernels read, one argument: the state's arrays now (``State.arrays``)."""
+
     x: np.ndarray
     y: np.ndarray
     u: np.ndarray
     v: np.ndarray
     rho: np.ndarray
-    pr2: np.ndarray    # p / rho^2 from the EOS pass
-    c: np.ndarray      # sound speed from the EOS pass
+    pr2: np.ndarray  # p / rho^2 from the EOS pass
+    c: np.ndarray  # sound speed from the EOS pass
     m: np.ndarray
     kind: np.ndarray
-    txx: np.ndarray    # carried SPS stress tau / rho^2
+    txx: np.ndarray  # carried SPS stress tau / rho^2
     txy: np.ndarray
     tyy: np.ndarray
-    grx: np.ndarray    # carried renormalised density gradient
+    grx: np.ndarray  # carried renormalised density gradient
     gry: np.ndarray
-    lxx: np.ndarray    # gradient correction L (length 1 when the correction is off: never read)
+    lxx: np.ndarray  # gradient correction L (length 1 when the correction is off: never read)
     lxy: np.ndarray
     lyy: np.ndarray
 
@@ -67,6 +91,7 @@ class Arrays(NamedTuple):
 class Rates(NamedTuple):
     """What the RHS writes, one argument (``State.rates``): the rates and, for the next evaluation, the lagged
     SPS stress, eddy viscosity and density gradient."""
+
     ax: np.ndarray
     ay: np.ndarray
     drho: np.ndarray
@@ -118,13 +143,42 @@ class State:
     def arrays(self, correction=None):
         """The kernels' view of the state now; ``correction``: the (lxx, lxy, lyy) of the gradient correction."""
         lxx, lxy, lyy = correction if correction is not None else _UNIT
-        return Arrays(self.x, self.y, self.u, self.v, self.rho, self.pr2, self.c, self.m, self.kind,
-                      self.txx, self.txy, self.tyy, self.grx, self.gry, lxx, lxy, lyy)
+        return Arrays(
+            self.x,
+            self.y,
+            self.u,
+            self.v,
+            self.rho,
+            self.pr2,
+            self.c,
+            self.m,
+            self.kind,
+            self.txx,
+            self.txy,
+            self.tyy,
+            self.grx,
+            self.gry,
+            lxx,
+            lxy,
+            lyy,
+        )
 
     def rates(self):
         """Where the RHS writes (the lagged fields into their ``_new`` arrays, swapped after the pass)."""
-        return Rates(self.ax, self.ay, self.drho, self.xu, self.xv, self.vsig, self.txx_new, self.txy_new,
-                     self.tyy_new, self.nu_t, self.grx_new, self.gry_new)
+        return Rates(
+            self.ax,
+            self.ay,
+            self.drho,
+            self.xu,
+            self.xv,
+            self.vsig,
+            self.txx_new,
+            self.txy_new,
+            self.tyy_new,
+            self.nu_t,
+            self.grx_new,
+            self.gry_new,
+        )
 
     def permute(self, perm, gather):
         """Apply ``perm`` (new[k] = old[perm[k]]) to every persistent and carried field."""

@@ -30,6 +30,7 @@ surface is not: as the surface layer grows disordered its 1/2 level creeps up
 (a fifth to a third of dx over 60 s of the flap deck at d/20), while the column's
 mass does not.  The weight takes ~(k w)^2 / 21 off a wave of wavenumber k.
 """
+
 import numpy as np
 
 from wcsph.engine._jit import njit, prange

@@ -12,6 +12,7 @@ included so that it is an acoustic limit):
 Both are reduced over fluid particles.  ``step_limit`` returns the step, the
 criterion that limited it (0 force, 1 viscous/acoustic) and the particle.
 """
+
 import math
 
 import numpy as np
@@ -33,7 +34,7 @@ def step_limit(ax, ay, u, v, xu, xv, c, vsig, kind, h, cfl, criterion, nu_max):
     i_f = -1
     i_c = -1
     for a in range(ax.shape[0]):
-        s = xu[a] * xu[a] + xv[a] * xv[a]   # every particle: a paddle moves too
+        s = xu[a] * xu[a] + xv[a] * xv[a]  # every particle: a paddle moves too
         if s > umax2:
             umax2 = s
         if kind[a] != FLUID:
@@ -66,7 +67,6 @@ def first_step_estimate(h, c0, g, cfl, criterion):
     if criterion == "monaghan" and g > 0:
         return cfl * min(math.sqrt(h / g), t_c)
     return cfl * t_c
-
 
 
 @njit

@@ -1,4 +1,5 @@
 """Write-to-temporary-then-rename, so a reader (or a crash) never sees half a file."""
+
 import json
 import os
 import tempfile

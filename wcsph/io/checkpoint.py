@@ -7,6 +7,7 @@ scalars (step, time, dt, Verlet-list bookkeeping, counters), the driver's
 schedule (frames written, next frame and gauge times, the collection entries)
 and the resolved deck the run was made from.
 """
+
 import json
 
 import numpy as np

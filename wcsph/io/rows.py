@@ -4,6 +4,7 @@
 each flushed when written.  On resume a file keeps its rows up to the checkpoint's time (later
 ones, written before a crash, would be duplicated) and is appended to.
 """
+
 from wcsph.io import atomic
 
 #: the run's list of the particles that left the domain (written by ``driver/outflow.py``)
@@ -29,11 +30,17 @@ def open_rows(path, comment, columns, units, resume_t=None, fill=None):
             except ValueError:
                 if not line.startswith("#") and line != header:  # the header row of another version
                     old = line.rstrip("\n").split(",")
-                    if list(columns[:len(old)]) != old or fill is None or len(fill) != len(columns) - len(old):
+                    if list(columns[: len(old)]) != old or fill is None or len(fill) != len(columns) - len(old):
                         from wcsph.errors import DeckError
 
-                        raise DeckError(("--resume", str(path), f"its columns {old} are not this version's "
-                                         f"{list(columns)}; move the file away to resume")) from None
+                        raise DeckError(
+                            (
+                                "--resume",
+                                str(path),
+                                f"its columns {old} are not this version's "
+                                f"{list(columns)}; move the file away to resume",
+                            )
+                        ) from None
                     added = "," + ",".join(fill)
                     line = header
                 elif line.startswith("# units:"):

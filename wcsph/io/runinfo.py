@@ -1,4 +1,5 @@
 """``run.json``: what ran, on what, how fast, and how it ended."""
+
 import functools
 import hashlib
 import json

@@ -7,6 +7,7 @@ m / rho], ``kind`` (0 fluid, 1 wall, 2 paddle) and ``id``, in id order.  ``parti
 physical time and is rewritten atomically after each frame, so it is valid
 XML at any moment.
 """
+
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 

@@ -6,6 +6,7 @@ rejects inconsistent decks before any particle is made.  ``build`` makes the
 particles; ``resolved`` is the deck with its defaults and the derived
 constants made explicit, which wcsph writes as ``resolved.toml``.
 """
+
 import math
 import os
 from dataclasses import dataclass, field, fields
@@ -175,11 +176,28 @@ def derive(deck: Deck, deck_dir=".") -> Derived:
     n_fluid = sum(_block_count(b, dx, deck) for b in deck.fluid)
     n_wall, _ = _wall_count_estimate(deck, dx)
     return Derived(
-        dx=dx, h=h, rho0=rho0, gamma=eos.gamma, gx=gx, gy=gy, h_ref=h_ref, v_max=v_max, c0=c0, B=B,
-        eta2=eta2, cell=2.0 * h + skin, skin=skin, dt0=dt0,
-        steps_estimate=steps, n_fluid=n_fluid, n_boundary=n_wall,
-        n_particles=n_fluid + n_wall, mass_fluid=rho0 * dx * dx, domain=_domain(deck, h),
-        wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {}, law=law,
+        dx=dx,
+        h=h,
+        rho0=rho0,
+        gamma=eos.gamma,
+        gx=gx,
+        gy=gy,
+        h_ref=h_ref,
+        v_max=v_max,
+        c0=c0,
+        B=B,
+        eta2=eta2,
+        cell=2.0 * h + skin,
+        skin=skin,
+        dt0=dt0,
+        steps_estimate=steps,
+        n_fluid=n_fluid,
+        n_boundary=n_wall,
+        n_particles=n_fluid + n_wall,
+        mass_fluid=rho0 * dx * dx,
+        domain=_domain(deck, h),
+        wavemaker=dict(law.derived, kind=w.kind, motion=law.motion) if law is not None else {},
+        law=law,
     )
 
 
@@ -213,9 +231,11 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         top = _fluid_rect(b, deck)[1][1]
         if isinstance(b, StillWater) and abs(top - b.level) > 0.01 * dx and b.level - _bed(deck) >= dx:
             depth = b.level - _bed(deck)
-            warnings.append(f"fluid[{i}].level = {b.level:g}: the depth {depth:g} m over the bed is {depth / dx:.3f} "
-                            f"dx (dx = {dx:g} m); filled with {geometry.lattice_rows(_bed(deck), b.level, dx)} rows, "
-                            f"the still water's surface is at {top:.6g} m, and gauges measure from there")
+            warnings.append(
+                f"fluid[{i}].level = {b.level:g}: the depth {depth:g} m over the bed is {depth / dx:.3f} "
+                f"dx (dx = {dx:g} m); filled with {geometry.lattice_rows(_bed(deck), b.level, dx)} rows, "
+                f"the still water's surface is at {top:.6g} m, and gauges measure from there"
+            )
     for i, w in enumerate(deck.boundaries.walls):
         if isinstance(w, Tank):
             for ax in ("x", "y"):
@@ -225,8 +245,9 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         elif isinstance(w, Polyline):
             seg = np.linalg.norm(np.diff(np.asarray(w.points, float), axis=0), axis=1)
             if np.any(seg < dx):
-                problems.append((f"boundaries.walls[{i}].points", w.points,
-                                 f"segments must be at least dx = {dx:g} m long"))
+                problems.append(
+                    (f"boundaries.walls[{i}].points", w.points, f"segments must be at least dx = {dx:g} m long")
+                )
     problems += setup_checks.wall_shapes(deck) + ghosts.check(deck)
     tanks = [w for w in deck.boundaries.walls if isinstance(w, Tank)]
     xmin, xmax, ymin, ymax = d.domain
@@ -237,8 +258,7 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
                 problems.append((f"fluid[{i}]", {"x": b.x, "level": b.level}, f"must lie inside the domain {d.domain}"))
             continue
         if tanks:
-            inside = any(b.x[0] >= t.x[0] - tol and b.x[1] <= t.x[1] + tol and b.y[0] >= t.y[0] - tol
-                         for t in tanks)
+            inside = any(b.x[0] >= t.x[0] - tol and b.x[1] <= t.x[1] + tol and b.y[0] >= t.y[0] - tol for t in tanks)
             if not inside:
                 spans = "; ".join(f"x in {t.x}, y >= {t.y[0]}" for t in tanks)
                 problems.append((f"fluid[{i}]", {"x": b.x, "y": b.y}, f"must lie inside a tank ({spans})"))
@@ -250,18 +270,21 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         if xmin >= xmax or ymin >= ymax:
             problems.append(("domain", d.domain, "needs x0 < x1 and y0 < y1"))
         elif x0 < xmin or x1 > xmax or y0 < ymin or y1 > ymax:
-            problems.append(("domain", d.domain,
-                             f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})"))
+            problems.append(
+                ("domain", d.domain, f"must contain every wall (walls span x {x0:g}..{x1:g}, y {y0:g}..{y1:g})")
+            )
     with setup_checks.stage("wavemaker", getattr(deck.wavemaker, "kind", None), "checking the paddle's motion"):
-        problems += check_wavemaker(deck, d, warnings, deck_dir, wall_lines(deck),
-                                    [_fluid_rect(f, deck) for f in deck.fluid])
+        problems += check_wavemaker(
+            deck, d, warnings, deck_dir, wall_lines(deck), [_fluid_rect(f, deck) for f in deck.fluid]
+        )
     if deck.domain is not None and deck.domain.periodic_x:
         period = deck.domain.x[1] - deck.domain.x[0]
         if abs(period / dx - round(period / dx)) > 1e-6:
             problems.append(("domain.x", deck.domain.x, f"a periodic period must be a whole number of dx = {dx:g} m"))
         if period < 3 * d.cell:
-            problems.append(("domain.x", deck.domain.x, f"a periodic domain must be at least 3 cells = "
-                             f"{3 * d.cell:.4g} m wide"))
+            problems.append(
+                ("domain.x", deck.domain.x, f"a periodic domain must be at least 3 cells = {3 * d.cell:.4g} m wide")
+            )
     for more, said in (setup_checks.physical(deck, d), setup_checks.schedules(deck, d)):
         problems += more
         warnings += said
@@ -285,31 +308,43 @@ def cross_check(deck: Deck, d: Derived, deck_dir="."):
         if f"{name}.csv" == REMOVED:
             problems.append((f"gauges[{i}].name", name, f"{REMOVED} is the run's list of removed particles"))
     if deck.time.cfl > 1.0:
-        warnings.append(f"time.cfl = {deck.time.cfl:g}: above 1, every run of the stability map blew up "
-                        "(docs/validation.md, 'The stability map'); 0.2 is the paper's")
+        warnings.append(
+            f"time.cfl = {deck.time.cfl:g}: above 1, every run of the stability map blew up "
+            "(docs/validation.md, 'The stability map'); 0.2 is the paper's"
+        )
     lo, hi = deck.checks.rho_band
     if not lo < 1.0 < hi:
         problems.append(("checks.rho_band", [lo, hi], "needs lo < 1 < hi (multiples of rho0)"))
     if deck.physics.eos.coef < 1.0:
-        problems.append(("physics.eos.coef", deck.physics.eos.coef,
-                         "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)"))
+        problems.append(
+            ("physics.eos.coef", deck.physics.eos.coef, "c0 must exceed v_max (coef >= 1; the paper uses 10 to 40)")
+        )
     elif deck.physics.eos.coef < 10.0:
         warnings.append(f"physics.eos.coef = {deck.physics.eos.coef:g}: c0 < 10 v_max, density varies by more than 1 %")
     s_layer = dx if deck.boundaries.layout == "lattice" else 0.5 * dx
     thick = deck.boundaries.layers * s_layer
     if thick < 2.0 * d.h / 3.0:
-        warnings.append(f"boundaries: {deck.boundaries.layers} {deck.boundaries.layout} layers are {thick:.3g} m "
-                        f"thick, under 2h/3 = {2 * d.h / 3:.3g} m; fluid may leak through walls (add layers)")
+        warnings.append(
+            f"boundaries: {deck.boundaries.layers} {deck.boundaries.layout} layers are {thick:.3g} m "
+            f"thick, under 2h/3 = {2 * d.h / 3:.3g} m; fluid may leak through walls (add layers)"
+        )
     with np.errstate(all="ignore"):
         ncell = float((xmax - xmin) * (ymax - ymin) / (d.cell * d.cell))
     if not ncell <= 5e7:
-        problems.append(("particles.dx", dx,
-                         f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain"))
+        problems.append(
+            ("particles.dx", dx, f"the domain would need {ncell:.3g} cells of 2h; coarsen dx or shrink the domain")
+        )
     need = float(d.n_particles) * BYTES_PER_PARTICLE
     avail = _available_memory()
     if avail is not None and need > 0.7 * avail:
-        problems.append(("particles.dx", dx, f"about {d.n_particles:,} particles need ~{need / 2**30:.1f} GiB; "
-                         f"{avail / 2**30:.1f} GiB are free: coarsen dx"))
+        problems.append(
+            (
+                "particles.dx",
+                dx,
+                f"about {d.n_particles:,} particles need ~{need / 2**30:.1f} GiB; "
+                f"{avail / 2**30:.1f} GiB are free: coarsen dx",
+            )
+        )
     if problems:
         raise DeckError(problems)
     return warnings
@@ -322,10 +357,10 @@ class Scene:
     state: State
     warnings: list
     deck_dir: str = "."
-    terms: object = None       # engine/params.Terms: which terms the RHS holds
-    params: object = None      # engine/params.Params: every number the kernels get
-    damping: tuple = ()        # (x start, x end, rate) of each [[damping]] zone
-    ghosts: tuple = ()         # mDBC: (o_x, o_y) by particle id, each wall particle's ghost node (scene/ghosts.py)
+    terms: object = None  # engine/params.Terms: which terms the RHS holds
+    params: object = None  # engine/params.Params: every number the kernels get
+    damping: tuple = ()  # (x start, x end, rate) of each [[damping]] zone
+    ghosts: tuple = ()  # mDBC: (o_x, o_y) by particle id, each wall particle's ghost node (scene/ghosts.py)
 
     @property
     def law(self):
@@ -393,6 +428,6 @@ def resolved(deck: Deck, d: Derived) -> dict:
     data["derived"] = {f.name: getattr(d, f.name) for f in fields(d) if f.name != "law"}
     data["derived"]["kernel_id"] = KERNELS[deck.physics.kernel.kind]
     terms, params = engine_records(deck, d)
-    data["derived"]["terms"] = terms._asdict()      # what the compiled RHS holds
-    data["derived"]["params"] = params._asdict()    # every number the kernels get
+    data["derived"]["terms"] = terms._asdict()  # what the compiled RHS holds
+    data["derived"]["params"] = params._asdict()  # every number the kernels get
     return data

@@ -2,6 +2,7 @@
 
 Called by ``scene.build`` once the particles exist; it reads the initial state only.  (Probes are never
 moved: ``setup_checks.gauge_positions`` refuses one outside the domain or behind a wall.)"""
+
 import numpy as np
 
 from wcsph.engine.kernels import KERNELS
@@ -23,8 +24,14 @@ def check_mass_gauges(deck, d, state):
     for i, g in enumerate(deck.gauges):
         if g.kind == "elevation" and g.surface == "connected":
             if not np.isfinite(bed_under(state, g.x, d.dx)):
-                bad.append((f"gauges[{i}].x", g.x, 'surface = "connected" steps up from the wall under x, and there '
-                            'is none under the water there; use "kernel"'))
+                bad.append(
+                    (
+                        f"gauges[{i}].x",
+                        g.x,
+                        'surface = "connected" steps up from the wall under x, and there '
+                        'is none under the water there; use "kernel"',
+                    )
+                )
         if g.kind != "elevation" or g.surface != "mass":
             continue
         w = g.width or 4.0 * d.h
@@ -32,18 +39,34 @@ def check_mass_gauges(deck, d, state):
         k = np.clip(np.searchsorted(fluid_x, cols), 1, max(fluid_x.size - 1, 1))
         near = np.minimum(np.abs(fluid_x[k - 1] - cols), np.abs(fluid_x[k] - cols)) if fluid_x.size > 1 else cols
         if fluid_x.size < 2 or (near > 0.75 * d.dx).any():
-            bad.append((f"gauges[{i}].x", g.x, f'surface = "mass" needs water under the whole window x -/+ width = '
-                        f'{w:g} m at the start (near a wall or the water\'s edge it reads the level change short); '
-                        f'move x or shrink width, or use "kernel" here'))
+            bad.append(
+                (
+                    f"gauges[{i}].x",
+                    g.x,
+                    f'surface = "mass" needs water under the whole window x -/+ width = '
+                    f"{w:g} m at the start (near a wall or the water's edge it reads the level change short); "
+                    f'move x or shrink width, or use "kernel" here',
+                )
+            )
             continue
         if deck.wavemaker is not None and stroke is not None and g.x - w < deck.wavemaker.x0 + abs(stroke):
-            bad.append((f"gauges[{i}].x", g.x, f'surface = "mass": the window x - width = {g.x - w:g} m reaches the '
-                        f'paddle\'s travel (x0 + stroke = {deck.wavemaker.x0 + abs(stroke):g} m)'))
-        if deck.domain is not None and deck.domain.periodic_x and not (
-                deck.domain.x[0] <= g.x - w and g.x + w <= deck.domain.x[1]):
+            bad.append(
+                (
+                    f"gauges[{i}].x",
+                    g.x,
+                    f'surface = "mass": the window x - width = {g.x - w:g} m reaches the '
+                    f"paddle's travel (x0 + stroke = {deck.wavemaker.x0 + abs(stroke):g} m)",
+                )
+            )
+        if (
+            deck.domain is not None
+            and deck.domain.periodic_x
+            and not (deck.domain.x[0] <= g.x - w and g.x + w <= deck.domain.x[1])
+        ):
             bad.append((f"gauges[{i}].x", g.x, f'surface = "mass": the window x -/+ {w:g} m crosses the periodic seam'))
-        eta0 = column_surface(state.x, state.y, state.m / state.rho, state.kind, g.x, d.h,
-                              KERNELS[deck.physics.kernel.kind])
+        eta0 = column_surface(
+            state.x, state.y, state.m / state.rho, state.kind, g.x, d.h, KERNELS[deck.physics.kernel.kind]
+        )
         if not np.isfinite(eta0):
             bad.append((f"gauges[{i}].x", g.x, 'surface = "mass": no kernel surface at x at the start to measure from'))
     if bad:

@@ -12,6 +12,7 @@ particle represents the area ``s * (tangential spacing)``, so masses are
 consistent with the fluid's and density filters see the right volumes.
 Vertices are offset along the miter so the layers close around corners.
 """
+
 import numpy as np
 
 
@@ -49,9 +50,11 @@ def _along(a, b, e, length, lo, hi, dx, phase, origin, tol):
     """Positions t (distance from a along e) that cover the layer's stretch [lo, hi] of segment a-b,
     and their spacing ds, by the three rules of ``wall_points``."""
     axis = int(np.argmax(np.abs(e)))
-    if origin is not None and abs(e[axis]) > 1.0 - 1e-12:      # horizontal or vertical: the fluid's lattice
-        j = np.arange(int(np.floor((min(a[axis], b[axis]) - origin[axis]) / dx)) - 4,
-                      int(np.ceil((max(a[axis], b[axis]) - origin[axis]) / dx)) + 4)
+    if origin is not None and abs(e[axis]) > 1.0 - 1e-12:  # horizontal or vertical: the fluid's lattice
+        j = np.arange(
+            int(np.floor((min(a[axis], b[axis]) - origin[axis]) / dx)) - 4,
+            int(np.ceil((max(a[axis], b[axis]) - origin[axis]) / dx)) + 4,
+        )
         return np.sort((origin[axis] + (j + phase) * dx - a[axis]) / e[axis]), dx
     nseg = max(1, int(round(length / dx)))
     whole = abs(length / dx - nseg) < 1e-6
@@ -59,7 +62,7 @@ def _along(a, b, e, length, lo, hi, dx, phase, origin, tol):
     j = np.arange(int(np.floor(min(lo, length - hi) / ds)) - 2, int(np.ceil(max(hi, length - lo) / ds)) + 2)
     t = (j + phase) * ds
     if not whole and (b[1] < a[1] - tol or (abs(b[1] - a[1]) <= tol and b[0] < a[0])):
-        t = length - t[::-1]                                     # anchored at the lower (then left) end
+        t = length - t[::-1]  # anchored at the lower (then left) end
     return t, ds
 
 
@@ -89,8 +92,8 @@ def wall_points(points, dx, layers, layout, origin=None):
         for i, (a, b) in enumerate(zip(p[:-1], p[1:])):
             length = float(np.linalg.norm(b - a))
             e = (b - a) / length
-            n = np.array([e[1], -e[0]])                      # right normal (outside the fluid)
-            lo = float((line[i] - a - dist * n) @ e)         # where the layer starts and ends, along e
+            n = np.array([e[1], -e[0]])  # right normal (outside the fluid)
+            lo = float((line[i] - a - dist * n) @ e)  # where the layer starts and ends, along e
             hi = length + float((line[i + 1] - b - dist * n) @ e)
             t, ds = _along(a, b, e, length, lo, hi, dx, phase, origin, tol)
             t = t[(t >= lo - tol) & ((t <= hi + tol) if i == last else (t < hi - tol))]
@@ -204,7 +207,7 @@ def _crossings(xs, polylines):
         for a, b in zip(p[:-1], p[1:]):
             d = b - a
             if d[0] == 0.0:
-                continue                                      # vertical: no crossing, only the dx/2 rule
+                continue  # vertical: no crossing, only the dx/2 rule
             lo, hi = min(a[0], b[0]), max(a[0], b[0])
             i = np.flatnonzero((xs >= lo) & (xs < hi))
             if i.size:
@@ -223,7 +226,7 @@ def _fill(lo, hi, g_lo, g_hi, dx):
     particle half a spacing below it), evenly spaced, each taking the interval up to the midpoints."""
     if g_hi is None:
         n = int(round((hi - lo - g_lo) / dx + 0.5))
-        if n < 1:                                             # shallower than about dx: dry, as the lattice
+        if n < 1:  # shallower than about dx: dry, as the lattice
             return np.zeros(0), np.zeros(0)
         s = (hi - lo - g_lo) / (n - 0.5)
         y = lo + g_lo + np.arange(n) * s
@@ -267,12 +270,12 @@ def still_water_columns(x_span, level, dx, y_base, polylines):
             lo = cy[j]
             ceil = cy[j + 1] if j + 1 < cy.size and not cu[j + 1] and cy[j + 1] < top else None
             if j + 1 < cy.size and cu[j + 1] and cy[j + 1] < top:
-                continue                                      # another bed above: inside a wall's solid
-            g_lo = min(0.5 * dx / max(cc[j], 1e-12), 2.0 * dx)    # exactly dx/2 on a flat bed (cos = 1)
+                continue  # another bed above: inside a wall's solid
+            g_lo = min(0.5 * dx / max(cc[j], 1e-12), 2.0 * dx)  # exactly dx/2 on a flat bed (cos = 1)
             if ceil is None:
                 y, vol = _fill(lo, top, g_lo, None, dx)
                 if abs(lo - y_base) <= 1e-9 * dx and abs(g_lo - 0.5 * dx) <= 1e-12 * dx:
-                    n = lattice_rows(y_base, level, dx)       # the flat base: the lattice itself
+                    n = lattice_rows(y_base, level, dx)  # the flat base: the lattice itself
                     y, vol = y_base + (np.arange(n) + 0.5) * dx, np.full(n, dx)
             else:
                 g_hi = min(0.5 * dx / max(cc[j + 1], 1e-12), 2.0 * dx)

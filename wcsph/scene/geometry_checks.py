@@ -12,6 +12,7 @@ Two levels, both called by ``scene.build`` (so ``wcsph check`` runs them too):
 ``close_pairs`` is a cell-hash search in NumPy (no compile, no extra dependency): fine for the
 particle counts a deck may ask for.
 """
+
 import numpy as np
 
 from wcsph.errors import DeckError
@@ -27,15 +28,21 @@ def overlap_problems(rects):
     ``rects``: [(label, (x0, x1), (y0, y1))] in deck order."""
     out = []
     for i, (la, xa, ya) in enumerate(rects):
-        for lb, xb, yb in rects[i + 1:]:
+        for lb, xb, yb in rects[i + 1 :]:
             ox = min(xa[1], xb[1]) - max(xa[0], xb[0])
             oy = min(ya[1], yb[1]) - max(ya[0], yb[0])
             if ox > 0 and oy > 0 and ox * oy > 1e-12 * max((xa[1] - xa[0]) * (ya[1] - ya[0]), 1e-300):
                 box = [[max(xa[0], xb[0]), min(xa[1], xb[1])], [max(ya[0], yb[0]), min(ya[1], yb[1])]]
-                out.append((la, box, f"overlaps {lb} over {ox * oy:.4g} m^2 (x {box[0][0]:g}..{box[0][1]:g}, "
-                            f"y {box[1][0]:g}..{box[1][1]:g}): fluid regions may touch but not overlap (the "
-                            f"overlap would hold particles twice); a block standing in still water starts at the "
-                            f"water's level"))
+                out.append(
+                    (
+                        la,
+                        box,
+                        f"overlaps {lb} over {ox * oy:.4g} m^2 (x {box[0][0]:g}..{box[0][1]:g}, "
+                        f"y {box[1][0]:g}..{box[1][1]:g}): fluid regions may touch but not overlap (the "
+                        f"overlap would hold particles twice); a block standing in still water starts at the "
+                        f"water's level",
+                    )
+                )
     return out
 
 
@@ -102,20 +109,30 @@ def particle_problems(fluid, walls, dx):
     if inside.any():
         k = int(np.argmax(inside))
         wall = _nearest_wall(fx[k], fy[k], walls)
-        problems.append((fluid[owner[k]][0], [round(float(fx[k]), 9), round(float(fy[k]), 9)],
-                         f"the fluid particle at ({fx[k]:.6g}, {fy[k]:.6g}) lies on the solid side of {wall}, "
-                         f"{float(dist[k]):.3g} m behind its line ({int(inside.sum())} fluid particles do): fluid must "
-                         f"lie on the fluid side of every wall (its left, walking the points in order)"))
+        problems.append(
+            (
+                fluid[owner[k]][0],
+                [round(float(fx[k]), 9), round(float(fy[k]), 9)],
+                f"the fluid particle at ({fx[k]:.6g}, {fy[k]:.6g}) lies on the solid side of {wall}, "
+                f"{float(dist[k]):.3g} m behind its line ({int(inside.sum())} fluid particles do): fluid must "
+                f"lie on the fluid side of every wall (its left, walking the points in order)",
+            )
+        )
         return problems
     wx = np.concatenate([w[2] for w in walls])
     wy = np.concatenate([w[3] for w in walls])
     wown = np.concatenate([np.full(len(w[2]), k) for k, w in enumerate(walls)])
     for i, j in close_pairs(fx, fy, wx, wy, half):
-        problems.append((fluid[owner[i]][0], [round(float(fx[i]), 9), round(float(fy[i]), 9)],
-                         f"the fluid particle at ({fx[i]:.6g}, {fy[i]:.6g}) lies "
-                         f"{np.hypot(fx[i] - wx[j], fy[i] - wy[j]):.3g} m from a particle of {walls[wown[j]][0]} at "
-                         f"({wx[j]:.6g}, {wy[j]:.6g}): fluid must stay at least dx/2 = {0.5 * dx:g} m from every wall "
-                         f"particle (keep the region clear of the wall's line by dx/2)"))
+        problems.append(
+            (
+                fluid[owner[i]][0],
+                [round(float(fx[i]), 9), round(float(fy[i]), 9)],
+                f"the fluid particle at ({fx[i]:.6g}, {fy[i]:.6g}) lies "
+                f"{np.hypot(fx[i] - wx[j], fy[i] - wy[j]):.3g} m from a particle of {walls[wown[j]][0]} at "
+                f"({wx[j]:.6g}, {wy[j]:.6g}): fluid must stay at least dx/2 = {0.5 * dx:g} m from every wall "
+                f"particle (keep the region clear of the wall's line by dx/2)",
+            )
+        )
     return problems
 
 

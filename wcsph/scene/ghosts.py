@@ -5,6 +5,7 @@ The mirror point is the nearest point of the static walls' polylines (a face's f
 face, the corner point for one in a corner's wedge): r_g = 2 q - r_b, offset o_b = 2 (q - r_b).  Other
 particles (fluid, paddle) get NaN: they have no ghost.
 """
+
 import numpy as np
 
 from wcsph.engine.kinds import WALL
@@ -47,12 +48,19 @@ def check(deck):
         return []
     problems = []
     step = 1.0 if b.layout == "lattice" else 0.5
-    need = int(-(-2.0 * deck.particles.h_over_dx // step))       # ceil(2h / spacing)
+    need = int(-(-2.0 * deck.particles.h_over_dx // step))  # ceil(2h / spacing)
     if b.layers * step < 2.0 * deck.particles.h_over_dx - 1e-9:
-        problems.append(("boundaries.layers", b.layers, f'boundaries.kind = "mdbc" needs walls as thick as the '
-                         f'kernel\'s support 2h = {2 * deck.particles.h_over_dx:g} dx: at least {need} '
-                         f'{b.layout} layers'))
+        problems.append(
+            (
+                "boundaries.layers",
+                b.layers,
+                f'boundaries.kind = "mdbc" needs walls as thick as the '
+                f"kernel's support 2h = {2 * deck.particles.h_over_dx:g} dx: at least {need} "
+                f"{b.layout} layers",
+            )
+        )
     if deck.domain is not None and deck.domain.periodic_x:
-        problems.append(("boundaries.kind", "mdbc", 'not with domain.periodic_x (the ghost nodes are not wrapped); '
-                         'use "dbc"'))
+        problems.append(
+            ("boundaries.kind", "mdbc", 'not with domain.periodic_x (the ghost nodes are not wrapped); use "dbc"')
+        )
     return problems

@@ -5,6 +5,7 @@ out of the domain or into a tank wall, whose foot lifts off the bed (water drain
 motion does not start at 0, or whose wave cannot exist; warnings for a depth unlike the still water's
 at the paddle and for regular waves over Miche's breaking limit.
 """
+
 import math
 
 import numpy as np
@@ -33,10 +34,15 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
     shift = start if law.motion == "piston" else (w.y[1] - w.y[0]) * math.sin(start)
     if abs(shift) > START_JUMP * d.dx:  # a smaller jump (a sensor's offset) moves the paddle within a tenth of dx
         what = f"x = {start:g} m" if law.motion == "piston" else f"theta = {start:g} rad"
-        problems.append(("wavemaker.path" if w.kind == "file" else "wavemaker", getattr(w, "path", w.kind),
-                         f"the motion starts at {what}, moving the paddle {shift:.4g} m from wavemaker.x0 = {w.x0:g} m "
-                         f"at t = 0, over {START_JUMP:g} dx; it must start at 0 (the paddle is built at x0): subtract "
-                         f"the first value from the column (and add it to x0 for a piston)"))
+        problems.append(
+            (
+                "wavemaker.path" if w.kind == "file" else "wavemaker",
+                getattr(w, "path", w.kind),
+                f"the motion starts at {what}, moving the paddle {shift:.4g} m from wavemaker.x0 = {w.x0:g} m "
+                f"at t = 0, over {START_JUMP:g} dx; it must start at 0 (the paddle is built at x0): subtract "
+                f"the first value from the column (and add it to x0 for a piston)",
+            )
+        )
     if d.wavemaker.get("motion") == "flap":
         if max(abs(lo), abs(hi)) > math.radians(60):
             problems.append(
@@ -62,8 +68,14 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
         problems += _paddle_foot(deck, d, law, lo, hi, walls)
     for tank in [wall for wall in deck.boundaries.walls if isinstance(wall, Tank)]:
         if tank.x[0] < w.x0 < tank.x[1] and w.x0 + lo - back < tank.x[0]:
-            problems.append(("wavemaker.x0", w.x0, f"the paddle (stroke {hi - lo:.4g} m, {back:.3g} m thick) would hit "
-                             f"the tank wall at x = {tank.x[0]:g} m"))
+            problems.append(
+                (
+                    "wavemaker.x0",
+                    w.x0,
+                    f"the paddle (stroke {hi - lo:.4g} m, {back:.3g} m thick) would hit "
+                    f"the tank wall at x = {tank.x[0]:g} m",
+                )
+            )
     for i in range(len(deck.fluid)):
         x_lo = rects[i][0][0]
         if x_lo < w.x0 - 1e-9:
@@ -80,14 +92,22 @@ def check_wavemaker(deck, d, warnings, deck_dir, walls, rects):
             f"under x0 = {w.x0:g} m): the stroke is designed for wavemaker.depth"
         )
     if w.kind == "piston_solitary" and w.height > 0.83 * w.depth:
-        problems.append(("wavemaker.height", w.height, f"H0/h0 = {w.height / w.depth:.3g}: a solitary wave exists only "
-                         f"up to H0/h0 = 0.83 (Longuet-Higgins & Fenton 1974); wavemaker.depth = {w.depth:g} m"))
+        problems.append(
+            (
+                "wavemaker.height",
+                w.height,
+                f"H0/h0 = {w.height / w.depth:.3g}: a solitary wave exists only "
+                f"up to H0/h0 = 0.83 (Longuet-Higgins & Fenton 1974); wavemaker.depth = {w.depth:g} m",
+            )
+        )
     elif w.kind in ("piston_regular", "flap_regular"):
         k = law.derived["k"]
         limit = 0.142 * 2 * math.pi / k * math.tanh(k * w.depth)  # Miche (1944): the steepest wave that holds
         if w.height > limit:
-            warnings.append(f"wavemaker.height = {w.height:g} m is over Miche's breaking limit {limit:.3g} m for "
-                            f"T = {w.period:g} s in {w.depth:g} m: the waves will break near the paddle")
+            warnings.append(
+                f"wavemaker.height = {w.height:g} m is over Miche's breaking limit {limit:.3g} m for "
+                f"T = {w.period:g} s in {w.depth:g} m: the waves will break near the paddle"
+            )
     return problems
 
 
@@ -101,9 +121,15 @@ def _paddle_foot(deck, d, law, lo, hi, walls):
         return []
     k = int(np.argmax(gap))
     key, value = ("wavemaker.x0", w.x0) if free[k] else ("wavemaker.y", w.y)  # past a bed's end, or above the bed
-    return [(key, value, f"the paddle's foot (y = {w.y[0]:g} m) comes {gap[k]:.4g} m from the nearest wall at "
-             f"x = {foot[k]:.4g} m{' (past the end of the wall)' if free[k] else ''}: water would drain under it; "
-             f"a wall (the bed) must run within dx = {d.dx:g} m of the foot over its whole travel")]
+    return [
+        (
+            key,
+            value,
+            f"the paddle's foot (y = {w.y[0]:g} m) comes {gap[k]:.4g} m from the nearest wall at "
+            f"x = {foot[k]:.4g} m{' (past the end of the wall)' if free[k] else ''}: water would drain under it; "
+            f"a wall (the bed) must run within dx = {d.dx:g} m of the foot over its whole travel",
+        )
+    ]
 
 
 def _bed_under(walls, x, below):

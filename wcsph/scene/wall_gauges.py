@@ -6,6 +6,7 @@ that is not on a face, before any particle exists; ``behind(...)`` gives, for a 
 every wall particle in its sum (1 behind the segment, 1/2 for a particle in a corner's wedge, which two faces
 share), from the particles' rest positions.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,10 +19,10 @@ ON_FACE = 1e-3
 
 @dataclass
 class Face:
-    label: str        # the deck key of the wall, e.g. "boundaries.walls[0]"
-    line: int         # which polyline (index into the walls' lines, the paddle last)
-    k: int            # which segment of it
-    a: np.ndarray     # its ends, in the polyline's order (the fluid on the left)
+    label: str  # the deck key of the wall, e.g. "boundaries.walls[0]"
+    line: int  # which polyline (index into the walls' lines, the paddle last)
+    k: int  # which segment of it
+    a: np.ndarray  # its ends, in the polyline's order (the fluid on the left)
     b: np.ndarray
     paddle: bool
 
@@ -92,11 +93,19 @@ def _segment(i, key, seg, all_faces, dx, what):
     """The static face both ends of ``seg`` lie on, or a problem."""
     fa = face_along(seg, all_faces, dx)
     if fa is None:
-        return None, (f"gauges[{i}].{key}", seg, f"{what} must lie along one wall face, both ends on it (within "
-                      f"{ON_FACE:g} dx); the faces are: {_listing(all_faces)}")
+        return None, (
+            f"gauges[{i}].{key}",
+            seg,
+            f"{what} must lie along one wall face, both ends on it (within "
+            f"{ON_FACE:g} dx); the faces are: {_listing(all_faces)}",
+        )
     if fa.paddle:
-        return None, (f"gauges[{i}].{key}", seg, f"{what} lies on the wavemaker's paddle, which moves: put it on a "
-                      "static wall face" + ("" if what == "a wall-pressure segment" else ", or set paddle = true"))
+        return None, (
+            f"gauges[{i}].{key}",
+            seg,
+            f"{what} lies on the wavemaker's paddle, which moves: put it on a "
+            "static wall face" + ("" if what == "a wall-pressure segment" else ", or set paddle = true"),
+        )
     ta, tb = fa.where(seg[0])[0], fa.where(seg[1])[0]
     if abs(tb - ta) * fa.length < 0.5 * dx:
         return None, (f"gauges[{i}].{key}", seg, f"{what} must be at least dx/2 = {0.5 * dx:g} m long")
@@ -111,33 +120,59 @@ def check(deck, d):
     for i, g in enumerate(deck.gauges):
         if g.kind == "wall_pressure":
             if (g.at is None) == (g.segment is None):
-                problems.append((f"gauges[{i}].at", MISSING if g.at is None else g.at,
-                                 "give one of at = [x, y] (a point sensor) or segment = [[x0, y0], [x1, y1]] (the "
-                                 "mean over a sensor face), on a wall face"))
+                problems.append(
+                    (
+                        f"gauges[{i}].at",
+                        MISSING if g.at is None else g.at,
+                        "give one of at = [x, y] (a point sensor) or segment = [[x0, y0], [x1, y1]] (the "
+                        "mean over a sensor face), on a wall face",
+                    )
+                )
                 continue
             if g.spacing is not None and g.segment is None:
                 problems.append((f"gauges[{i}].spacing", g.spacing, "only used with segment"))
             if g.offset is not None and g.offset > 2.0 * h:
-                problems.append((f"gauges[{i}].offset", g.offset, f"at most 2h = {2 * h:.4g} m: the sample point's "
-                                 "kernel must reach the wall's face"))
+                problems.append(
+                    (
+                        f"gauges[{i}].offset",
+                        g.offset,
+                        f"at most 2h = {2 * h:.4g} m: the sample point's kernel must reach the wall's face",
+                    )
+                )
             if g.at is not None:
                 f = face_of(g.at, all_faces, dx)
                 if f is None:
-                    problems.append((f"gauges[{i}].at", g.at, f"must lie on a wall face (its line, within "
-                                     f"{ON_FACE:g} dx); the faces are: {_listing(all_faces)}"))
+                    problems.append(
+                        (
+                            f"gauges[{i}].at",
+                            g.at,
+                            f"must lie on a wall face (its line, within "
+                            f"{ON_FACE:g} dx); the faces are: {_listing(all_faces)}",
+                        )
+                    )
                 elif f.paddle:
-                    problems.append((f"gauges[{i}].at", g.at, "lies on the wavemaker's paddle, which moves: a "
-                                     "sensor goes on a static wall face (a force gauge with paddle = true gives the "
-                                     "paddle's load)"))
+                    problems.append(
+                        (
+                            f"gauges[{i}].at",
+                            g.at,
+                            "lies on the wavemaker's paddle, which moves: a "
+                            "sensor goes on a static wall face (a force gauge with paddle = true gives the "
+                            "paddle's load)",
+                        )
+                    )
             else:
                 _, bad = _segment(i, "segment", g.segment, all_faces, dx, "a wall-pressure segment")
                 if bad:
                     problems.append(bad)
         elif g.kind == "force":
             if (g.segment is None) == (not g.paddle):
-                problems.append((f"gauges[{i}].segment", MISSING if g.segment is None else g.segment,
-                                 "give one of segment = [[x0, y0], [x1, y1]] (along a static wall face) or "
-                                 "paddle = true"))
+                problems.append(
+                    (
+                        f"gauges[{i}].segment",
+                        MISSING if g.segment is None else g.segment,
+                        "give one of segment = [[x0, y0], [x1, y1]] (along a static wall face) or paddle = true",
+                    )
+                )
             elif g.paddle and deck.wavemaker is None:
                 problems.append((f"gauges[{i}].paddle", True, "the deck has no [wavemaker] (no paddle)"))
             elif g.segment is not None:
@@ -179,7 +214,7 @@ def behind(seg, deck, d, x, y, kind_wall):
     within the segment's, the segment's ends at the face's ends open to the wedges beyond."""
     static = [f for f in faces(deck) if not f.paddle]
     dx = d.dx
-    depth = (deck.boundaries.layers + 1) * dx       # deeper than any wall's layers
+    depth = (deck.boundaries.layers + 1) * dx  # deeper than any wall's layers
     xw, yw = x[kind_wall], y[kind_wall]
     share = np.zeros((len(static), xw.size))
     t_of = np.zeros((len(static), xw.size))

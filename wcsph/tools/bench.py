@@ -12,6 +12,7 @@ threading policies on a quiet machine and with one core taken by a foreign
 busy process.  Ratios are measured within this one run.  Results go to
 ``bench/bench.json`` and ``bench/bench.md``.
 """
+
 import argparse
 import json
 import os
@@ -57,8 +58,9 @@ def _measure(dx, steps, repeats=3, sets=()):
             for _ in range(steps):
                 sv.step()
             rates[integ].append(n * steps / (time.perf_counter() - t0))
-        rates["probe"].append(probe(st, prm.h, scene.derived.domain, prm.rho0, prm.B, prm.c0, prm.gy, steps=steps,
-                                    repeats=1)[0])
+        rates["probe"].append(
+            probe(st, prm.h, scene.derived.domain, prm.rho0, prm.B, prm.c0, prm.gy, steps=steps, repeats=1)[0]
+        )
     med = {k: statistics.median(v) for k, v in rates.items()}
     return n, med, rates
 
@@ -70,11 +72,24 @@ def _child(args):
     import numba
 
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    print(json.dumps(dict(n=n, median=med["predictor_corrector"], rates=rates["predictor_corrector"],
-                          verlet=med["verlet"], verlet_rates=rates["verlet"], probe=med["probe"],
-                          probe_rates=rates["probe"], probe_ratio_pc=med["predictor_corrector"] / (0.5 * med["probe"]),
-                          probe_ratio_verlet=med["verlet"] / med["probe"], peak_rss=peak,
-                          threads=numba.get_num_threads(), layer=numba.threading_layer())))
+    print(
+        json.dumps(
+            dict(
+                n=n,
+                median=med["predictor_corrector"],
+                rates=rates["predictor_corrector"],
+                verlet=med["verlet"],
+                verlet_rates=rates["verlet"],
+                probe=med["probe"],
+                probe_rates=rates["probe"],
+                probe_ratio_pc=med["predictor_corrector"] / (0.5 * med["probe"]),
+                probe_ratio_verlet=med["verlet"] / med["probe"],
+                peak_rss=peak,
+                threads=numba.get_num_threads(),
+                layer=numba.threading_layer(),
+            )
+        )
+    )
 
 
 def _memory_child(args):
@@ -100,8 +115,18 @@ def _peak(dx, steps=20):
 
 
 def _run_child(dx, steps, env=None, repeats=3):
-    cmd = [sys.executable, "-m", "wcsph.tools.bench", "--child", "--dx", str(dx), "--steps", str(steps),
-           "--repeats", str(repeats)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "wcsph.tools.bench",
+        "--child",
+        "--dx",
+        str(dx),
+        "--steps",
+        str(steps),
+        "--repeats",
+        str(repeats),
+    ]
     out = subprocess.run(cmd, capture_output=True, text=True, env=env, check=True, timeout=1200)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -114,8 +139,10 @@ def _baseline_rss():
 def _compile_cold():
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        code = ("import time, wcsph; from wcsph.deck.load import load_deck; from wcsph.driver.warmup import warm_up;"
-                f"d = load_deck({str(DECK)!r}); s, c = warm_up(d); print(s, c)")
+        code = (
+            "import time, wcsph; from wcsph.deck.load import load_deck; from wcsph.driver.warmup import warm_up;"
+            f"d = load_deck({str(DECK)!r}); s, c = warm_up(d); print(s, c)"
+        )
         cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
         warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     return float(cold.stdout.split()[0]), float(warm.stdout.split()[0])
@@ -123,8 +150,23 @@ def _compile_cold():
 
 def _startup_warm():
     with tempfile.TemporaryDirectory() as out:
-        cmd = [sys.executable, "-m", "wcsph.cli", "run", str(DECK), "--set", "time.t_end=0.0005", "--set",
-               "output.every=0.0005", "--set", "gauges[0].every=0.0005", "--out", out, "--quiet", "--force"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "wcsph.cli",
+            "run",
+            str(DECK),
+            "--set",
+            "time.t_end=0.0005",
+            "--set",
+            "output.every=0.0005",
+            "--set",
+            "gauges[0].every=0.0005",
+            "--out",
+            out,
+            "--quiet",
+            "--force",
+        ]
         subprocess.run(cmd, check=True, capture_output=True)  # make sure the cache is warm
         times = []
         for _ in range(3):
@@ -207,8 +249,11 @@ def model_cost(models, steps=20, repeats=5):
         med = statistics.median(ts)
         n = solvers[label].state.n
         out[label] = dict(particle_steps_per_s=n / med, step_ms=med * 1e3, cost_vs_first=med / base)
-        print(f"{label:30s}: {n / med / 1e6:5.2f} M particle-steps/s, step {med * 1e3:6.2f} ms, "
-              f"cost x{med / base:.2f} of {first}", flush=True)
+        print(
+            f"{label:30s}: {n / med / 1e6:5.2f} M particle-steps/s, step {med * 1e3:6.2f} ms, "
+            f"cost x{med / base:.2f} of {first}",
+            flush=True,
+        )
     return out
 
 
@@ -232,11 +277,22 @@ def long_run(steps, out):
         def frame(self, index, t, step, dt, limiter, mps):
             sizes = [(out / n).stat().st_size for n in ("surge_front.csv", "particles.pvd")]
             self.rows.append((step, t, _rss(), *sizes))
-            print(f"step {step:7d}  t = {t:7.3f} s  RSS {_rss() / 2**20:7.1f} MiB  gauge {sizes[0]:8d} B  "
-                  f"pvd {sizes[1]:7d} B", flush=True)
+            print(
+                f"step {step:7d}  t = {t:7.3f} s  RSS {_rss() / 2**20:7.1f} MiB  gauge {sizes[0]:8d} B  "
+                f"pvd {sizes[1]:7d} B",
+                flush=True,
+            )
 
-    deck = load_deck(DECK, ["particles.dx=0.00285", "time.t_end=100.0", f"time.max_steps={steps}",
-                            "output.every=0.2", "checkpoint.every_frames=5"])
+    deck = load_deck(
+        DECK,
+        [
+            "particles.dx=0.00285",
+            "time.t_end=100.0",
+            f"time.max_steps={steps}",
+            "output.every=0.2",
+            "checkpoint.every_frames=5",
+        ],
+    )
     out.mkdir(parents=True, exist_ok=True)
     for f in out.iterdir():
         f.unlink()
@@ -250,8 +306,10 @@ def long_run(steps, out):
     grow = (rows[-1][2] - rows[half][2]) / 2**20
     rate1 = (rows[half][3] - rows[1][3]) / (rows[half][0] - rows[1][0])
     rate2 = (rows[-1][3] - rows[half][3]) / (rows[-1][0] - rows[half][0])
-    print(f"RSS change over the second half ({rows[half][0]}..{rows[-1][0]} steps): {grow:+.1f} MiB; "
-          f"gauge bytes/step first half {rate1:.3f}, second half {rate2:.3f}")
+    print(
+        f"RSS change over the second half ({rows[half][0]}..{rows[-1][0]} steps): {grow:+.1f} MiB; "
+        f"gauge bytes/step first half {rate1:.3f}, second half {rate2:.3f}"
+    )
     return dict(rows=rows, rss_growth_second_half_mib=grow, gauge_bytes_per_step=[rate1, rate2])
 
 
@@ -301,19 +359,26 @@ def main(argv=None):
             f"{r['bytes_per_particle']:.0f} B/particle",
             flush=True,
         )
-        if name == "20k":   # (at 80k one thread needs minutes just to reach T_START)
+        if name == "20k":  # (at 80k one thread needs minutes just to reach T_START)
             one = _run_child(dx, steps[name], env=dict(os.environ, NUMBA_NUM_THREADS="1"))
-            res["one_thread_" + name] = {k: one[k] for k in ("n", "median", "verlet", "probe", "probe_ratio_pc",
-                                                             "probe_ratio_verlet", "threads")}
-            print(f"      one thread: PC {one['median'] / 1e6:.2f}, Verlet {one['verlet'] / 1e6:.2f}, probe "
-                  f"{one['probe'] / 1e6:.2f} M particle-steps/s", flush=True)
+            res["one_thread_" + name] = {
+                k: one[k] for k in ("n", "median", "verlet", "probe", "probe_ratio_pc", "probe_ratio_verlet", "threads")
+            }
+            print(
+                f"      one thread: PC {one['median'] / 1e6:.2f}, Verlet {one['verlet'] / 1e6:.2f}, probe "
+                f"{one['probe'] / 1e6:.2f} M particle-steps/s",
+                flush=True,
+            )
     small = res["sizes"]["5k"]["median"]
     for r in res["sizes"].values():
         r["cost_ratio_vs_5k"] = small / r["median"]
     res["compile_cold_s"], res["warm_up_cached_s"] = _compile_cold()
     res["startup_warm_s"] = _startup_warm()
-    print(f"compile (empty cache): {res['compile_cold_s']:.1f} s; loading the cache: {res['warm_up_cached_s']:.2f} s; "
-          f"`wcsph run` start-up with a warm cache: {res['startup_warm_s']:.2f} s", flush=True)
+    print(
+        f"compile (empty cache): {res['compile_cold_s']:.1f} s; loading the cache: {res['warm_up_cached_s']:.2f} s; "
+        f"`wcsph run` start-up with a warm cache: {res['startup_warm_s']:.2f} s",
+        flush=True,
+    )
     if not args.no_load:
         for label, extra in POLICIES.items():
             env = dict(os.environ, **extra)
@@ -326,17 +391,29 @@ def main(argv=None):
                 hog.kill()
                 hog.wait()
             res["policies"][label] = {"quiet": quiet, "loaded": loaded}
-            print(f"20k, {label:36s}: quiet {quiet / 1e6:5.2f}  loaded {loaded / 1e6:5.2f} M particle-steps/s "
-                  f"(loaded/quiet {loaded / quiet:.2f})", flush=True)
+            print(
+                f"20k, {label:36s}: quiet {quiet / 1e6:5.2f}  loaded {loaded / 1e6:5.2f} M particle-steps/s "
+                f"(loaded/quiet {loaded / quiet:.2f})",
+                flush=True,
+            )
     (args.out / "bench.json").write_text(json.dumps(res, indent=2))
-    lines = ["| case | particles | PC M particle-steps/s | Verlet | probe (one RHS) | PC / (probe / 2) | "
-             "cost per particle-step vs 5k | bytes/particle |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | particles | PC M particle-steps/s | Verlet | probe (one RHS) | PC / (probe / 2) | "
+        "cost per particle-step vs 5k | bytes/particle |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for name, r in res["sizes"].items():
-        lines.append(f"| {name} | {r['n']:,} | {r['median'] / 1e6:.2f} | {r['verlet'] / 1e6:.2f} | "
-                     f"{r['probe'] / 1e6:.2f} | {r['probe_ratio_pc']:.2f} | {r['cost_ratio_vs_5k']:.2f} | "
-                     f"{r['bytes_per_particle']:.0f} |")
-    lines += ["", f"compile, empty cache: {res['compile_cold_s']:.1f} s; cache load: {res['warm_up_cached_s']:.2f} s; "
-              f"`wcsph run` start-up, warm cache: {res['startup_warm_s']:.2f} s", ""]
+        lines.append(
+            f"| {name} | {r['n']:,} | {r['median'] / 1e6:.2f} | {r['verlet'] / 1e6:.2f} | "
+            f"{r['probe'] / 1e6:.2f} | {r['probe_ratio_pc']:.2f} | {r['cost_ratio_vs_5k']:.2f} | "
+            f"{r['bytes_per_particle']:.0f} |"
+        )
+    lines += [
+        "",
+        f"compile, empty cache: {res['compile_cold_s']:.1f} s; cache load: {res['warm_up_cached_s']:.2f} s; "
+        f"`wcsph run` start-up, warm cache: {res['startup_warm_s']:.2f} s",
+        "",
+    ]
     if res["policies"]:
         lines += ["| 20k, threading | quiet | one core loaded | loaded / quiet |", "|---|---|---|---|"]
         for label, r in res["policies"].items():

@@ -8,6 +8,7 @@ The deck's ``[reference]`` table says what to compare (``kind``):
   wall_pressure  a wall sensor's impact time, plateau and peak against an experiment, with the goals
 The numbers are printed and written to ``RUN/metrics.json`` (atomically).
 """
+
 import json
 import warnings
 from pathlib import Path
@@ -71,26 +72,44 @@ def compare(run_dir, partial=False):
     status, t_reached = _status(run_dir, deck)
     complete = status == "done"
     if not complete and not partial:
-        where = "it has no readable run.json" if status == "unknown" else \
-            f"it ended {status} at t = {t_reached:.6g} s of time.t_end = {deck.time.t_end:g} s"
-        raise ScoreError(f"{run_dir} is not a finished run ({where}): its scores would be of part of the run; "
-                         "pass --partial to score it anyway (metrics.json then says \"complete\": false)")
+        where = (
+            "it has no readable run.json"
+            if status == "unknown"
+            else f"it ended {status} at t = {t_reached:.6g} s of time.t_end = {deck.time.t_end:g} s"
+        )
+        raise ScoreError(
+            f"{run_dir} is not a finished run ({where}): its scores would be of part of the run; "
+            'pass --partial to score it anyway (metrics.json then says "complete": false)'
+        )
     try:
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # empty means of a short run: reported below
             metrics = _score(run_dir, deck, ref)
     except FileNotFoundError as e:
-        raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: "
-                         f"{Path(e.filename).name if e.filename else e} is missing") from None
+        raise ScoreError(
+            f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: "
+            f"{Path(e.filename).name if e.filename else e} is missing"
+        ) from None
     except MalformedCSV as e:
         raise ScoreError(f"{run_dir} cannot be scored: {e}") from None
     except (ValueError, IndexError, ZeroDivisionError) as e:  # empty or too short records
-        how = "it has no readable run.json" if status == "unknown" else \
-            f"it ended ({status}) at t = {t_reached:.4g} s of time.t_end = {deck.time.t_end:g} s"
-        raise ScoreError(f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: {how}, too "
-                         f"few data for it ({type(e).__name__}: {e})") from None
-    out = dict(reference=ref.model_dump(), complete=complete, status=status, t_reached=t_reached,
-               t_end=deck.time.t_end, metrics=metrics)
+        how = (
+            "it has no readable run.json"
+            if status == "unknown"
+            else f"it ended ({status}) at t = {t_reached:.4g} s of time.t_end = {deck.time.t_end:g} s"
+        )
+        raise ScoreError(
+            f"{run_dir} cannot be scored against its [reference] kind = {ref.kind!r}: {how}, too "
+            f"few data for it ({type(e).__name__}: {e})"
+        ) from None
+    out = dict(
+        reference=ref.model_dump(),
+        complete=complete,
+        status=status,
+        t_reached=t_reached,
+        t_end=deck.time.t_end,
+        metrics=metrics,
+    )
     atomic.write_json(run_dir / "metrics.json", out)
     return out
 

@@ -7,6 +7,7 @@ stencil as three contiguous index ranges of the sorted arrays, unsigned indices)
 No neighbour list, no boundary rules, no checks: the floor a solver on the same loop can reach.  A
 predictor-corrector step makes two RHS evaluations, so the probe's PC-equivalent rate is half its own.
 """
+
 import math
 import time
 
@@ -47,13 +48,38 @@ def _permute(perm, x, y, u, v, rho, m, kind, x2, y2, u2, v2, rho2, m2, kind2):
 def _eos(rho, rho0, B, c0, pr2, c):
     for i in prange(rho.shape[0]):
         r = rho[i] / rho0
-        pr2[i] = B * (r ** 7 - 1.0) / (rho[i] * rho[i])
-        c[i] = c0 * r ** 3
+        pr2[i] = B * (r**7 - 1.0) / (rho[i] * rho[i])
+        c[i] = c0 * r**3
 
 
 @njit(parallel=True)
-def _rhs(x, y, u, v, rho, pr2, c, m, kind, start, xmin, ymin, inv_cell, ncx, ncy, h, alpha, eta2, eps, gy,
-         ax, ay, drho, xu, xv):
+def _rhs(
+    x,
+    y,
+    u,
+    v,
+    rho,
+    pr2,
+    c,
+    m,
+    kind,
+    start,
+    xmin,
+    ymin,
+    inv_cell,
+    ncx,
+    ncy,
+    h,
+    alpha,
+    eta2,
+    eps,
+    gy,
+    ax,
+    ay,
+    drho,
+    xu,
+    xv,
+):
     inv_h = 1.0 / h
     s = 10.0 / (7.0 * math.pi * h * h)
     sf = s / (h * h)
@@ -123,8 +149,10 @@ def _euler(x, y, u, v, rho, ax, ay, drho, xu, xv, dt):
 
 def probe(state, h, domain, rho0, B, c0, gy, steps=50, repeats=3, alpha=0.3, eps=0.5):
     """Median single-RHS particle-steps/s of the probe on a copy of ``state`` (x, y, u, v, rho, m, kind)."""
-    a = [np.array(getattr(state, k), dtype=np.float64 if k != "kind" else np.int8) for k in
-         ("x", "y", "u", "v", "rho", "m", "kind")]
+    a = [
+        np.array(getattr(state, k), dtype=np.float64 if k != "kind" else np.int8)
+        for k in ("x", "y", "u", "v", "rho", "m", "kind")
+    ]
     b = [np.empty_like(z) for z in a]
     n = a[0].shape[0]
     cell_side = 2.0 * h
@@ -133,7 +161,7 @@ def probe(state, h, domain, rho0, B, c0, gy, steps=50, repeats=3, alpha=0.3, eps
     cell, perm = np.empty(n, np.int64), np.empty(n, np.int64)
     start, fill = np.empty(ncx * ncy + 1, np.int64), np.empty(ncx * ncy, np.int64)
     pr2, c, ax, ay, drho, xu, xv = (np.zeros(n) for _ in range(7))
-    dt = 0.1 * h / c0 * 1e-3          # tiny: the probe times the loop, the particles barely move
+    dt = 0.1 * h / c0 * 1e-3  # tiny: the probe times the loop, the particles barely move
 
     def step():
         nonlocal a, b
@@ -142,8 +170,29 @@ def probe(state, h, domain, rho0, B, c0, gy, steps=50, repeats=3, alpha=0.3, eps
         _permute(perm, *a, *b)
         a, b = b, a
         _eos(a[4], rho0, B, c0, pr2, c)
-        _rhs(*a[:5], pr2, c, a[5], a[6], start, xmin, ymin, 1.0 / cell_side, ncx, ncy, h, alpha, 0.01 * h * h, eps,
-             gy, ax, ay, drho, xu, xv)
+        _rhs(
+            *a[:5],
+            pr2,
+            c,
+            a[5],
+            a[6],
+            start,
+            xmin,
+            ymin,
+            1.0 / cell_side,
+            ncx,
+            ncy,
+            h,
+            alpha,
+            0.01 * h * h,
+            eps,
+            gy,
+            ax,
+            ay,
+            drho,
+            xu,
+            xv,
+        )
         _euler(*a[:5], ax, ay, drho, xu, xv, dt)
 
     step()  # compile

@@ -1,4 +1,5 @@
 """Reference data shipped in ``decks/reference/``: CSVs whose ``#`` lines carry the provenance."""
+
 import csv
 import io
 from pathlib import Path
@@ -42,8 +43,10 @@ def read_csv(path):
         if number == len(lines) and not text.endswith("\n") and _bad(fields, len(header)):
             break  # the line a killed run was writing: not a malformed file
         if len(fields) != len(header):
-            raise MalformedCSV(f"{path} line {number}: {len(fields)} fields where the header "
-                               f"({', '.join(header)}) has {len(header)}: {line[:60]!r}")
+            raise MalformedCSV(
+                f"{path} line {number}: {len(fields)} fields where the header "
+                f"({', '.join(header)}) has {len(header)}: {line[:60]!r}"
+            )
         try:
             data.append([float(v) if v.strip() else np.nan for v in fields])
         except ValueError:

@@ -11,6 +11,7 @@ Errors about the inputs (no run folder, unknown field, time outside the run)
 are raised as :class:`wcsph.errors.DeckError` with the option named, so the
 CLI reports them in one line with exit code 2.
 """
+
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -62,8 +63,7 @@ def read_pvd(run_dir):
         try:
             t = float(node.get("timestep"))
         except (TypeError, ValueError):
-            raise DeckError(("RUN_DIR", str(run_dir),
-                             f"particles.pvd entry {k} has no numeric timestep")) from None
+            raise DeckError(("RUN_DIR", str(run_dir), f"particles.pvd entry {k} has no numeric timestep")) from None
         name = node.get("file")
         if not name:
             raise DeckError(("RUN_DIR", str(run_dir), f"particles.pvd entry {k} names no file"))
@@ -227,26 +227,53 @@ def _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, time, pa
             return pv.PolyData(p)
 
         if walls.any():
-            plotter.add_mesh(cloud(walls), color=WALL_COLOUR, point_size=point_size,
-                             render_points_as_spheres=True, style="points", lighting=False)
-        bar = dict(title=FIELDS[field], vertical=True, position_x=0.86, position_y=0.12,
-                   width=0.05, height=0.72, color="black", fmt="%.4g", font_family=FONT,
-                   title_font_size=max(10, h // 30), label_font_size=max(9, h // 36))
+            plotter.add_mesh(
+                cloud(walls),
+                color=WALL_COLOUR,
+                point_size=point_size,
+                render_points_as_spheres=True,
+                style="points",
+                lighting=False,
+            )
+        bar = dict(
+            title=FIELDS[field],
+            vertical=True,
+            position_x=0.86,
+            position_y=0.12,
+            width=0.05,
+            height=0.72,
+            color="black",
+            fmt="%.4g",
+            font_family=FONT,
+            title_font_size=max(10, h // 30),
+            label_font_size=max(9, h // 36),
+        )
         if field == "kind":
             bar.update(n_labels=3, fmt="%.0f")
         if shown.any():
             mesh = cloud(shown)
             mesh.point_data[FIELDS[field]] = values[shown]
-            plotter.add_mesh(mesh, scalars=FIELDS[field], clim=list(clim), cmap="viridis",
-                             point_size=point_size, render_points_as_spheres=True, style="points",
-                             lighting=False, nan_color="magenta", scalar_bar_args=bar)
+            plotter.add_mesh(
+                mesh,
+                scalars=FIELDS[field],
+                clim=list(clim),
+                cmap="viridis",
+                point_size=point_size,
+                render_points_as_spheres=True,
+                style="points",
+                lighting=False,
+                nan_color="magenta",
+                scalar_bar_args=bar,
+            )
         else:  # nothing coloured (no fluid left): keep the bar, so every picture reads the same
             dummy = pv.PolyData(np.array([[x0, y0, 0.0]]))
             dummy.point_data[FIELDS[field]] = np.array([clim[0]])
-            plotter.add_mesh(dummy, scalars=FIELDS[field], clim=list(clim), cmap="viridis",
-                             opacity=0.0, scalar_bar_args=bar)
-        plotter.add_text(f"t = {time:.4g} s", position="upper_edge", font_size=max(8, h // 40),
-                         color="black", font=FONT)
+            plotter.add_mesh(
+                dummy, scalars=FIELDS[field], clim=list(clim), cmap="viridis", opacity=0.0, scalar_bar_args=bar
+            )
+        plotter.add_text(
+            f"t = {time:.4g} s", position="upper_edge", font_size=max(8, h // 40), color="black", font=FONT
+        )
 
         plotter.view_xy()
         plotter.enable_parallel_projection()
@@ -273,8 +300,9 @@ def _quiet_vtk():
     vtkObject.GlobalWarningDisplayOff()
 
 
-def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, clim=None,
-                  size=(1200, 500), log=None, window=None):
+def render_frames(
+    run_dir, times, field="pressure", fluid_only=False, out=None, clim=None, size=(1200, 500), log=None, window=None
+):
     """Render the frames of a run nearest to ``times`` as PNG images; return their paths.
 
     Parameters
@@ -340,18 +368,33 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
             values = _values(data, field, key)
             span.append(pts[np.isfinite(pts).all(axis=1)])
             if window is not None:
-                inside = ((pts[:, 0] >= window[0]) & (pts[:, 0] <= window[1])
-                          & (pts[:, 1] >= window[2]) & (pts[:, 1] <= window[3]))
+                inside = (
+                    (pts[:, 0] >= window[0])
+                    & (pts[:, 0] <= window[1])
+                    & (pts[:, 1] >= window[2])
+                    & (pts[:, 1] <= window[3])
+                )
                 pts, values = pts[inside], values[inside]
                 data = {k: v[inside] for k, v in data.items()}
             cache[key] = (pts, data, values)
         frames_data.append(cache[key])
-    if window is not None and not any(len(p) and (not fluid_only or np.any(d["kind"] == FLUID))
-                                      for p, d, _ in cache.values()):
+    if window is not None and not any(
+        len(p) and (not fluid_only or np.any(d["kind"] == FLUID)) for p, d, _ in cache.values()
+    ):
         a = np.concatenate(span)
-        raise DeckError(("--window", list(window), "no particle of the chosen frames lies inside it"
-                         + (f"; they span x {a[:, 0].min():.4g}..{a[:, 0].max():.4g}, y {a[:, 1].min():.4g}.."
-                            f"{a[:, 1].max():.4g} m" if len(a) else "")))
+        raise DeckError(
+            (
+                "--window",
+                list(window),
+                "no particle of the chosen frames lies inside it"
+                + (
+                    f"; they span x {a[:, 0].min():.4g}..{a[:, 0].max():.4g}, y {a[:, 1].min():.4g}.."
+                    f"{a[:, 1].max():.4g} m"
+                    if len(a)
+                    else ""
+                ),
+            )
+        )
     if clim is None:
         clim = _colour_range(list(cache.values()), field)
 
@@ -375,6 +418,8 @@ def render_frames(run_dir, times, field="pressure", fluid_only=False, out=None, 
     for c, (pts, data, values), path in zip(choices, frames_data, paths):
         _draw(pts, data, values, field, fluid_only, clim, size, dx, bounds, c.frame.time, path)
         if log is not None:
-            log(f"t = {c.requested:g} s: frame {c.frame.index} ({c.frame.path.name}, "
-                f"t = {c.frame.time:.6g} s) -> {path}")
+            log(
+                f"t = {c.requested:g} s: frame {c.frame.index} ({c.frame.path.name}, "
+                f"t = {c.frame.time:.6g} s) -> {path}"
+            )
     return paths

@@ -1,4 +1,5 @@
 """What ``wcsph render`` accepts: the fields, the colour range, the size and the window, checked."""
+
 import math
 
 from wcsph.errors import DeckError

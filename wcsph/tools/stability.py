@@ -9,6 +9,7 @@ mean pressure noise and, for a scored point, the surge front error written in
 it.  Writes ``docs/validation/<name>.png``, ``<name>.csv`` and ``<name>.md``
 (the table the report includes).
 """
+
 import argparse
 from pathlib import Path
 
@@ -84,8 +85,10 @@ def markdown(rows, plan):
         cells = _cell_rows(rows, plan, xkey, ykey)
         xs = sorted({k[0] for k in cells}, key=_order)
         ys = sorted({k[1] for k in cells}, key=_order)
-        lines += [f"| {_short(ykey)} \\ {_short(xkey)} | " + " | ".join(str(x) for x in xs) + " |",
-                  "|---|" + "---|" * len(xs)]
+        lines += [
+            f"| {_short(ykey)} \\ {_short(xkey)} | " + " | ".join(str(x) for x in xs) + " |",
+            "|---|" + "---|" * len(xs),
+        ]
         for yv in ys:
             cols = []
             for xv in xs:

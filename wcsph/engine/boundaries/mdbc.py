@@ -17,6 +17,7 @@ rho_g = sum m_j W / sum V_j W, and where no fluid is within 2h of g to rho0.  Wi
 of each step, so the pair loop, the frames and the gauges see it; the wall particles' continuity rate is then
 unused.  The paddle's particles keep DBC.
 """
+
 import math
 
 import numpy as np
@@ -82,7 +83,7 @@ def ghost_density(x, y, rho, m, kind, pid, gox, goy, h, kernel, rho0, B, gamma, 
                     d2 = dx * dx + dy * dy
                     if d2 < support2:
                         w, f = kernel_wf(kernel, math.sqrt(d2) * inv_h, h)
-                        gx = -f * dx          # grad_g W_gj = F (r_g - r_j)
+                        gx = -f * dx  # grad_g W_gj = F (r_g - r_j)
                         gy = -f * dy
                         vol = m[j] / rho[j]
                         a00 += vol * w
@@ -102,12 +103,12 @@ def ghost_density(x, y, rho, m, kind, pid, gox, goy, h, kernel, rho0, B, gamma, 
             rb = rho0
             dry += 1
         else:
-            det = (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20))
+            det = a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) + a02 * (a10 * a21 - a11 * a20)
             if abs(det) >= DET_MIN:
                 rg = (r0 * (a11 * a22 - a12 * a21) - a01 * (r1 * a22 - a12 * r2) + a02 * (r1 * a21 - a11 * r2)) / det
                 gdx = (a00 * (r1 * a22 - a12 * r2) - r0 * (a10 * a22 - a12 * a20) + a02 * (a10 * r2 - r1 * a20)) / det
                 gdy = (a00 * (a11 * r2 - r1 * a21) - a01 * (a10 * r2 - r1 * a20) + r0 * (a10 * a21 - a11 * a20)) / det
-                rb = rg - (ox * gdx + oy * gdy)      # r_b - r_g = -o_b
+                rb = rg - (ox * gdx + oy * gdy)  # r_b - r_g = -o_b
             else:
                 rb = r0 / a00
                 shepard += 1

@@ -13,6 +13,7 @@ Laws (registry :data:`LAWS`, keyed by the deck's ``wavemaker.kind``):
 r(t) is a cosine ramp over ``ramp_periods`` periods.  Every law is a pure
 function of time, so a resumed run places the paddle exactly as a straight one.
 """
+
 import math
 import os
 from pathlib import Path
@@ -48,8 +49,9 @@ class SolitaryPiston(Law):
     def __init__(self, spec, g):
         super().__init__(spec)
         self.law = waves.Goring(spec.height, spec.depth, g=g, form=spec.wavenumber, k_lam=spec.k_lambda)
-        self.derived = dict(stroke=self.law.stroke, k=self.law.k, celerity=self.law.c, lam=self.law.lam,
-                            duration=self.law.duration)
+        self.derived = dict(
+            stroke=self.law.stroke, k=self.law.k, celerity=self.law.c, lam=self.law.lam, duration=self.law.duration
+        )
 
     def _at(self, t):
         return self.law.displacement(t), self.law.velocity(t)
@@ -77,8 +79,14 @@ class Regular(Law):
         self.depth = spec.depth
         self.ramp = spec.ramp_periods * spec.period
         self.period = spec.period
-        self.derived = dict(stroke=self.stroke, k=self.k, kd=kd, wavelength=2 * math.pi / self.k,
-                            celerity=self.omega / self.k, H_over_S=self.ratio)
+        self.derived = dict(
+            stroke=self.stroke,
+            k=self.k,
+            kd=kd,
+            wavelength=2 * math.pi / self.k,
+            celerity=self.omega / self.k,
+            H_over_S=self.ratio,
+        )
 
     def _at(self, t):
         r, dr = _ramp(t, self.ramp)

@@ -16,6 +16,7 @@ A paddle's linear wave (``paddle_wave``): each Fourier component of its motion t
 transfer function, carried at its own phase speed, so the start-up transient is the dispersive one.
 All lengths in m, times in s.
 """
+
 import math
 
 import numpy as np
@@ -72,7 +73,7 @@ def _biesel_array(motion, kd):
     out[lo] = 4 * sh * sh / den if motion == "piston" else 4 * (sh / k) * (k * sh - ch + 1.0) / den
     k = kd[hi]
     e1, e2 = np.exp(-k), np.exp(-2 * k)
-    den = (1.0 - e2 * e2) + 4 * k * e2                  # (sinh 2kd + 2kd) 2 exp(-2kd)
+    den = (1.0 - e2 * e2) + 4 * k * e2  # (sinh 2kd + 2kd) 2 exp(-2kd)
     if motion == "piston":
         out[hi] = 2 * (1.0 - e2) ** 2 / den
     else:
@@ -96,18 +97,18 @@ def paddle_wave(displacement, motion, depth, x, t_end, dt, g=9.81):
     taper = min(n_end, n_end // 8 + 1)
     rec = np.zeros(n)
     rec[:n_end] = X
-    rec[n_end:n_end + taper] = X[-1] * 0.5 * (1 + np.cos(np.pi * np.arange(taper) / taper))
+    rec[n_end : n_end + taper] = X[-1] * 0.5 * (1 + np.cos(np.pi * np.arange(taper) / taper))
     omega = 2 * np.pi * np.fft.rfftfreq(n, dt)
     k = wavenumbers(omega, depth, g)
     spec = np.fft.rfft(rec) * 1j * _biesel_array(motion, k * depth) * np.exp(-1j * k * x)
     t = np.arange(int(round(t_end / dt)) + 1) * dt
-    return t, np.fft.irfft(spec, n)[:t.size]
+    return t, np.fft.irfft(spec, n)[: t.size]
 
 
 def solitary_k(height, depth, form="boussinesq"):
     if form == "rayleigh":
         return math.sqrt(3.0 * height / (4.0 * depth * depth * (depth + height)))
-    return math.sqrt(3.0 * height / (4.0 * depth ** 3))
+    return math.sqrt(3.0 * height / (4.0 * depth**3))
 
 
 def solitary_celerity(height, depth, g=9.81):

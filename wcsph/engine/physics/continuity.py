@@ -5,6 +5,7 @@
 with ``grad_a W_ab = F_ab r_ab`` (``kernels.py``).  Every particle, fluid or boundary, has it: the
 dynamic boundary particles' density follows the fluid's approach (Crespo et al. 2007).
 """
+
 from wcsph.engine._jit import njit
 
 

@@ -29,6 +29,7 @@ the step's RHS evaluations: nothing is carried from step to step, so a restart n
 more.  (A pass before each evaluation cost 1.70x a plain step on the 20k dam break,
 ``make bench-diffusion``; the particles move a small fraction of h in half a step.)
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange

@@ -11,6 +11,7 @@ zones of DualSPHysics (Altomare et al. 2017), which scale the velocity the same 
 exponential keeps the factor in (0, 1] for any step; a smooth s^2 ramp reflects little at the
 zone's edge (a sudden rate would itself reflect).  Positions and densities are left alone.
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange

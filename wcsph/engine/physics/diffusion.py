@@ -22,6 +22,7 @@ a linear field, and zero where L_a is singular (fewer than two non-collinear nei
 which leaves Molteni's term there.  Only fluid pairs diffuse: the density of
 dynamic boundary particles is not a continuation of the fluid's.
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange

@@ -6,6 +6,7 @@
 c0 follows the paper's rule c0 = coef * v_max (coef 10 to 40), with
 v_max = sqrt(g H_ref) (H_ref the column height of a dam break, H + d for waves).
 """
+
 import math
 
 import numpy as np
@@ -33,6 +34,6 @@ def tait(rho, rho0, B, gamma, c0, p, c, pr2):
 @njit(inline="always")
 def tait_one(rho, rho0, B, gamma, c0):
     r = rho / rho0
-    rg = r ** gamma
+    rg = r**gamma
     p = B * (rg - 1.0)
     return p, c0 * math.sqrt(rg / r), p / (rho * rho)

@@ -15,6 +15,7 @@ inside so the singularity test ``det(A) < det_min`` is dimensionless.
 Both read ``rho`` and write ``rho_new`` (gather form, race-free); the driver
 swaps.  The MLS kernel returns how many particles fell back to Shepard.
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange

@@ -9,9 +9,10 @@ gradient of Antuono's diffusion (``diffusion.py``, its own pass or lagged in the
 velocity gradient (``sps.py``, its own pass or lagged) all add their pairs with these functions, so each
 formula is written once.  ``M`` is returned as (mxx, mxy, myy).
 """
+
 from wcsph.engine._jit import njit
 
-DET_MIN = 1e-2   # det(M) / trace(M)^2 below this (1/4 for a full support): treated as singular
+DET_MIN = 1e-2  # det(M) / trace(M)^2 below this (1/4 for a full support): treated as singular
 
 
 @njit(inline="always")

@@ -9,6 +9,7 @@ the pressure part's gradient is ``L_ab grad_a W_ab`` and Pi_ab keeps the plain o
 
 Both forms are antisymmetric in a, b (L_ab is the pair average), so momentum is conserved.
 """
+
 from wcsph.engine._jit import njit
 
 
@@ -22,5 +23,4 @@ def pressure(mb, coef, f, dx, dy):
 def pressure_corrected(mb, coef, pi_ab, f, dx, dy, cxx, cxy, cyy):
     """m_b (coef L_ab r_ab + Pi_ab r_ab) F_ab, to subtract; ``coef = pr2_a + pr2_b``,
     L_ab = [[cxx, cxy], [cxy, cyy]]."""
-    return (mb * (coef * (cxx * dx + cxy * dy) + pi_ab * dx) * f,
-            mb * (coef * (cxy * dx + cyy * dy) + pi_ab * dy) * f)
+    return (mb * (coef * (cxx * dx + cxy * dy) + pi_ab * dx) * f, mb * (coef * (cxy * dx + cyy * dy) + pi_ab * dy) * f)

@@ -25,6 +25,7 @@ density of dynamic boundary particles is not a continuation of the fluid's), the
 every pair of a fluid particle, as the artificial viscosity does.  Both are antisymmetric in a and b up to
 rho_a / rho_b, so mass is conserved to that order and momentum exactly.
 """
+
 from wcsph.engine._jit import njit
 
 
@@ -41,7 +42,7 @@ def riemann_dissipation(eta, vdotr, r, rc, cmean, rhoa, rhob):
     plain kernel gradient); zero unless the pair approaches (U_L > U_R)."""
     if r <= 0.0:
         return 0.0
-    du = -vdotr / r                        # U_L - U_R
+    du = -vdotr / r  # U_L - U_R
     if du <= 0.0:
         return 0.0
     beta = min(eta * du / cmean, 1.0)

@@ -29,6 +29,7 @@ flume lost 7 cm more of its level to the far end than without shifting.  With th
 3.4 cm (docs/notes.md, "Particle shifting").  The concentration gradient is exact: zero on a uniform
 lattice in the interior, whatever the kernel.
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange
@@ -41,8 +42,32 @@ KINDS = ("none", "fickian")
 
 
 @njit(parallel=True)
-def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt, threshold, cap, sx, sy,
-                  gcx, gcy, gwx, gwy, div_r, near):
+def shift_vectors(
+    x,
+    y,
+    u,
+    v,
+    rho,
+    m,
+    kind,
+    nbr,
+    nn,
+    h,
+    kernel,
+    period,
+    coef,
+    dt,
+    threshold,
+    cap,
+    sx,
+    sy,
+    gcx,
+    gcy,
+    gwx,
+    gwy,
+    div_r,
+    near,
+):
     """The shift of every particle (0 for boundary particles) into ``sx, sy``; returns max |shift|.
 
     ``gcx ... near``: scratch arrays of n (preallocated: allocating them here cost 30 % more per call)."""
@@ -50,10 +75,10 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
     inv_h = 1.0 / h
     limit = cap * h
     n = x.shape[0]
-    for a in prange(n):      # grad C over fluid neighbours, over boundary ones, and div r
+    for a in prange(n):  # grad C over fluid neighbours, over boundary ones, and div r
         near[a] = 0.0
         gcx[a] = gcy[a] = gwx[a] = gwy[a] = 0.0
-        div_r[a] = 2.0       # boundary particles: never the surface
+        div_r[a] = 2.0  # boundary particles: never the surface
         if kind[a] != FLUID:
             continue
         d_r = 0.0
@@ -84,7 +109,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
         gwx[a] = wx
         gwy[a] = wy
         div_r[a] = d_r
-    for a in prange(n):      # near: on the free surface or within its support, marked from the few surface particles
+    for a in prange(n):  # near: on the free surface or within its support, marked from the few surface particles
         if kind[a] == FLUID and div_r[a] < threshold:
             near[a] = 1.0
             for k in range(nn[a]):
@@ -103,7 +128,7 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
         ax = -d * gcx[a]
         ay = -d * gcy[a]
         gwn = math.sqrt(gwx[a] * gwx[a] + gwy[a] * gwy[a])
-        if gwn > 0.0:                                # along the wall only
+        if gwn > 0.0:  # along the wall only
             nx = gwx[a] / gwn
             ny = gwy[a] / gwn
             dn = ax * nx + ay * ny
@@ -115,9 +140,9 @@ def shift_vectors(x, y, u, v, rho, m, kind, nbr, nn, h, kernel, period, coef, dt
             ty = gcy[a] + gwy[a]
             g = math.sqrt(tx * tx + ty * ty)
             if gwn > 0.0 or (surface and (div_r[a] < 0.5 * threshold or g == 0.0)):
-                ax = 0.0                             # a splash, or where the surface (or its vicinity) meets a wall
+                ax = 0.0  # a splash, or where the surface (or its vicinity) meets a wall
                 ay = 0.0
-            elif g > 0.0:                            # along the free surface only
+            elif g > 0.0:  # along the free surface only
                 nx = tx / g
                 ny = ty / g
                 dn = ax * nx + ay * ny

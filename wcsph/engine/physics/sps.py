@@ -29,6 +29,7 @@ evaluation that computed it.  Boundary particles carry no SPS stress.
 second neighbour pass before each RHS evaluation, overwrites the carried stress
 with this evaluation's (what the RHS pass then writes is not used).
 """
+
 import math
 
 from wcsph.engine._jit import njit, prange
@@ -47,7 +48,7 @@ def tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2):
     sxx = dudx
     syy = dvdy
     sxy = 0.5 * (dudy + dvdx)
-    s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)     # |S|^2
+    s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)  # |S|^2
     nt = cs_delta2 * math.sqrt(s2)
     tr = (sxx + syy) / 3.0
     iso = 2.0 / 3.0 * ci_delta2 * s2
@@ -85,9 +86,8 @@ def strain(st, nl, prm, out):
             r2 = dx * dx + dy * dy
             if r2 >= support2:
                 continue
-            vb = m[b] / rho[b] * kernel_f(kernel, math.sqrt(r2) * inv_h, h)   # grad_a W_ab = f r_ab
-            dudx, dudy, dvdx, dvdy = velocity_gradient_add(dudx, dudy, dvdx, dvdy, vb, u[b] - u[a], v[b] - v[a],
-                                                           dx, dy)
+            vb = m[b] / rho[b] * kernel_f(kernel, math.sqrt(r2) * inv_h, h)  # grad_a W_ab = f r_ab
+            dudx, dudy, dvdx, dvdy = velocity_gradient_add(dudx, dudy, dvdx, dvdy, vb, u[b] - u[a], v[b] - v[a], dx, dy)
         t_xx, t_xy, t_yy, _ = tau(dudx, dudy, dvdx, dvdy, cs_delta2, ci_delta2)
         inv_rho = 1.0 / rho[a]
         txx[a] = t_xx * inv_rho

@@ -13,6 +13,7 @@ Morris et al. (1997), with mu = rho nu0:
     sum_b m_b (mu_a + mu_b) / (rho_a rho_b) (r_ab . grad_a W_ab) / (r_ab^2 + eta^2) u_ab   [m/s^2]
 (the two agree where rho_a = rho_b).
 """
+
 from wcsph.engine._jit import njit
 
 #: deck ``physics.viscosity.kind`` -> the viscous term ``rhs.py`` compiles (``Terms.viscosity``); the term's

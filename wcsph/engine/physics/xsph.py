@@ -4,6 +4,7 @@
 
 The paper takes eps = 0.5.  Boundary neighbours are left out (their velocity is not the fluid's).
 """
+
 from wcsph.engine._jit import njit
 
 

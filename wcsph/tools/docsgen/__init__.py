@@ -5,6 +5,7 @@ from the pydantic model's JSON Schema, the command-line reference from click, th
 ``docs/performance/*.json``, the validation report from ``docs/validation/*.json``, copies CHANGELOG.md into
 the site, and renders the README's headline table.  Nothing here changes a run's results (``NOT_SOLVER``).
 """
+
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]

@@ -6,6 +6,7 @@ builds the site does so in a scratch folder). ``--check`` writes nothing and exi
 headline table or ``docs/validation.md`` is not what the committed JSON gives (the two generated texts that
 are committed; the others are build outputs, git-ignored).
 """
+
 import argparse
 import sys
 from pathlib import Path
@@ -30,8 +31,12 @@ def write(docs=DOCS):
     from wcsph.tools.validation import report
 
     ref = docs / "reference"
-    for path in (deckref.write(ref / "deck.md"), cliref.write(ref / "cli.md"), layout.write(ref / "layout.md"),
-                 performance.write(docs / "performance.md")):
+    for path in (
+        deckref.write(ref / "deck.md"),
+        cliref.write(ref / "cli.md"),
+        layout.write(ref / "layout.md"),
+        performance.write(docs / "performance.md"),
+    ):
         print(f"wrote {path}")
     report.main(docs / "validation.md")
     # the changelog lives at the repository's root; its links to docs/... are relative to docs/ on the site
@@ -51,8 +56,11 @@ def main(argv=None):
         return 0
     write(args.docs or DOCS)
     if args.docs is None:
-        print("wrote README.md's headline table" if headline.update_readme()
-              else "README.md has no headline-table markers: left alone")
+        print(
+            "wrote README.md's headline table"
+            if headline.update_readme()
+            else "README.md has no headline-table markers: left alone"
+        )
     return 0
 
 

@@ -3,6 +3,7 @@
 One section per TOML table (one per ``kind`` where a table is a choice of kinds), one row per key: its type,
 default, bounds and description, all read from the schema, so the reference cannot drift from the model.
 """
+
 import json
 
 from wcsph.tools.docsgen import DOCS
@@ -55,31 +56,67 @@ class _Walker:
             full = f"{path}.{key}" if path else key
             (what, inner), nullable = self.shape(prop)
             if what == "table":
-                rows.append((full, "table" + (", optional" if nullable else ""), _default(prop, key in required),
-                             "", inner.get("description", "") or prop.get("description", ""), _anchor(full)))
+                rows.append(
+                    (
+                        full,
+                        "table" + (", optional" if nullable else ""),
+                        _default(prop, key in required),
+                        "",
+                        inner.get("description", "") or prop.get("description", ""),
+                        _anchor(full),
+                    )
+                )
                 self.table(full, inner)
             elif what == "tables" or (what == "array" and inner[0] == "tables"):
                 arr = what == "array"
                 defs = inner[1] if arr else inner
-                kinds = ", ".join(f'`{_kind(x)}`' for x in defs)
+                kinds = ", ".join(f"`{_kind(x)}`" for x in defs)
                 p = full + "[]" if arr else full
-                rows.append((full, ("array of tables" if arr else "table") + f", kind = {kinds}"
-                             + (", optional" if nullable else ""), _default(prop, key in required),
-                             _bounds(prop), prop.get("description", ""), _anchor(p, _kind(defs[0]))))
+                rows.append(
+                    (
+                        full,
+                        ("array of tables" if arr else "table")
+                        + f", kind = {kinds}"
+                        + (", optional" if nullable else ""),
+                        _default(prop, key in required),
+                        _bounds(prop),
+                        prop.get("description", ""),
+                        _anchor(p, _kind(defs[0])),
+                    )
+                )
                 for x in defs:
                     self.table(p, x, _kind(x))
             elif what == "array":
                 p = full + "[]"
-                rows.append((full, "array of tables", _default(prop, key in required), _bounds(prop),
-                             prop.get("description", "") or inner[1].get("description", ""), _anchor(p)))
+                rows.append(
+                    (
+                        full,
+                        "array of tables",
+                        _default(prop, key in required),
+                        _bounds(prop),
+                        prop.get("description", "") or inner[1].get("description", ""),
+                        _anchor(p),
+                    )
+                )
                 self.table(p, inner[1])
             else:
                 text = prop.get("description", "")
                 if not text and key == "kind":
-                    text = ("selects this form of the table" if "const" in inner
-                            else "which model; [Theory](../theory.md) has its equations")
-                rows.append((full, _type(inner) + (", optional" if nullable else ""),
-                             _default(prop, key in required), _bounds(inner), text, None))
+                    text = (
+                        "selects this form of the table"
+                        if "const" in inner
+                        else "which model; [Theory](../theory.md) has its equations"
+                    )
+                rows.append(
+                    (
+                        full,
+                        _type(inner) + (", optional" if nullable else ""),
+                        _default(prop, key in required),
+                        _bounds(inner),
+                        text,
+                        None,
+                    )
+                )
 
 
 def _kind(d):
@@ -90,8 +127,11 @@ def _kind(d):
 def _anchor(path, kind=None):
     if not path:
         return "t-top"
-    return "t-" + path.replace(".", "-").replace("[]", "").replace("_", "-") + (f"-{kind}".replace("_", "-")
-                                                                                  if kind else "")
+    return (
+        "t-"
+        + path.replace(".", "-").replace("[]", "").replace("_", "-")
+        + (f"-{kind}".replace("_", "-") if kind else "")
+    )
 
 
 def _type(node):
@@ -125,8 +165,15 @@ def _default(prop, required):
     return "none" if v is None else f"`{json.dumps(v)}`"
 
 
-_BOUND = (("minimum", ">= {}"), ("exclusiveMinimum", "> {}"), ("maximum", "<= {}"), ("exclusiveMaximum", "< {}"),
-          ("minLength", "length >= {}"), ("maxLength", "length <= {}"), ("pattern", "matches `{}`"))
+_BOUND = (
+    ("minimum", ">= {}"),
+    ("exclusiveMinimum", "> {}"),
+    ("maximum", "<= {}"),
+    ("exclusiveMaximum", "< {}"),
+    ("minLength", "length >= {}"),
+    ("maxLength", "length <= {}"),
+    ("pattern", "matches `{}`"),
+)
 
 
 def _bounds(node):

@@ -4,6 +4,7 @@
 it through ``{{ headline_table }}``); ``tests/test_docs.py`` fails when the README's table is not this one.
 The goals are the project's (its issues); every measured number is read from the JSON.
 """
+
 import json
 
 from wcsph.tools.docsgen import DOCS, ROOT
@@ -41,43 +42,72 @@ def _pareto_row(name, case, deck, paper_file, paper_key=None):
     ok = all(c["errors"][q["column"]] <= q["goal"] for q in req)
     paper = _j(paper_file)
     paper = paper[paper_key] if paper_key else paper
-    return (case, deck, f"surge front RMS {got}; the paper's settings (`--variant paper`): {_p(paper['rms'])} "
-            f"({_p(paper['rms_shifted'])} after a time shift)", goal, "yes" if ok else "no")
+    return (
+        case,
+        deck,
+        f"surge front RMS {got}; the paper's settings (`--variant paper`): {_p(paper['rms'])} "
+        f"({_p(paper['rms_shifted'])} after a time shift)",
+        goal,
+        "yes" if ok else "no",
+    )
 
 
 def rows():
     """[(case, deck, measured, goal, met)] for cases 1, 2, 3, 4 and 5-7."""
-    out = [_pareto_row("pareto_dam_break", "1, dam break (Martin & Moyce)", "dam_break_martin_moyce.toml",
-                       "dam_break.json", "50"),
-           _pareto_row("pareto_issa", "2, square column", "dam_break_issa.toml", "dam_break_issa.json")]
+    out = [
+        _pareto_row(
+            "pareto_dam_break", "1, dam break (Martin & Moyce)", "dam_break_martin_moyce.toml", "dam_break.json", "50"
+        ),
+        _pareto_row("pareto_issa", "2, square column", "dam_break_issa.toml", "dam_break_issa.json"),
+    ]
     flap = _j("flap_waves_default.json")
     runs = flap["ensemble"]
     h_ok = sum(m["H_error_max"] <= 0.05 for m in runs)
     t_ok = sum(m["T_error_max"] <= 0.01 for m in runs)
     st = flap["ensemble_stats"]
-    out.append(("3, flap wavemaker", "flap_waves.toml",
-                f"worst wave-height error {_range(st, 'H_error_max')}, worst period error "
-                f"{_range(st, 'T_error_max')}, over {len(runs)} runs", "H 5 %, T 1 %",
-                f"H in {h_ok} of {len(runs)} runs, T in {t_ok} of {len(runs)}"))
+    out.append(
+        (
+            "3, flap wavemaker",
+            "flap_waves.toml",
+            f"worst wave-height error {_range(st, 'H_error_max')}, worst period error "
+            f"{_range(st, 'T_error_max')}, over {len(runs)} runs",
+            "H 5 %, T 1 %",
+            f"H in {h_ok} of {len(runs)} runs, T in {t_ok} of {len(runs)}",
+        )
+    )
     sol = _j("solitary_piston.json")
     st = sol["ensemble_stats"]
     ratio = lambda v: f"{v:.3f}"  # noqa: E731
-    ok = sum(abs(m["crest_ratio_10h"] - 1) <= 0.03 and abs(m["celerity_ratio"] - 1) <= 0.02
-             and m["profile_rms"] <= 0.05 for m in sol["ensemble"])
-    out.append(("4, solitary wave from a piston", "solitary_piston.toml",
-                f"crest / H0 {_range(st, 'crest_ratio_10h', ratio)}, celerity / theory "
-                f"{_range(st, 'celerity_ratio', ratio)}, profile RMS {_range(st, 'profile_rms')}, over "
-                f"{len(sol['ensemble'])} runs", "3 %, 2 %, 5 %", f"every goal in {ok} of {len(sol['ensemble'])} runs"))
+    ok = sum(
+        abs(m["crest_ratio_10h"] - 1) <= 0.03 and abs(m["celerity_ratio"] - 1) <= 0.02 and m["profile_rms"] <= 0.05
+        for m in sol["ensemble"]
+    )
+    out.append(
+        (
+            "4, solitary wave from a piston",
+            "solitary_piston.toml",
+            f"crest / H0 {_range(st, 'crest_ratio_10h', ratio)}, celerity / theory "
+            f"{_range(st, 'celerity_ratio', ratio)}, profile RMS {_range(st, 'profile_rms')}, over "
+            f"{len(sol['ensemble'])} runs",
+            "3 %, 2 %, 5 %",
+            f"every goal in {ok} of {len(sol['ensemble'])} runs",
+        )
+    )
     beach = sorted(_j("beach_dx0.005/solitary_beach.json"), key=lambda r: r["H0"] / r["h0"])
     dev = ", ".join(f"{_p(r['green_max_rel_dev_gradual'])} at H0/h0 = {r['H0'] / r['h0']:.1f}" for r in beach)
     met = [f"{r['H0'] / r['h0']:.1f}" for r in beach if r["green_max_rel_dev_gradual"] <= 0.10]
     faces = [r["x_face"] for r in sorted(beach, key=lambda r: -r["H0"]) if r.get("x_face") is not None]
     order = len(faces) > 1 and all(b > a for a, b in zip(faces, faces[1:]))
-    out.append(("5-7, solitary wave breaking on a 1:15 beach, the paper's dx = 0.5 cm",
-                "solitary_beach.toml",
-                f"crest's largest deviation from Green's law where h >= h0/2: {dev}; breaking points in the "
-                f"paper's order: {'yes' if order else 'no'}", "Green's law 10 %",
-                f"{len(met)} of {len(beach)} heights ({', '.join(met) or 'none'})"))
+    out.append(
+        (
+            "5-7, solitary wave breaking on a 1:15 beach, the paper's dx = 0.5 cm",
+            "solitary_beach.toml",
+            f"crest's largest deviation from Green's law where h >= h0/2: {dev}; breaking points in the "
+            f"paper's order: {'yes' if order else 'no'}",
+            "Green's law 10 %",
+            f"{len(met)} of {len(beach)} heights ({', '.join(met) or 'none'})",
+        )
+    )
     return out
 
 
@@ -99,7 +129,7 @@ def current_readme_block(text):
     i, j = text.find(START), text.find(END)
     if i < 0 or j < i:
         return None
-    return text[i:j + len(END)]
+    return text[i : j + len(END)]
 
 
 def update_readme(path=ROOT / "README.md"):

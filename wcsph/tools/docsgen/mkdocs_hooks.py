@@ -5,6 +5,7 @@
 A placeholder that does not resolve raises, so ``mkdocs build --strict`` fails instead of printing a stale or
 missing number.
 """
+
 from wcsph.tools.docsgen.numbers import expand
 
 

@@ -9,6 +9,7 @@ description, ``{{ make_targets }}`` the Makefile's targets with their comments. 
 (``wcsph/tools/docsgen/mkdocs_hooks.py``) expands them on every page; a placeholder that does not resolve fails the
 build.
 """
+
 import json
 import re
 

@@ -11,6 +11,7 @@ within each goal, and PySPH's time over wcsph's at equal or lower error).
 Solve time is the stepping wall time without compilation (numba's cache,
 PySPH's code generation), each point on one thread.
 """
+
 import argparse
 import csv
 import io
@@ -48,16 +49,24 @@ def front(points):
 
 
 def summarise(rows, spec):
-    pts = [(_num(r.get("step_wall_s")), error_of(r, spec), r) for r in rows
-           if r.get("status") == "done" and r.get("code", "wcsph") == "wcsph"]
+    pts = [
+        (_num(r.get("step_wall_s")), error_of(r, spec), r)
+        for r in rows
+        if r.get("status") == "done" and r.get("code", "wcsph") == "wcsph"
+    ]
     pts = [p for p in pts if p[0] and p[1] is not None]
     fr = front(pts)
     goal = spec.get("goal")
     within = [p for p in fr if goal is not None and p[1] <= goal]
-    out = {"error": spec["column"], "label": spec["label"], "goal": goal,
-           "front": [{"point": r["point"], "step_wall_s": t, "error": e} for t, e, r in fr],
-           "cheapest_within_goal": ({"point": within[0][2]["point"], "step_wall_s": within[0][0],
-                                     "error": within[0][1]} if within else None)}
+    out = {
+        "error": spec["column"],
+        "label": spec["label"],
+        "goal": goal,
+        "front": [{"point": r["point"], "step_wall_s": t, "error": e} for t, e, r in fr],
+        "cheapest_within_goal": (
+            {"point": within[0][2]["point"], "step_wall_s": within[0][0], "error": within[0][1]} if within else None
+        ),
+    }
     ratios = []
     for r in rows:
         if r.get("code") != "pysph" or r.get("status") != "done":
@@ -66,10 +75,16 @@ def summarise(rows, spec):
         if not t_p or e_p is None:
             continue
         ok = [p for p in fr if p[1] <= e_p]
-        ratios.append({"pysph_point": r["point"], "pysph_error": e_p, "pysph_step_wall_s": t_p,
-                       "wcsph_point": ok[0][2]["point"] if ok else None,
-                       "wcsph_step_wall_s": ok[0][0] if ok else None,
-                       "speedup": t_p / ok[0][0] if ok else None})
+        ratios.append(
+            {
+                "pysph_point": r["point"],
+                "pysph_error": e_p,
+                "pysph_step_wall_s": t_p,
+                "wcsph_point": ok[0][2]["point"] if ok else None,
+                "wcsph_step_wall_s": ok[0][0] if ok else None,
+                "speedup": t_p / ok[0][0] if ok else None,
+            }
+        )
     out["pysph_over_wcsph_at_equal_error"] = sorted(ratios, key=lambda q: q["pysph_step_wall_s"])  # coarse first
     return out
 
@@ -86,8 +101,12 @@ def cheapest_meeting(rows, requirement):
     if not ok:
         return None
     t, r, errs = min(ok, key=lambda p: p[0])
-    return {"point": r["point"], "step_wall_s": t, "errors": dict(zip([s["column"] for s in requirement], errs)),
-            "overrides": {k: r[k] for k in r if "." in k and r[k] not in (None, "")}}
+    return {
+        "point": r["point"],
+        "step_wall_s": t,
+        "errors": dict(zip([s["column"] for s in requirement], errs)),
+        "overrides": {k: r[k] for k in r if "." in k and r[k] not in (None, "")},
+    }
 
 
 def same_resolution(rows, variants=("base",)):
@@ -95,9 +114,12 @@ def same_resolution(rows, variants=("base",)):
     out = []
     for p in (r for r in rows if r.get("code") == "pysph" and r.get("status") == "done"):
         for w in rows:
-            if (w.get("code", "wcsph") == "wcsph" and w.get("status") == "done"
-                    and _num(w.get("particles.dx")) == _num(p.get("particles.dx"))
-                    and w["point"].split("_")[0] in variants):
+            if (
+                w.get("code", "wcsph") == "wcsph"
+                and w.get("status") == "done"
+                and _num(w.get("particles.dx")) == _num(p.get("particles.dx"))
+                and w["point"].split("_")[0] in variants
+            ):
                 out.append(
                     {
                         "dx": _num(p["particles.dx"]),
@@ -125,20 +147,33 @@ def plot(rows, specs, path, title):
     cmap = plt.get_cmap("tab10")
     for ax, spec in zip(axes[0], specs):
         for i, v in enumerate(variants):
-            pts = [(_num(r.get("step_wall_s")), error_of(r, spec)) for r in rows
-                   if r.get("code", "wcsph") == "wcsph" and r["point"].split("_")[0] == v and r.get("status") == "done"]
+            pts = [
+                (_num(r.get("step_wall_s")), error_of(r, spec))
+                for r in rows
+                if r.get("code", "wcsph") == "wcsph" and r["point"].split("_")[0] == v and r.get("status") == "done"
+            ]
             pts = sorted(p for p in pts if p[0] and p[1] is not None)
             if pts:
                 ax.plot(*zip(*pts), "o-", color=cmap(i % 10), ms=5, lw=0.8, alpha=0.85, label=f"wcsph {v}")
-        ps = sorted((_num(r.get("step_wall_s")), error_of(r, spec)) for r in rows
-                    if r.get("code") == "pysph" and r.get("status") == "done")
+        ps = sorted(
+            (_num(r.get("step_wall_s")), error_of(r, spec))
+            for r in rows
+            if r.get("code") == "pysph" and r.get("status") == "done"
+        )
         ps = [p for p in ps if p[0] and p[1] is not None]
         if ps:
             ax.plot(*zip(*ps), "s--", color="k", ms=7, mfc="none", label="PySPH 1.0b2 WCSPH")
         fr = summarise(rows, spec)["front"]
         if fr:
-            ax.step([p["step_wall_s"] for p in fr], [p["error"] for p in fr], where="post", color="crimson",
-                    lw=2.2, alpha=0.5, label="wcsph Pareto front")
+            ax.step(
+                [p["step_wall_s"] for p in fr],
+                [p["error"] for p in fr],
+                where="post",
+                color="crimson",
+                lw=2.2,
+                alpha=0.5,
+                label="wcsph Pareto front",
+            )
         if spec.get("goal"):
             ax.axhline(spec["goal"], color="grey", ls=":", lw=1, label="the case's goal")
         blown = [r for r in rows if r.get("status") not in ("done", None)]
@@ -199,24 +234,35 @@ def main(argv=None):
     write_csv(rows, docs / f"{plan.name}.csv")
     plot(rows, specs, docs / f"{plan.name}.png", f"{plan.name}: error against solve time")
     requirement = plan.report.get("requirement", specs)
-    summary = {"sweep": plan.name, "points": len(rows), "panels": [summarise(rows, s) for s in specs],
-               "requirement": requirement, "cheapest_meeting_requirement": cheapest_meeting(rows, requirement),
-               "same_resolution": same_resolution(rows, plan.report.get("like_for_like", ["base"]))}
+    summary = {
+        "sweep": plan.name,
+        "points": len(rows),
+        "panels": [summarise(rows, s) for s in specs],
+        "requirement": requirement,
+        "cheapest_meeting_requirement": cheapest_meeting(rows, requirement),
+        "same_resolution": same_resolution(rows, plan.report.get("like_for_like", ["base"])),
+    }
     atomic.write_json(docs / f"{plan.name}.json", summary)
-    print(f"cheapest point meeting {[(q['column'], q['goal']) for q in requirement]}: "
-          f"{summary['cheapest_meeting_requirement']}")
+    print(
+        f"cheapest point meeting {[(q['column'], q['goal']) for q in requirement]}: "
+        f"{summary['cheapest_meeting_requirement']}"
+    )
     for q in summary["same_resolution"]:
         print(
             f"  same dx {q['dx']:g}: PySPH {q['pysph_step_wall_s']:.2f} s / {q['wcsph_point']} "
             f"{q['wcsph_step_wall_s']:.2f} s = {q['ratio']:.2f} (per particle-step {q['per_particle_step_ratio']:.2f})"
         )
     for panel in summary["panels"]:
-        print(f"{panel['label']}: front of {len(panel['front'])} points; cheapest within goal "
-              f"{panel['goal']}: {panel['cheapest_within_goal']}")
+        print(
+            f"{panel['label']}: front of {len(panel['front'])} points; cheapest within goal "
+            f"{panel['goal']}: {panel['cheapest_within_goal']}"
+        )
         for q in panel["pysph_over_wcsph_at_equal_error"]:
             sp = f"{q['speedup']:.2f}x" if q["speedup"] else "no wcsph point as accurate"
-            print(f"  {q['pysph_point']}: error {q['pysph_error']:.4f}, {q['pysph_step_wall_s']:.2f} s; wcsph "
-                  f"{q['wcsph_point']} {q['wcsph_step_wall_s']} s -> PySPH/wcsph {sp}")
+            print(
+                f"  {q['pysph_point']}: error {q['pysph_error']:.4f}, {q['pysph_step_wall_s']:.2f} s; wcsph "
+                f"{q['wcsph_point']} {q['wcsph_step_wall_s']} s -> PySPH/wcsph {sp}"
+            )
     return 0
 
 

@@ -10,6 +10,7 @@ compilation) of each and their ratio: wcsph with the paper's settings (CFL
 with its own adaptive step.  Both are scored by the
 same surge-front function.  Writes ``docs/validation/pysph_head_to_head.json``.
 """
+
 import argparse
 import json
 import os
@@ -27,15 +28,37 @@ DECK = ROOT / "decks" / "dam_break_martin_moyce.toml"
 
 
 #: wcsph's runs: label -> (CFL, integrator)
-RUNS = {"wcsph_cfl0.2": (0.2, "predictor_corrector"), "wcsph_cfl0.4": (0.4, "predictor_corrector"),
-        "wcsph_verlet_cfl0.2": (0.2, "verlet"), "wcsph_verlet_cfl0.4": (0.4, "verlet")}
+RUNS = {
+    "wcsph_cfl0.2": (0.2, "predictor_corrector"),
+    "wcsph_cfl0.4": (0.4, "predictor_corrector"),
+    "wcsph_verlet_cfl0.2": (0.2, "verlet"),
+    "wcsph_verlet_cfl0.4": (0.4, "verlet"),
+}
 
 
 def wcsph_once(dx, cfl, folder, integrator="predictor_corrector"):
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
-    cmd = [sys.executable, "-m", "wcsph.cli", "run", str(DECK), "--variant", "paper", "--set", f"particles.dx={dx!r}",
-           "--set", f"time.cfl={cfl!r}", "--set", f'time.integrator="{integrator}"', "--set", "output.enabled=false",
-           "--out", str(folder), "--force", "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "wcsph.cli",
+        "run",
+        str(DECK),
+        "--variant",
+        "paper",
+        "--set",
+        f"particles.dx={dx!r}",
+        "--set",
+        f"time.cfl={cfl!r}",
+        "--set",
+        f'time.integrator="{integrator}"',
+        "--set",
+        "output.enabled=false",
+        "--out",
+        str(folder),
+        "--force",
+        "--quiet",
+    ]
     subprocess.run(cmd, env=env, check=True, capture_output=True, text=True)
     from wcsph.tools.compare import compare
 
@@ -61,21 +84,45 @@ def main(argv=None):
                 steps[label], errors[label] = n, e
             row = pysph_point(args.pysph_python, args.dx, str(tmp / f"p{i}"))
             if row["status"] != "done":
-                print(f"PySPH's run {i + 1} ({args.pysph_python}, dx = {args.dx:g} m) did not finish: "
-                      f"{row['status']}, {row.get('message', '')}; {args.out} is left as it was", file=sys.stderr)
+                print(
+                    f"PySPH's run {i + 1} ({args.pysph_python}, dx = {args.dx:g} m) did not finish: "
+                    f"{row['status']}, {row.get('message', '')}; {args.out} is left as it was",
+                    file=sys.stderr,
+                )
                 return 1
             times["pysph"].append(row["step_wall_s"])
             steps["pysph"], errors["pysph"] = row["steps"], row["m_rms"]
             print(f"round {i + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in times.items()), flush=True)
     med = {k: statistics.median(v) for k, v in times.items()}
-    res = {"dx": args.dx, "repeats": args.repeats, "threads": 1, "times_s": times, "median_s": med, "steps": steps,
-           "surge_front_rms": errors,
-           "pysph_over_wcsph": {k: med["pysph"] / med[k] for k in RUNS},
-           "per_particle_step_wcsph_over_pysph": med["pysph"] / steps["pysph"] / (med["wcsph_cfl0.2"]
-                                                                                 / steps["wcsph_cfl0.2"])}
+    res = {
+        "dx": args.dx,
+        "repeats": args.repeats,
+        "threads": 1,
+        "times_s": times,
+        "median_s": med,
+        "steps": steps,
+        "surge_front_rms": errors,
+        "pysph_over_wcsph": {k: med["pysph"] / med[k] for k in RUNS},
+        "per_particle_step_wcsph_over_pysph": med["pysph"]
+        / steps["pysph"]
+        / (med["wcsph_cfl0.2"] / steps["wcsph_cfl0.2"]),
+    }
     atomic.write_json(args.out, res)
-    print(json.dumps({k: res[k] for k in ("median_s", "steps", "surge_front_rms", "pysph_over_wcsph",
-                                          "per_particle_step_wcsph_over_pysph")}, indent=1))
+    print(
+        json.dumps(
+            {
+                k: res[k]
+                for k in (
+                    "median_s",
+                    "steps",
+                    "surge_front_rms",
+                    "pysph_over_wcsph",
+                    "per_particle_step_wcsph_over_pysph",
+                )
+            },
+            indent=1,
+        )
+    )
     return 0
 
 

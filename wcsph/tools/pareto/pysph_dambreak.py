@@ -12,6 +12,7 @@ solve time without PySPH's code generation and compilation to ``pysph.json``.
 
     python pysph_dambreak.py --dx 0.00285 --out DIR
 """
+
 import argparse
 import json
 import sys
@@ -46,7 +47,7 @@ def build(dx):
     xb, yb = np.concatenate(xs), np.concatenate(ys)
     h = 1.3 * dx
     c0 = 10.0 * np.sqrt(2 * G * A)
-    B = c0 ** 2 * RHO0 / GAMMA
+    B = c0**2 * RHO0 / GAMMA
     p = RHO0 * G * (2 * A - yf)  # hydrostatic start, as wcsph's deck
     rho = RHO0 * (1 + p / B) ** (1 / GAMMA)
     fluid = get_particle_array(name="fluid", x=xf, y=yf, h=h, m=RHO0 * dx * dx, rho=rho)
@@ -71,12 +72,31 @@ def main(argv=None):
 
     class DamBreak(Application):
         def create_scheme(self):
-            return WCSPHScheme(["fluid"], ["boundary"], dim=2, rho0=RHO0, c0=c0, h0=h, hdx=1.3, gy=-G,
-                               alpha=ALPHA, beta=0.0, gamma=GAMMA, hg_correction=True, update_h=False)
+            return WCSPHScheme(
+                ["fluid"],
+                ["boundary"],
+                dim=2,
+                rho0=RHO0,
+                c0=c0,
+                h0=h,
+                hdx=1.3,
+                gy=-G,
+                alpha=ALPHA,
+                beta=0.0,
+                gamma=GAMMA,
+                hg_correction=True,
+                update_h=False,
+            )
 
         def configure_scheme(self):
-            self.scheme.configure_solver(kernel=CubicSpline(dim=2), integrator_cls=PECIntegrator, tf=T_END,
-                                         dt=0.125 * h / c0, adaptive_timestep=True, pfreq=10 ** 9)
+            self.scheme.configure_solver(
+                kernel=CubicSpline(dim=2),
+                integrator_cls=PECIntegrator,
+                tf=T_END,
+                dt=0.125 * h / c0,
+                adaptive_timestep=True,
+                pfreq=10**9,
+            )
 
         def create_particles(self):
             self.scheme.setup_properties([fluid, boundary])
@@ -100,13 +120,24 @@ def main(argv=None):
         for t, x in front:
             f.write(f"{t:.6g},{x:.6g}\n")
     steps_wall = t2 - (state["t_first"] or t1)
-    info = dict(code="pysph", version=_version(), dx=args.dx, n_particles=int(fluid.get_number_of_particles()
-                + boundary.get_number_of_particles()), n_fluid=int(fluid.get_number_of_particles()),
-                steps=state["steps"], setup_s=round(t1 - t0, 3), solve_s=round(t2 - t1, 3),
-                step_wall_s=round(steps_wall, 3),
-                particle_steps_per_s=round((fluid.get_number_of_particles() + boundary.get_number_of_particles())
-                                           * max(state["steps"] - 1, 1) / max(steps_wall, 1e-9), 1),
-                finite=bool(np.all(np.isfinite(fluid.x))))
+    info = dict(
+        code="pysph",
+        version=_version(),
+        dx=args.dx,
+        n_particles=int(fluid.get_number_of_particles() + boundary.get_number_of_particles()),
+        n_fluid=int(fluid.get_number_of_particles()),
+        steps=state["steps"],
+        setup_s=round(t1 - t0, 3),
+        solve_s=round(t2 - t1, 3),
+        step_wall_s=round(steps_wall, 3),
+        particle_steps_per_s=round(
+            (fluid.get_number_of_particles() + boundary.get_number_of_particles())
+            * max(state["steps"] - 1, 1)
+            / max(steps_wall, 1e-9),
+            1,
+        ),
+        finite=bool(np.all(np.isfinite(fluid.x))),
+    )
     with open(f"{args.out}/pysph.json", "w") as f:
         json.dump(info, f, indent=1)
     return 0

@@ -4,6 +4,7 @@ Each runs ``pysph_dambreak.py`` with PySPH's own Python in a child process and
 scores its surge front with the same function and the same experiment as
 ``wcsph compare`` (:func:`wcsph.tools.validation.surge.score`).
 """
+
 import json
 import os
 import subprocess
@@ -34,8 +35,13 @@ def pysph_point(python, dx, folder, timeout_s=3600):
     row = {"point": label, "code": "pysph", "particles.dx": dx}
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run([str(python), str(SCRIPT), "--dx", repr(dx), "--out", str(folder)],
-                              capture_output=True, text=True, timeout=timeout_s, cwd=folder)
+        proc = subprocess.run(
+            [str(python), str(SCRIPT), "--dx", repr(dx), "--out", str(folder)],
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+            cwd=folder,
+        )
         rc, err = proc.returncode, (proc.stderr or proc.stdout).strip()
     except (subprocess.TimeoutExpired, OSError) as e:
         rc, err = -1, str(e)
@@ -47,9 +53,14 @@ def pysph_point(python, dx, folder, timeout_s=3600):
     _, d = read_csv(folder / "surge_front.csv")
     T, Z = nondimensional(d["t"], d["x_front"], A, HEIGHT)
     s = score(T, Z, reference=MM_TABLE2, z_max=4.0)
-    row.update(status="done" if info.get("finite") else "unstable", steps=info["steps"],
-               n_particles=info["n_particles"], step_wall_s=info["step_wall_s"], compile_s=info["setup_s"],
-               particle_steps_per_s=info["particle_steps_per_s"],
-               **{f"m_{k}": v for k, v in s.as_dict().items()})
+    row.update(
+        status="done" if info.get("finite") else "unstable",
+        steps=info["steps"],
+        n_particles=info["n_particles"],
+        step_wall_s=info["step_wall_s"],
+        compile_s=info["setup_s"],
+        particle_steps_per_s=info["particle_steps_per_s"],
+        **{f"m_{k}": v for k, v in s.as_dict().items()},
+    )
     atomic.write_json(done, row)
     return row

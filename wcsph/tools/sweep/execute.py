@@ -18,6 +18,7 @@ run's results) is reused but marked ``stale`` in the table, with a warning;
 ``rerun_stale`` runs such points again.  ``table.csv`` is rewritten
 (atomically) as each point arrives.
 """
+
 import csv
 import io
 import json
@@ -34,8 +35,22 @@ from wcsph.io.runinfo import code_sha
 #: statuses after which a point is not run again (unless rerun_failed)
 FINAL = ("done", "unstable", "bad_deck", "step_limit")  # a rerun would end the same way
 EXIT_STATUS = {0: "done", 2: "bad_deck", 3: "unstable", 4: "interrupted", 5: "write_error", 6: "step_limit"}
-FIXED_COLUMNS = ["point", "status", "exit_code", "class", "wall_s", "step_wall_s", "compile_s", "steps",
-                 "n_particles", "particle_steps_per_s", "pressure_noise", "leaked_max", "code_sha", "stale"]
+FIXED_COLUMNS = [
+    "point",
+    "status",
+    "exit_code",
+    "class",
+    "wall_s",
+    "step_wall_s",
+    "compile_s",
+    "steps",
+    "n_particles",
+    "particle_steps_per_s",
+    "pressure_noise",
+    "leaked_max",
+    "code_sha",
+    "stale",
+]
 
 
 def run_point(point, deck, run_opts):
@@ -54,18 +69,29 @@ def run_point(point, deck, run_opts):
         status = EXIT_STATUS.get(rc, "error")
     except subprocess.TimeoutExpired:
         rc, err, status = -1, f"stopped after timeout_s = {run_opts['timeout_s']:g} s", "timeout"
-    row.update(status=status, exit_code=rc, wall_s=round(time.perf_counter() - t0, 3),
-               message=err.splitlines()[-1] if err else "")
+    row.update(
+        status=status,
+        exit_code=rc,
+        wall_s=round(time.perf_counter() - t0, 3),
+        message=err.splitlines()[-1] if err else "",
+    )
     info_path = folder / "run.json"
     if info_path.exists():
         info = json.loads(info_path.read_text())
         health = info.get("health", {})
-        row.update({"class": health.get("class"), "step_wall_s": info.get("step_wall_s"),
-                    "compile_s": info.get("compile_s"), "steps": info.get("steps"),
-                    "n_particles": info.get("n_particles"),
-                    "particle_steps_per_s": info.get("particle_steps_per_s"),
-                    "pressure_noise": health.get("pressure_noise_mean"), "leaked_max": health.get("leaked_max"),
-                    "code_sha": info.get("code_sha")})
+        row.update(
+            {
+                "class": health.get("class"),
+                "step_wall_s": info.get("step_wall_s"),
+                "compile_s": info.get("compile_s"),
+                "steps": info.get("steps"),
+                "n_particles": info.get("n_particles"),
+                "particle_steps_per_s": info.get("particle_steps_per_s"),
+                "pressure_noise": health.get("pressure_noise_mean"),
+                "leaked_max": health.get("leaked_max"),
+                "code_sha": info.get("code_sha"),
+            }
+        )
     if status == "done" and run_opts.get("compare", True):
         row.update(_score(folder))
     atomic.write_json(folder / "point.json", dict(row, sets=point["sets"], deck_sha=point.get("deck_sha", "")))
@@ -88,7 +114,7 @@ def _score(folder):
 def _rescore(point, row):
     row = {k: v for k, v in row.items() if k != "compare" and not k.startswith("m_")}
     row.update(_score(Path(point.folder)))
-    kept = {k: v for k, v in row.items() if k != "stale"}   # stale is this sweep's verdict, not the point's
+    kept = {k: v for k, v in row.items() if k != "stale"}  # stale is this sweep's verdict, not the point's
     atomic.write_json(Path(point.folder) / "point.json", dict(kept, sets=point.sets, deck_sha=point.deck_sha))
     return row
 
@@ -108,7 +134,7 @@ def previous(point, rerun_failed=False, rerun_stale=False):
     if row.get("status") not in (("done",) if rerun_failed else FINAL):
         return None
     ran = row.get("code_sha")
-    stale = row.get("status") != "bad_deck" and ran != code_sha()     # a bad deck never ran
+    stale = row.get("status") != "bad_deck" and ran != code_sha()  # a bad deck never ran
     if stale and rerun_stale:
         return None
     row["stale"] = 1 if stale else ""
@@ -144,8 +170,13 @@ def _connect(Client, scheduler):
     try:
         return Client(scheduler, timeout=f"{CONNECT_S}s")
     except Exception as e:  # noqa: BLE001 - whatever answers (or not) at that address, it is no scheduler
-        raise DeckError(("--scheduler", scheduler, f"cannot connect to a Dask scheduler there (waited up to "
-                         f"{CONNECT_S} s: {type(e).__name__}: {e})")) from None
+        raise DeckError(
+            (
+                "--scheduler",
+                scheduler,
+                f"cannot connect to a Dask scheduler there (waited up to {CONNECT_S} s: {type(e).__name__}: {e})",
+            )
+        ) from None
 
 
 def make_client(scheduler=None, workers=1):
@@ -156,8 +187,9 @@ def make_client(scheduler=None, workers=1):
 
     if scheduler:
         return _connect(Client, scheduler), None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=logging.ERROR)
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    )
     return Client(cluster), cluster
 
 
@@ -184,24 +216,41 @@ def execute(plan, scheduler=None, rerun_failed=False, log=print, tasks=None, rer
     table = plan.out / "table.csv"
     write_table(table, rows, plan.keys)
     total = len(plan.points) + len(extra)
-    log(f"{plan.name}: {len(plan.points)} points, {len(rows)} done before, {len(todo)} to run"
-        + (f", {len(extra)} other tasks" if extra else "") + f" -> {plan.out}")
+    log(
+        f"{plan.name}: {len(plan.points)} points, {len(rows)} done before, {len(todo)} to run"
+        + (f", {len(extra)} other tasks" if extra else "")
+        + f" -> {plan.out}"
+    )
     stale = sum(1 for r in rows if r.get("stale"))
     if stale:
-        log(f"warning: {stale} of the {len(rows)} points done before were run by other solver code than this "
-            f"(code_sha {code_sha()}; the table marks them stale): pass --rerun-stale to run them again")
+        log(
+            f"warning: {stale} of the {len(rows)} points done before were run by other solver code than this "
+            f"(code_sha {code_sha()}; the table marks them stale): pass --rerun-stale to run them again"
+        )
     if not todo and not extra:
         return rows
     workers = plan.cluster.workers or default_workers(plan.run.numba_threads)
     client, cluster = make_client(scheduler, workers)
     try:
         opts = plan.run.model_dump()
-        futures = [client.submit(run_point, dict(label=p.label, overrides=p.overrides, sets=p.sets,
-                                                 folder=str(p.folder.resolve()), deck_sha=p.deck_sha),
-                                 str(plan.deck), opts,
-                                 key=f"point-{plan.name}-{p.label}", pure=False) for p in todo]
-        futures += [client.submit(fn, *args, key=f"task-{plan.name}-{label}", pure=False)
-                    for label, fn, args in extra]
+        futures = [
+            client.submit(
+                run_point,
+                dict(
+                    label=p.label,
+                    overrides=p.overrides,
+                    sets=p.sets,
+                    folder=str(p.folder.resolve()),
+                    deck_sha=p.deck_sha,
+                ),
+                str(plan.deck),
+                opts,
+                key=f"point-{plan.name}-{p.label}",
+                pure=False,
+            )
+            for p in todo
+        ]
+        futures += [client.submit(fn, *args, key=f"task-{plan.name}-{label}", pure=False) for label, fn, args in extra]
         done = len(rows)
         for fut in as_completed(futures):
             try:

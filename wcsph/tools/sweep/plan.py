@@ -29,6 +29,7 @@
 Each point's deck is validated before anything runs, so a misspelt key stops
 the sweep at once with the sweep key and the deck key named.
 """
+
 import hashlib
 import itertools
 import json
@@ -75,10 +76,10 @@ class SweepFile(BaseModel):
 @dataclass
 class Point:
     label: str
-    overrides: dict            # key path -> value (what distinguishes this point)
-    sets: list                 # every --set string, the fixed [set] first
+    overrides: dict  # key path -> value (what distinguishes this point)
+    sets: list  # every --set string, the fixed [set] first
     folder: Path
-    deck_sha: str = ""         # of the point's whole deck: a point whose deck changed is run again
+    deck_sha: str = ""  # of the point's whole deck: a point whose deck changed is run again
 
 
 @dataclass
@@ -89,7 +90,7 @@ class Plan:
     points: list
     run: _Run
     cluster: _Cluster
-    keys: list = field(default_factory=list)   # override key paths in table order
+    keys: list = field(default_factory=list)  # override key paths in table order
     report: dict = field(default_factory=dict)
 
 
@@ -113,14 +114,19 @@ def load_plan(path, out=None, workers=None, threads=None):
     try:
         spec = SweepFile.model_validate(data)
     except ValidationError as exc:
-        raise DeckError([(".".join(map(str, e["loc"])) or "<sweep>", e.get("input"), e["msg"])
-                         for e in exc.errors(include_url=False)]) from None
+        raise DeckError(
+            [
+                (".".join(map(str, e["loc"])) or "<sweep>", e.get("input"), e["msg"])
+                for e in exc.errors(include_url=False)
+            ]
+        ) from None
     grids = ([spec.grid] if spec.grid else []) + spec.grids
     for i, grid in enumerate(grids):
         for key, values in grid.items():
             if not values:
-                raise DeckError((f"grid.{key}" if grid is spec.grid else f"grids[{i}].{key}", values,
-                                 "needs at least one value"))
+                raise DeckError(
+                    (f"grid.{key}" if grid is spec.grid else f"grids[{i}].{key}", values, "needs at least one value")
+                )
     deck_path = (path.parent / spec.deck).resolve()
     if not deck_path.exists():
         raise DeckError(("deck", spec.deck, f"no such deck ({deck_path})"))

@@ -13,6 +13,7 @@ From a run of ``decks/solitary_beach.toml`` (gauges ``crest``; frames):
 and compares them with Grilli et al. (1997): S0 = 1.521 s / sqrt(H0/h0) (plunging for
 0.025 < S0 < 0.30), Hb/hb = 0.841 exp(6.421 S0)  [constants recalled in ANALYTIC.md; verify].
 """
+
 import json
 import math
 import sys
@@ -72,7 +73,7 @@ def score(run_dir, deck):
     level = next(f.level for f in deck.fluid if f.kind == "still_water")
     x_toe, s = _beach(deck)
     bed = lambda x: max(0.0, (x - x_toe) * s)  # noqa: E731
-    depth = lambda x: level - bed(x)           # noqa: E731
+    depth = lambda x: level - bed(x)  # noqa: E731
     entries = _frames(run_dir)
     from wcsph.tools.validation.common import gauge_surface
 
@@ -108,11 +109,24 @@ def score(run_dir, deck):
     plunging = overturned >= 2  # an air gap under a jet in two frames or more, not one stray particle
     S0 = 1.521 * s / math.sqrt(H0 / h0)
     grilli_type = "spilling" if S0 < 0.025 else "plunging" if S0 < 0.30 else "surging" if S0 < 0.37 else "none"
-    res = dict(H0=H0, h0=h0, slope=s, x_toe=x_toe, S0=S0, grilli_type=grilli_type,
-               grilli_Hb_over_hb=0.841 * math.exp(6.421 * S0), x_b=x_b, t_b=t_b, x_face=x_face, t_face=t_face,
-               x_crest_max=x_peak, t_crest_max=t_peak, overturned_frames=overturned,
-               breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"),
-               crest_surface=gauge_surface(notes))
+    res = dict(
+        H0=H0,
+        h0=h0,
+        slope=s,
+        x_toe=x_toe,
+        S0=S0,
+        grilli_type=grilli_type,
+        grilli_Hb_over_hb=0.841 * math.exp(6.421 * S0),
+        x_b=x_b,
+        t_b=t_b,
+        x_face=x_face,
+        t_face=t_face,
+        x_crest_max=x_peak,
+        t_crest_max=t_peak,
+        overturned_frames=overturned,
+        breaker="plunging" if plunging else ("spilling or surging" if x_b is not None else "no breaking found"),
+        crest_surface=gauge_surface(notes),
+    )
     # crest height along the slope, Green's law anchored at the toe
     ok = np.isfinite(cr["eta_crest"]) & (cr["x_crest"] > w.x0 + 0.5) & (cr["eta_crest"] > 0.5 * H0)
     if t_b is not None:
@@ -127,8 +141,11 @@ def score(run_dir, deck):
     if sel.any():
         dev = np.abs(hc[sel] / green - 1)
         gradual = np.array([depth(v) for v in xc[sel]]) >= 0.5 * h0  # before rapid shoaling (Synolakis 1993)
-        res.update(green_max_rel_dev=float(np.max(dev)), H_toe=H_toe,
-                   green_max_rel_dev_gradual=float(np.max(dev[gradual])) if gradual.any() else float("nan"))
+        res.update(
+            green_max_rel_dev=float(np.max(dev)),
+            H_toe=H_toe,
+            green_max_rel_dev_gradual=float(np.max(dev[gradual])) if gradual.any() else float("nan"),
+        )
         res.update(_against_sgn(xc[sel], hc[sel], gradual, H_toe, H0, h0, s, x_toe))
     if x_b is not None:
         h_b = depth(x_b)
@@ -153,14 +170,17 @@ def _against_sgn(xc, hc, gradual, H_toe, H0, h0, slope, x_toe):
     keep = slice(None, None, max(1, xg.size // 200))
     theory = np.interp(xc, xg, Hg)
     reach = xc <= xg.max()
-    return dict(sgn_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / ref[gradual] - 1))) if gradual.any()
-                else float("nan"),
-                sgn_theory_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / theory[gradual] - 1)))
-                if gradual.any() else float("nan"),
-                sgn_theory_max_rel_dev=float(np.max(np.abs(hc[reach] / theory[reach] - 1))) if reach.any()
-                else float("nan"),
-                sgn_green_max_rel_dev_gradual=float(np.max(np.abs(Hg[on] / green_g - 1))),
-                sgn=dict(x=xg[keep].tolist(), H=(Hg[keep] / np.interp(x_toe, xg, Hg) * H_toe).tolist()))
+    return dict(
+        sgn_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / ref[gradual] - 1)))
+        if gradual.any()
+        else float("nan"),
+        sgn_theory_max_rel_dev_gradual=float(np.max(np.abs(hc[gradual] / theory[gradual] - 1)))
+        if gradual.any()
+        else float("nan"),
+        sgn_theory_max_rel_dev=float(np.max(np.abs(hc[reach] / theory[reach] - 1))) if reach.any() else float("nan"),
+        sgn_green_max_rel_dev_gradual=float(np.max(np.abs(Hg[on] / green_g - 1))),
+        sgn=dict(x=xg[keep].tolist(), H=(Hg[keep] / np.interp(x_toe, xg, Hg) * H_toe).tolist()),
+    )
 
 
 def plot(results, path):
@@ -172,8 +192,11 @@ def plot(results, path):
     fig, ax = plt.subplots(figsize=(7, 4))
     for r in results:
         x, H = np.array(r["crest"]["x"]), np.array(r["crest"]["H"])
-        line, = ax.plot(x, H / r["h0"], label=f"H0/h0 = {r['H0'] / r['h0']:.1f}" +
-                        (f", breaks at x = {r['x_b']:.2f} m" if r["x_b"] else ""))
+        (line,) = ax.plot(
+            x,
+            H / r["h0"],
+            label=f"H0/h0 = {r['H0'] / r['h0']:.1f}" + (f", breaks at x = {r['x_b']:.2f} m" if r["x_b"] else ""),
+        )
         if r["x_b"]:
             ax.axvline(r["x_b"], color=line.get_color(), ls="-.", lw=0.8)
         toe = r["x_toe"]
@@ -186,8 +209,11 @@ def plot(results, path):
     ax.plot([], [], "k--", lw=0.8, label="Green's law from the toe")
     ax.plot([], [], "k:", lw=1.2, label="SGN equations (sgn.py)")
     ax.plot([], [], "k-.", lw=0.8, label="x_b")
-    ax.set(xlabel="x [m] (toe of the 1:15 slope at the grey line)", ylabel="crest height / h0",
-           title="Cases 5 and 7: crest height along the slope")
+    ax.set(
+        xlabel="x [m] (toe of the 1:15 slope at the grey line)",
+        ylabel="crest height / h0",
+        title="Cases 5 and 7: crest height along the slope",
+    )
     _finish(fig, ax, path)
 
 
@@ -231,20 +257,21 @@ def jet_tip(run_dir, deck, res):
         if jet.size < 5:
             break
         tip = jet[np.argsort(x[jet])[-5:]]
-        out.append(dict(t=t, x_tip=float(np.mean(x[tip])), y_tip=float(np.mean(y[tip])),
-                        u_tip=float(np.mean(u[tip]))))
+        out.append(dict(t=t, x_tip=float(np.mean(x[tip])), y_tip=float(np.mean(y[tip])), u_tip=float(np.mean(u[tip]))))
         if _overturned(x, y, dx, float(x[i]), bed, level):
             last_gap = len(out) - 1
         elif last_gap >= 0 and len(out) - 1 - last_gap > 5:  # 5 frames without a gap: the jet has landed
             break
         elif last_gap < 0 and len(out) > 50:  # a face that never overturns
             break
-    return out[:last_gap + 1]
+    return out[: last_gap + 1]
 
 
 def _frames(run_dir):
-    return [(float(d.get("timestep")), d.get("file"))
-            for d in ET.parse(Path(run_dir) / "particles.pvd").getroot().iter("DataSet")]
+    return [
+        (float(d.get("timestep")), d.get("file"))
+        for d in ET.parse(Path(run_dir) / "particles.pvd").getroot().iter("DataSet")
+    ]
 
 
 def plot_jet(results, path):
@@ -259,10 +286,17 @@ def plot_jet(results, path):
         if not jet or not r.get("h_b"):
             continue
         c = math.sqrt(9.81 * r["h_b"])
-        ax.plot([(j["x_tip"] - r["x_b"]) / r["h_b"] for j in jet], [j["u_tip"] / c for j in jet], "o-",
-                label=f"H0/h0 = {r['H0'] / r['h0']:.1f} (dx = {r['dx']:g} m)")
-    ax.set(xlabel="(x_tip - x_b) / h_b", ylabel="u_tip / sqrt(g h_b)",
-           title="Case 6: horizontal velocity of the plunging jet tip")
+        ax.plot(
+            [(j["x_tip"] - r["x_b"]) / r["h_b"] for j in jet],
+            [j["u_tip"] / c for j in jet],
+            "o-",
+            label=f"H0/h0 = {r['H0'] / r['h0']:.1f} (dx = {r['dx']:g} m)",
+        )
+    ax.set(
+        xlabel="(x_tip - x_b) / h_b",
+        ylabel="u_tip / sqrt(g h_b)",
+        title="Case 6: horizontal velocity of the plunging jet tip",
+    )
     _finish(fig, ax, path)
 
 
@@ -279,8 +313,7 @@ def snapshots(run_dir, res, out):
     x_b = res["x_b"]
     bed = (x_b - 0.6 - res["x_toe"]) * res["slope"]
     window = (x_b - 0.6, x_b + 0.9, max(0.0, bed - 0.02), res["h0"] + 1.6 * res["H0"])
-    paths = render_frames(run_dir, times, field="velocity", fluid_only=True, out=out, size=(1000, 330),
-                          window=window)
+    paths = render_frames(run_dir, times, field="velocity", fluid_only=True, out=out, size=(1000, 330), window=window)
     return [p.name for p in paths]
 
 
@@ -314,9 +347,15 @@ def main(argv=None):
         deck, _, info = (existing_run if args.score_only else fresh_run)(DECK, sets, run_dir)
         res = score(run_dir, deck)
         res["jet"] = jet_tip(run_dir, deck, res) if res["breaker"] == "plunging" else []
-        res.update(wall_s=info["wall_s"], n_particles=info["n_particles"], dx=deck.particles.dx,
-                   frame_every=deck.output.every, layers=deck.boundaries.layers, threads=info.get("threads"),
-                   leaked_max=info.get("health", {}).get("leaked_max"))
+        res.update(
+            wall_s=info["wall_s"],
+            n_particles=info["n_particles"],
+            dx=deck.particles.dx,
+            frame_every=deck.output.every,
+            layers=deck.boundaries.layers,
+            threads=info.get("threads"),
+            leaked_max=info.get("health", {}).get("leaked_max"),
+        )
         res["snapshots"] = snapshots(run_dir, res, args.out / f"solitary_beach_{ratio:g}.png")
         (args.out / f"solitary_beach_{ratio:g}.json").write_text(json.dumps(res, indent=2))
         print(json.dumps({k: v for k, v in res.items() if k not in ("crest", "jet", "sgn")}, indent=2), flush=True)

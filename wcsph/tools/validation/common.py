@@ -1,4 +1,5 @@
 """What every validation case does first: its command line, and a fresh run of its deck."""
+
 import argparse
 from pathlib import Path
 
@@ -47,8 +48,11 @@ def existing_run(deck_path, sets, run_dir):
     from wcsph.scene.build import derive
 
     deck = load_deck(Path(run_dir) / "resolved.toml")
-    return deck, SimpleNamespace(derived=derive(deck, Path(deck_path).parent)), json.loads(
-        (Path(run_dir) / "run.json").read_text())
+    return (
+        deck,
+        SimpleNamespace(derived=derive(deck, Path(deck_path).parent)),
+        json.loads((Path(run_dir) / "run.json").read_text()),
+    )
 
 
 #: CFL factors of an ensemble's two extra runs: a change of the step far below the discretisation error
@@ -63,8 +67,14 @@ def cfl_ensemble(cfl, first, member, keys):
     import numpy as np
 
     members = [dict(cfl=cfl, **first)] + [dict(cfl=c, **member(c)) for c in (round(cfl * f, 6) for f in PERTURB)]
-    stats = {k: dict(mean=float(np.mean([m[k] for m in members])), min=float(min(m[k] for m in members)),
-                     max=float(max(m[k] for m in members))) for k in keys}
+    stats = {
+        k: dict(
+            mean=float(np.mean([m[k] for m in members])),
+            min=float(min(m[k] for m in members)),
+            max=float(max(m[k] for m in members)),
+        )
+        for k in keys
+    }
     return members, stats
 
 

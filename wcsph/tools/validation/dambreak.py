@@ -9,6 +9,7 @@ Writes under ``--out`` (default ``docs/validation``):
   dam_break.json              RMS / max relative error for Z <= 4, without and with the best-fit shift,
                               wall time and particle-steps/s per resolution
 """
+
 import argparse
 import json
 import sys
@@ -55,11 +56,20 @@ def issa(out_dir, runs_dir):
     _, d = read_csv(run_dir / "surge_front.csv")
     T, Z = nondimensional(d["t"], d["x_front"], a, a)
     s = score(T, Z, reference=MM_SQUARE, z_max=3.0)
-    res = dict(s.as_dict(), n_particles=info["n_particles"], steps=info["steps"], wall_s=info["wall_s"],
-               particle_steps_per_s=info["particle_steps_per_s"], dx=deck.particles.dx)
+    res = dict(
+        s.as_dict(),
+        n_particles=info["n_particles"],
+        steps=info["steps"],
+        wall_s=info["wall_s"],
+        particle_steps_per_s=info["particle_steps_per_s"],
+        dx=deck.particles.dx,
+    )
     (out_dir / "dam_break_issa.json").write_text(json.dumps(res, indent=2))
-    print(f"Issa square column: RMS {s.rms:.2%}, max {s.max:.2%} (no shift); shift {s.shift:+.3f}: RMS "
-          f"{s.rms_shifted:.2%}; {info['wall_s']:.0f} s", flush=True)
+    print(
+        f"Issa square column: RMS {s.rms:.2%}, max {s.max:.2%} (no shift); shift {s.shift:+.3f}: RMS "
+        f"{s.rms_shifted:.2%}; {info['wall_s']:.0f} s",
+        flush=True,
+    )
     import matplotlib
 
     matplotlib.use("Agg")
@@ -69,8 +79,13 @@ def issa(out_dir, runs_dir):
     fig, ax = plt.subplots(figsize=(6.0, 4.2), dpi=120)
     ax.plot(T, Z, label=f"wcsph laminar + SPS, dx = 0.5 cm: RMS {s.rms:.1%} ({s.rms_shifted:.1%} after {s.shift:+.2f})")
     ax.plot(mm["T"], mm["Z"], "ko", ms=4, label="Martin & Moyce 1952, square column")
-    ax.set(xlabel="T = t sqrt(g/a)", ylabel="Z = x_front / a", xlim=(0, 2.6), ylim=(1, 3.1),
-           title="Case 2: square column a = 30 cm, tank 90 cm")
+    ax.set(
+        xlabel="T = t sqrt(g/a)",
+        ylabel="Z = x_front / a",
+        xlim=(0, 2.6),
+        ylim=(1, 3.1),
+        title="Case 2: square column a = 30 cm, tank 90 cm",
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7.5)
     fig.tight_layout()
@@ -107,11 +122,20 @@ def main(argv=None):
         T, Z = nondimensional(d["t"], d["x_front"], a, height, g=abs(deck.physics.gravity[1]))
         s = score(T, Z)
         curves[n] = (T, Z)
-        results[n] = dict(s.as_dict(), dx=deck.particles.dx, n_particles=info["n_particles"], steps=info["steps"],
-                          wall_s=info["wall_s"], step_wall_s=info["step_wall_s"],
-                          particle_steps_per_s=info["particle_steps_per_s"])
-        print(f"a/dx = {n}: RMS {s.rms:.2%}, max {s.max:.2%} (no shift); best shift {s.shift:+.3f}: RMS "
-              f"{s.rms_shifted:.2%}, max {s.max_shifted:.2%}; {info['wall_s']:.0f} s", flush=True)
+        results[n] = dict(
+            s.as_dict(),
+            dx=deck.particles.dx,
+            n_particles=info["n_particles"],
+            steps=info["steps"],
+            wall_s=info["wall_s"],
+            step_wall_s=info["step_wall_s"],
+            particle_steps_per_s=info["particle_steps_per_s"],
+        )
+        print(
+            f"a/dx = {n}: RMS {s.rms:.2%}, max {s.max:.2%} (no shift); best shift {s.shift:+.3f}: RMS "
+            f"{s.rms_shifted:.2%}, max {s.max_shifted:.2%}; {info['wall_s']:.0f} s",
+            flush=True,
+        )
     keep = mm["Z"] <= 4.0
     cols = {"T_exp": mm["T"][keep], "Z_exp": mm["Z"][keep]}
     for n, (T, Z) in curves.items():
@@ -149,13 +173,22 @@ def _plot(curves, mm, path, results):
     ax.plot(T, 1 + 2 * T, ":", color="0.6", label="Ritter (dry bed), upper bound")
     for n, (Ts, Zs) in sorted(curves.items()):
         r = results[n]
-        ax.plot(Ts, Zs, lw=1.6 if n == 50 else 1.0,
-                label=f"wcsph a/dx = {n}{' (paper)' if n == 50 else ''}: RMS {r['rms']:.1%}")
+        ax.plot(
+            Ts,
+            Zs,
+            lw=1.6 if n == 50 else 1.0,
+            label=f"wcsph a/dx = {n}{' (paper)' if n == 50 else ''}: RMS {r['rms']:.1%}",
+        )
     ax.plot(mm["T"], mm["Z"], "ko", ms=5, label="Martin & Moyce 1952, table 2")
     _, ko = read_csv("koshizuka_oka_1996_surge_front_experiment.csv")
     ax.plot(ko["T"], ko["Z"], "s", mfc="none", color="C3", ms=5, label="Koshizuka & Oka 1996, experiment")
-    ax.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = x_front / a", xlim=(0, 3.5), ylim=(1, 4.3),
-           title="Dam break: surge front (Z <= 4 scored)")
+    ax.set(
+        xlabel="T = t sqrt(2g/a)",
+        ylabel="Z = x_front / a",
+        xlim=(0, 3.5),
+        ylim=(1, 4.3),
+        title="Dam break: surge front (Z <= 4 scored)",
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7.5, loc="upper left")
     fig.tight_layout()
@@ -181,8 +214,9 @@ def _snapshots(run_dir, path):
     for ax, (t, f) in zip(axes.ravel(), picks):
         m = meshio.read(run_dir / f)
         fl = m.point_data["kind"] == FLUID
-        sc = ax.scatter(m.points[fl, 0], m.points[fl, 1], c=m.point_data["pressure"][fl], s=0.3, cmap="viridis",
-                        vmin=0, vmax=1200)
+        sc = ax.scatter(
+            m.points[fl, 0], m.points[fl, 1], c=m.point_data["pressure"][fl], s=0.3, cmap="viridis", vmin=0, vmax=1200
+        )
         w = ~fl
         ax.scatter(m.points[w, 0], m.points[w, 1], c="0.3", s=0.2)
         ax.set_title(f"t = {t:.3f} s (T = {t * np.sqrt(2 * 9.81 / 0.057):.2f})", fontsize=9)

@@ -19,6 +19,7 @@ Each case is three runs, at the deck's CFL and at x 0.995 and x 1.005 (``--no-en
 docs/validation/flap_waves.{png,json}; ``--variant none`` (the deck as shipped, d/20,
 runs/validation/flap_waves*) writes docs/validation/flap_waves_default.{png,json}.
 """
+
 import json
 import sys
 from pathlib import Path
@@ -79,22 +80,31 @@ def score(run_dir, deck, gauge="eta_1L"):
     g["eta_linear"] = np.interp(g["t"], tl, el)
     lin = waves_at(tl, el, 0.2 * w.height)[1:3]
     if len(pick) == 2:
-        res.update(H_ratio=[h / w.height for _, h, _ in pick], T_ratio=[T / w.period for _, _, T in pick],
-                   T_train_ratio=sum(T for _, _, T in pick) / (2 * w.period))
+        res.update(
+            H_ratio=[h / w.height for _, h, _ in pick],
+            T_ratio=[T / w.period for _, _, T in pick],
+            T_train_ratio=sum(T for _, _, T in pick) / (2 * w.period),
+        )
         # linear theory's H is twice the first harmonic: crest-to-trough also holds the 2nd and 3rd
         res["first_harmonic_ratio"] = first_harmonic(g["t"], g["eta"], pick[0][0], w.period) / w.height
         # the same waves of linear theory with its dispersive start-up, which are not yet the target
-        res["linear"] = dict(H_ratio=[h / w.height for _, h, _ in lin], T_ratio=[T / w.period for _, _, T in lin],
-                             first_harmonic_ratio=first_harmonic(tl, el, lin[0][0], w.period) / w.height)
+        res["linear"] = dict(
+            H_ratio=[h / w.height for _, h, _ in lin],
+            T_ratio=[T / w.period for _, _, T in lin],
+            first_harmonic_ratio=first_harmonic(tl, el, lin[0][0], w.period) / w.height,
+        )
         res["H_ratio_vs_linear"] = [h / hl for (_, h, _), (_, hl, _) in zip(pick, lin)]
     near = Path(run_dir) / "eta_2d.csv"
     if gauge == "eta_1L" and near.exists():
         _, g2 = read_csv(near)
         w2 = waves_at(g2["t"], g2["eta"], 0.2 * w.height)[1:5]
         t2, e2 = linear_at(deck, "eta_2d")
-        res["near"] = dict(gauge="eta_2d", H_ratio=[h / w.height for _, h, _ in w2],
-                           T_ratio=[T / w.period for _, _, T in w2],
-                           linear_H_ratio=[h / w.height for _, h, _ in waves_at(t2, e2, 0.2 * w.height)[1:5]])
+        res["near"] = dict(
+            gauge="eta_2d",
+            H_ratio=[h / w.height for _, h, _ in w2],
+            T_ratio=[T / w.period for _, _, T in w2],
+            linear_H_ratio=[h / w.height for _, h, _ in waves_at(t2, e2, 0.2 * w.height)[1:5]],
+        )
     return res, g
 
 
@@ -113,13 +123,19 @@ def linear_at(deck, gauge):
 #: --variant -> (its run folders' prefix under --runs, its JSON and PNG name under --out)
 NAMES = {"fine": ("flap_waves_fine", "flap_waves"), "none": ("flap_waves", "flap_waves_default")}
 
+
 def _summary(res):
     """The ensemble's numbers of one run: worst errors and the first harmonic."""
     hr, tr = res.get("H_ratio", [float("nan")] * 2), res.get("T_ratio", [float("nan")] * 2)
-    return dict(H_ratio=hr, T_ratio=tr, H_ratio_vs_linear=res.get("H_ratio_vs_linear"),
-                H_error_max=max(abs(1 - v) for v in hr),
-                T_error_max=max(abs(1 - v) for v in tr), T_train_ratio=res.get("T_train_ratio", float("nan")),
-                first_harmonic_ratio=res.get("first_harmonic_ratio"))
+    return dict(
+        H_ratio=hr,
+        T_ratio=tr,
+        H_ratio_vs_linear=res.get("H_ratio_vs_linear"),
+        H_error_max=max(abs(1 - v) for v in hr),
+        T_error_max=max(abs(1 - v) for v in tr),
+        T_train_ratio=res.get("T_train_ratio", float("nan")),
+        first_harmonic_ratio=res.get("first_harmonic_ratio"),
+    )
 
 
 def main(argv=None):
@@ -127,10 +143,16 @@ def main(argv=None):
 
     def extra(ap):
         ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
-        ap.add_argument("--no-ensemble", action="store_true",
-                        help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
-        ap.add_argument("--variant", default="fine",
-                        help="the deck's variant: 'fine' (d/40, the default) or 'none' (the deck as shipped, d/20)")
+        ap.add_argument(
+            "--no-ensemble",
+            action="store_true",
+            help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread",
+        )
+        ap.add_argument(
+            "--variant",
+            default="fine",
+            help="the deck's variant: 'fine' (d/40, the default) or 'none' (the deck as shipped, d/20)",
+        )
 
     args = case_args(__doc__, argv, extra=extra)
     from wcsph.deck.load import read_toml, variant_overrides
@@ -153,6 +175,7 @@ def main(argv=None):
         gradient_correction=deck.physics.gradient_correction.kind,
     )
     if not args.no_ensemble:
+
         def member(cfl):
             run_dir = args.runs / f"{prefix}_cfl{cfl:g}"
             d2, _, _ = (existing_run if args.score_only else fresh_run)(DECK, [*sets, f"time.cfl={cfl!r}"], run_dir)
@@ -175,10 +198,13 @@ def main(argv=None):
     for wv in res["waves"][1:3]:
         ax.axvspan(wv["t"], wv["t"] + wv["T"], color="C1", alpha=0.12)
     hr = res.get("H_ratio", [float("nan")] * 2)
-    ax.set(xlabel="t [s]", ylabel="eta [m]",
-           title=f"Case 3: flap, d = 4 m (d/dx = {4.0 / deck.particles.dx:.0f}), T = 4.7 s, H = 1.02 m\n"
-                 f"waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}; against linear theory "
-                 + ", ".join(f"{v:.3f}" for v in res.get("H_ratio_vs_linear", [float("nan")] * 2)))
+    ax.set(
+        xlabel="t [s]",
+        ylabel="eta [m]",
+        title=f"Case 3: flap, d = 4 m (d/dx = {4.0 / deck.particles.dx:.0f}), T = 4.7 s, H = 1.02 m\n"
+        f"waves 2, 3: H/H_target = {hr[0]:.3f}, {hr[1]:.3f}; against linear theory "
+        + ", ".join(f"{v:.3f}" for v in res.get("H_ratio_vs_linear", [float("nan")] * 2)),
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()

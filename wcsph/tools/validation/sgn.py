@@ -22,6 +22,7 @@ grid (the mass flux in conservative form), RK4 in time, a tridiagonal solve for 
 u = 0 at both ends.  Tested
 (tests/test_sgn.py) on the exact solitary wave over a flat bed.
 """
+
 import numpy as np
 
 from wcsph.engine._jit import njit
@@ -63,7 +64,7 @@ def _divergence(f, dx):
 
 def _d2dx(f, dx):
     d = np.zeros_like(f)
-    d[1:-1] = (f[2:] - 2 * f[1:-1] + f[:-2]) / dx ** 2
+    d[1:-1] = (f[2:] - 2 * f[1:-1] + f[:-2]) / dx**2
     return d
 
 
@@ -78,24 +79,28 @@ class SGN:
         """Tridiagonal (lower, diagonal, upper) of L[v] = (h (1 + b_x^2) + c_x) v - (a v_x)_x,
         a = h^3/3, c = h^2 b_x / 2 (since (c v)_x - c v_x = c_x v); v = 0 at both ends."""
         dx = self.dx
-        a = h ** 3 / 3.0
+        a = h**3 / 3.0
         a_half = 0.5 * (a[1:] + a[:-1])
         n = h.size
-        di = h * (1.0 + self.bx ** 2) + _ddx(0.5 * h ** 2 * self.bx, dx)
+        di = h * (1.0 + self.bx**2) + _ddx(0.5 * h**2 * self.bx, dx)
         lo, up = np.zeros(n), np.zeros(n)
-        di[1:-1] += (a_half[1:] + a_half[:-1]) / dx ** 2
-        lo[1:-1] = -a_half[:-1] / dx ** 2
-        up[1:-1] = -a_half[1:] / dx ** 2
+        di[1:-1] += (a_half[1:] + a_half[:-1]) / dx**2
+        lo[1:-1] = -a_half[:-1] / dx**2
+        up[1:-1] = -a_half[1:] / dx**2
         di[0] = di[-1] = 1.0
         return lo, di, up
 
     def rates(self, h, u):
         dx, bx, bxx, g = self.dx, self.bx, self.bxx, self.g
         ux, uxx = _ddx(u, dx), _d2dx(u, dx)
-        a0 = ux ** 2 - u * uxx
-        b0 = bx * u * ux + u ** 2 * bxx
-        rhs = -h * u * ux - g * h * _ddx(h + self.b, dx) - _ddx(h ** 3 / 3 * a0 + h ** 2 / 2 * b0, dx) \
-            - bx * (h ** 2 / 2 * a0 + h * b0)
+        a0 = ux**2 - u * uxx
+        b0 = bx * u * ux + u**2 * bxx
+        rhs = (
+            -h * u * ux
+            - g * h * _ddx(h + self.b, dx)
+            - _ddx(h**3 / 3 * a0 + h**2 / 2 * b0, dx)
+            - bx * (h**2 / 2 * a0 + h * b0)
+        )
         rhs[0] = rhs[-1] = 0.0
         ut = _thomas(*self._operator(h), rhs)
         return -_divergence(h * u, dx), ut
@@ -112,14 +117,25 @@ class SGN:
 
 def rayleigh(x, H, h0, x0, g=G):
     """The exact SGN solitary wave (Rayleigh 1876): eta, u at t = 0, crest at x0."""
-    kappa = np.sqrt(3 * H / (4 * h0 ** 2 * (h0 + H)))
+    kappa = np.sqrt(3 * H / (4 * h0**2 * (h0 + H)))
     c = np.sqrt(g * (h0 + H))
     eta = H / np.cosh(kappa * (x - x0)) ** 2
     return eta, c * eta / (h0 + eta), c
 
 
-def beach(H0, h0=0.2, slope=1 / 15, x_toe=4.0, x_start=2.0, x_stop=None, dx=0.005, cfl=0.4, smooth=0.02,
-          probes=None, widths=None):
+def beach(
+    H0,
+    h0=0.2,
+    slope=1 / 15,
+    x_toe=4.0,
+    x_start=2.0,
+    x_stop=None,
+    dx=0.005,
+    cfl=0.4,
+    smooth=0.02,
+    probes=None,
+    widths=None,
+):
     """Crest track (t, x_crest, eta_crest) of a Rayleigh wave starting at x_start over a flat bed that turns
     into a 1:m slope at x_toe (the kink rounded over ``smooth`` m); runs until the crest passes x_stop
     (default: where the still depth is h0/3). With ``probes`` (positions [m]) also the surface elevation
@@ -130,7 +146,7 @@ def beach(H0, h0=0.2, slope=1 / 15, x_toe=4.0, x_start=2.0, x_stop=None, dx=0.00
     x = np.arange(x_start - 6.0, x_toe + h0 / slope * 0.9, dx)
     s = (x - x_toe) / smooth
     soft = np.where(s > 30, s, np.log1p(np.exp(np.minimum(s, 30))))
-    b = slope * smooth * soft                                 # softplus: the toe kink, rounded
+    b = slope * smooth * soft  # softplus: the toe kink, rounded
     sig = 1 / (1 + np.exp(-np.clip(s, -30, 30)))
     bx, bxx = slope * sig, slope / smooth * sig * (1 - sig)
     eta, u, c = rayleigh(x, H0, h0, x_start)

@@ -13,6 +13,7 @@ gauge is compared with SGN's crest at the point, a mass gauge with SGN's wave sm
 width): a crest a few widths long reads low through either. Goals (issue 22): the crest within 5 % of SGN at
 every slope gauge, the arrival within 0.3 in t sqrt(g/h0). JSON and a figure in --out (docs/validation/).
 """
+
 import json
 import math
 import sys
@@ -46,10 +47,19 @@ def sgn_reference(deck, derived, xs, dx_sgn=0.01, widths=None):
     H0, h0 = w.height, w.depth
     x_toe, slope = bed_of(deck)
     law = derived.wavemaker
-    x_start = x_toe - 0.5 * (x_toe - w.x0)                   # on the flat, halfway from the paddle to the toe
+    x_start = x_toe - 0.5 * (x_toe - w.x0)  # on the flat, halfway from the paddle to the toe
     t_offset = w.start + (x_start - w.x0 + law["lam"]) / law["celerity"]
-    out = beach(H0, h0=h0, slope=slope, x_toe=x_toe, x_start=x_start, x_stop=max(xs) + 2 * h0, dx=dx_sgn,
-                probes=np.asarray(xs, float), widths=widths)
+    out = beach(
+        H0,
+        h0=h0,
+        slope=slope,
+        x_toe=x_toe,
+        x_start=x_start,
+        x_stop=max(xs) + 2 * h0,
+        dx=dx_sgn,
+        probes=np.asarray(xs, float),
+        widths=widths,
+    )
     ts, series = out[1], out[2]
     crest = series.max(axis=0)
     arrival = np.array([peak_time(ts, series[:, j]) for j in range(len(xs))]) + t_offset
@@ -72,9 +82,14 @@ def score(run_dir, deck, derived):
     k, c = derived.wavemaker["k"], derived.wavemaker["celerity"]
     rows = []
     for j, name in enumerate(names):
-        row = dict(gauge=name, x=xs[j], depth_over_h0=min(1.0, 1.0 - (xs[j] - x_toe) * slope / h0),
-                   crest_sgn_over_h0=float(crest_sgn[j] / h0), t_sgn=float(t_sgn[j]),
-                   crest_sgn_mass_over_h0=float(crest_sgn_mass[j] / h0))
+        row = dict(
+            gauge=name,
+            x=xs[j],
+            depth_over_h0=min(1.0, 1.0 - (xs[j] - x_toe) * slope / h0),
+            crest_sgn_over_h0=float(crest_sgn[j] / h0),
+            t_sgn=float(t_sgn[j]),
+            crest_sgn_mass_over_h0=float(crest_sgn_mass[j] / h0),
+        )
         for suffix, label in (("", "mass"), ("_k", "kernel")):
             if name + suffix not in specs:
                 continue
@@ -82,33 +97,53 @@ def score(run_dir, deck, derived):
             t, eta = data["t"], data["eta"]
             t_arr = peak_time(t, eta)
             before = t < t_arr - 3.0 / (k * c)
-            ref = crest_sgn_mass[j] if label == "mass" else crest_sgn[j]      # SGN read as this gauge reads
-            row[label] = dict(crest_over_h0=float(np.nanmax(eta) / h0),
-                              crest_vs_sgn=float(np.nanmax(eta) / ref - 1.0),
-                              arrival=t_arr, arrival_lag=float((t_arr - t_sgn[j]) * tscale),
-                              level_before_over_h0=float(np.nanmean(eta[before]) / h0) if before.any() else None)
+            ref = crest_sgn_mass[j] if label == "mass" else crest_sgn[j]  # SGN read as this gauge reads
+            row[label] = dict(
+                crest_over_h0=float(np.nanmax(eta) / h0),
+                crest_vs_sgn=float(np.nanmax(eta) / ref - 1.0),
+                arrival=t_arr,
+                arrival_lag=float((t_arr - t_sgn[j]) * tscale),
+                level_before_over_h0=float(np.nanmean(eta[before]) / h0) if before.any() else None,
+            )
         rows.append(row)
     slope_rows = [r for r in rows if r["gauge"] in SLOPE_GAUGES]
     ph = deck.physics
-    physics = dict(kernel=ph.kernel.kind, h_over_dx=deck.particles.h_over_dx,
-                   gradient_correction=ph.gradient_correction.kind, xsph=ph.xsph.epsilon, viscosity=ph.viscosity.kind,
-                   density_filter=ph.density_filter.kind, fill=getattr(deck.fluid[0], "fill", None),
-                   mass_width=float(specs["g1"].width or 4.0 * derived.h) if "g1" in specs else None)
-    res = dict(H0_over_h0=H0 / h0, h0=h0, dx=deck.particles.dx, h0_over_dx=h0 / deck.particles.dx, physics=physics,
-               slope=slope, x_toe=x_toe, gauges=rows, goals=GOALS,
-               sgn_series=dict(t=ts[::20].tolist(), eta=series[::20].tolist()))
+    physics = dict(
+        kernel=ph.kernel.kind,
+        h_over_dx=deck.particles.h_over_dx,
+        gradient_correction=ph.gradient_correction.kind,
+        xsph=ph.xsph.epsilon,
+        viscosity=ph.viscosity.kind,
+        density_filter=ph.density_filter.kind,
+        fill=getattr(deck.fluid[0], "fill", None),
+        mass_width=float(specs["g1"].width or 4.0 * derived.h) if "g1" in specs else None,
+    )
+    res = dict(
+        H0_over_h0=H0 / h0,
+        h0=h0,
+        dx=deck.particles.dx,
+        h0_over_dx=h0 / deck.particles.dx,
+        physics=physics,
+        slope=slope,
+        x_toe=x_toe,
+        gauges=rows,
+        goals=GOALS,
+        sgn_series=dict(t=ts[::20].tolist(), eta=series[::20].tolist()),
+    )
     for label in ("mass", "kernel"):
         got = [r[label] for r in slope_rows if label in r]
         if got:
             res[f"{label}_worst_crest"] = float(max(abs(v["crest_vs_sgn"]) for v in got))
             res[f"{label}_worst_arrival"] = float(max(abs(v["arrival_lag"]) for v in got))
-            res[f"{label}_meets"] = bool(res[f"{label}_worst_crest"] <= GOALS["crest"]
-                                         and res[f"{label}_worst_arrival"] <= GOALS["arrival"])
+            res[f"{label}_meets"] = bool(
+                res[f"{label}_worst_crest"] <= GOALS["crest"] and res[f"{label}_worst_arrival"] <= GOALS["arrival"]
+            )
     return res
 
 
 def plot(res, run_dir, path):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -147,6 +182,7 @@ def main(argv=None):
     sets = list(args.sets)
     if args.variant:
         from wcsph.deck.load import read_toml
+
         sets = [f"{k}={v!r}" for k, v in read_toml(DECK)["variants"][args.variant].items()] + sets
     tag = args.tag or args.variant or "d20"
     out = args.runs / f"solitary_shoaling_{tag}"
@@ -157,16 +193,20 @@ def main(argv=None):
     (args.out / f"solitary_shoaling_{tag}.json").write_text(json.dumps(res, indent=1))
     for r in res["gauges"]:
         m, kk = r.get("mass", {}), r.get("kernel", {})
-        print(f"{r['gauge']} x = {r['x']:.2f} m, depth {r['depth_over_h0']:.3f} h0: "
-              f"SGN {r['crest_sgn_over_h0']:.4f} h0; "
-              f"mass {m.get('crest_over_h0', math.nan):.4f} ({100 * m.get('crest_vs_sgn', math.nan):+.1f} %, "
-              f"lag {m.get('arrival_lag', math.nan):+.2f}), kernel {kk.get('crest_over_h0', math.nan):.4f} "
-              f"({100 * kk.get('crest_vs_sgn', math.nan):+.1f} %, lag {kk.get('arrival_lag', math.nan):+.2f}); "
-              f"level before: mass {m.get('level_before_over_h0') or math.nan:+.4f} h0")
+        print(
+            f"{r['gauge']} x = {r['x']:.2f} m, depth {r['depth_over_h0']:.3f} h0: "
+            f"SGN {r['crest_sgn_over_h0']:.4f} h0; "
+            f"mass {m.get('crest_over_h0', math.nan):.4f} ({100 * m.get('crest_vs_sgn', math.nan):+.1f} %, "
+            f"lag {m.get('arrival_lag', math.nan):+.2f}), kernel {kk.get('crest_over_h0', math.nan):.4f} "
+            f"({100 * kk.get('crest_vs_sgn', math.nan):+.1f} %, lag {kk.get('arrival_lag', math.nan):+.2f}); "
+            f"level before: mass {m.get('level_before_over_h0') or math.nan:+.4f} h0"
+        )
     for label in ("mass", "kernel"):
         if f"{label}_worst_crest" in res:
-            print(f"{label}: worst crest {100 * res[f'{label}_worst_crest']:.1f} % (goal 5 %), worst arrival "
-                  f"{res[f'{label}_worst_arrival']:.2f} (goal 0.3): {'met' if res[f'{label}_meets'] else 'NOT met'}")
+            print(
+                f"{label}: worst crest {100 * res[f'{label}_worst_crest']:.1f} % (goal 5 %), worst arrival "
+                f"{res[f'{label}_worst_arrival']:.2f} (goal 0.3): {'met' if res[f'{label}_meets'] else 'NOT met'}"
+            )
     return 0
 
 

@@ -12,6 +12,7 @@
                    profile_rms_at_highest_point aligns on the highest point alone)
 ``make validate`` runs ``decks/solitary_piston.toml`` and writes docs/validation/solitary_*.
 """
+
 import json
 import math
 import sys
@@ -69,8 +70,8 @@ def peak_time(t, eta):
     hi = i
     while hi < len(e) - 1 and e[hi + 1] > 0.7 * e[i]:
         hi += 1
-    w = e[lo:hi + 1]
-    return float(np.sum(t[lo:hi + 1] * w) / np.sum(w))
+    w = e[lo : hi + 1]
+    return float(np.sum(t[lo : hi + 1] * w) / np.sum(w))
 
 
 def score(run_dir, deck, derived, method="kernel"):
@@ -114,12 +115,24 @@ def score(run_dir, deck, derived, method="kernel"):
         return float(np.sqrt(np.mean((eta[win] - H / np.cosh(k * (xs[win] - centre)) ** 2) ** 2)) / H)
 
     rms = rms_at(xc)
-    return dict(crest_ratio_10h=crest_ratio, celerity=fit, celerity_theory=c_th, celerity_ratio=fit / c_th,
-                celerity_gauges_ratio=gauges_speed / c_th,
-                profile_rms=rms, profile_rms_at_highest_point=rms_at(x_top), profile_time=t_prof,
-                gauge_surface=gauge_surface(notes), profile_surface=method, profile_crest_x=float(xc), H0=H, h0=h, k=k,
-                profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
-                crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()))
+    return dict(
+        crest_ratio_10h=crest_ratio,
+        celerity=fit,
+        celerity_theory=c_th,
+        celerity_ratio=fit / c_th,
+        celerity_gauges_ratio=gauges_speed / c_th,
+        profile_rms=rms,
+        profile_rms_at_highest_point=rms_at(x_top),
+        profile_time=t_prof,
+        gauge_surface=gauge_surface(notes),
+        profile_surface=method,
+        profile_crest_x=float(xc),
+        H0=H,
+        h0=h,
+        k=k,
+        profile=dict(x=xs.tolist(), eta=[None if not np.isfinite(v) else float(v) for v in eta]),
+        crest=dict(t=cr["t"].tolist(), x=cr["x_crest"].tolist(), eta=cr["eta_crest"].tolist()),
+    )
 
 
 def plot(result, path, label=""):
@@ -136,8 +149,13 @@ def plot(result, path, label=""):
     a.plot((xs - xc) / h, eta / H, ".", ms=3, label=f"wcsph {label}".strip())
     xx = np.linspace(-12, 12, 400)
     a.plot(xx, 1 / np.cosh(k * h * xx) ** 2, "k-", lw=1, label="sech$^2$ (crest-aligned)")
-    a.set(xlabel="(x - x_crest) / h0", ylabel="eta / H0", xlim=(-12, 12), ylim=(-0.2, 1.2),
-          title=f"profile at t = {result['profile_time']:.2f} s: RMS {result['profile_rms']:.1%} of H0")
+    a.set(
+        xlabel="(x - x_crest) / h0",
+        ylabel="eta / H0",
+        xlim=(-12, 12),
+        ylim=(-0.2, 1.2),
+        title=f"profile at t = {result['profile_time']:.2f} s: RMS {result['profile_rms']:.1%} of H0",
+    )
     a.legend(fontsize=8)
     a.grid(alpha=0.3)
     cr = result["crest"]
@@ -146,8 +164,11 @@ def plot(result, path, label=""):
     b.plot(x[sel] / h, np.array(cr["eta"])[sel] / H, "-", label="crest height")
     b.axhline(1.0, color="k", lw=1, label="H0")
     b.axvline(10, color="0.6", ls=":")
-    b.set(xlabel="crest position x / h0", ylabel="crest height / H0",
-          title=f"at 10 h0: {result['crest_ratio_10h']:.3f} H0; celerity {result['celerity_ratio']:.3f} of theory")
+    b.set(
+        xlabel="crest position x / h0",
+        ylabel="crest height / H0",
+        title=f"at 10 h0: {result['crest_ratio_10h']:.3f} H0; celerity {result['celerity_ratio']:.3f} of theory",
+    )
     b.legend(fontsize=8)
     b.grid(alpha=0.3)
     fig.tight_layout()
@@ -163,8 +184,11 @@ def main(argv=None):
     from wcsph.tools.validation.common import case_args, cfl_ensemble, existing_run, fresh_run
 
     def extra(ap):
-        ap.add_argument("--no-ensemble", action="store_true",
-                        help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread")
+        ap.add_argument(
+            "--no-ensemble",
+            action="store_true",
+            help="skip the two runs at CFL x 0.995 and x 1.005 that measure the metrics' spread",
+        )
         ap.add_argument("--score-only", action="store_true", help="score the runs already in --runs, run nothing")
 
     args = case_args(__doc__, argv, extra=extra)
@@ -178,14 +202,16 @@ def main(argv=None):
     plot(res, args.out / "solitary_piston.png", f"dx = h0/{res['h0'] / deck.particles.dx:.0f}")
     small = {k: v for k, v in res.items() if k not in ("profile", "crest")}
     if not args.no_ensemble:
+
         def member(cfl):
             run_dir = args.runs / f"solitary_piston_cfl{cfl:g}"
             d2, sc2, _ = fresh_run(DECK, [*args.sets, f"time.cfl={cfl!r}"], run_dir)
             r2 = score(run_dir, d2, sc2.derived)
             return {k: r2[k] for k in METRICS}
 
-        small["ensemble"], small["ensemble_stats"] = cfl_ensemble(deck.time.cfl, {k: res[k] for k in METRICS},
-                                                                  member, METRICS)
+        small["ensemble"], small["ensemble_stats"] = cfl_ensemble(
+            deck.time.cfl, {k: res[k] for k in METRICS}, member, METRICS
+        )
     (args.out / "solitary_piston.json").write_text(json.dumps(small, indent=2))
     print(json.dumps(small, indent=2))
     return 0

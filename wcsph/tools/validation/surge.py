@@ -7,6 +7,7 @@ relative error (Z_sim(T) - Z_exp) / Z_exp, its RMS and maximum, both as run
 and after the best-fit shift s of the simulated time axis (Z_sim(T - s)),
 which absorbs the finite gate-release time of the experiment.
 """
+
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -54,8 +55,14 @@ def score(T_sim, Z_sim, reference=MM_TABLE2, z_max=4.0, shifts=SHIFTS):
     for s in shifts:
         e = _errors(T_sim, Z_sim, T_exp, Z_exp, s)
         if np.all(np.isfinite(e)):
-            r = float(np.sqrt(np.mean(e ** 2)))
+            r = float(np.sqrt(np.mean(e**2)))
             if r < best[0]:
                 best = (r, float(s), e)
-    return SurgeScore(rms=float(np.sqrt(np.nanmean(e0 ** 2))), max=float(np.nanmax(np.abs(e0))), shift=best[1],
-                      rms_shifted=best[0], max_shifted=float(np.max(np.abs(best[2]))), points=int(len(T_exp)))
+    return SurgeScore(
+        rms=float(np.sqrt(np.nanmean(e0**2))),
+        max=float(np.nanmax(np.abs(e0))),
+        shift=best[1],
+        rms_shifted=best[0],
+        max_shifted=float(np.max(np.abs(best[2]))),
+        points=int(len(T_exp)),
+    )

@@ -25,6 +25,7 @@ station; NaN where they do not reach 2 h0 on both sides), the volume over 2 H0 /
 track also holds the RMS fluid velocity ahead of the wave (beyond 6/k, clear of the far wall) over c: the still
 water's own motion. Nothing is written but the JSON and, with --chart, the PNG.
 """
+
 import argparse
 import json
 import math
@@ -44,7 +45,7 @@ from wcsph.scene.build import build, still_water_level
 
 DECK = Path(__file__).resolve().parents[3] / "decks" / "solitary_flat.toml"
 OUT = Path(__file__).resolve().parents[3] / "docs" / "validation" / "travel"
-STATIONS = tuple(5.0 * i for i in range(1, 11))   # x / h0 at which the crest is reported
+STATIONS = tuple(5.0 * i for i in range(1, 11))  # x / h0 at which the crest is reported
 
 
 def rayleigh_k(H, h0):
@@ -88,9 +89,9 @@ def _sgn_fields(x, H, h0, x_c, g):
     u = c * eta / (h0 + eta)
     eta_x = -2.0 * k * np.tanh(k * (x - x_c)) * eta
     u_x = c * h0 * eta_x / (h0 + eta) ** 2
-    eta_xx = 2.0 * k * k * eta * (2.0 - 3.0 * eta / H)      # (sech^2)'' = 2 k^2 sech^2 (2 - 3 sech^2)
-    u_xx = c * h0 * (eta_xx / (h0 + eta) ** 2 - 2.0 * eta_x ** 2 / (h0 + eta) ** 3)
-    return eta, u, u_x, u_x ** 2 + (c - u) * u_xx
+    eta_xx = 2.0 * k * k * eta * (2.0 - 3.0 * eta / H)  # (sech^2)'' = 2 k^2 sech^2 (2 - 3 sech^2)
+    u_xx = c * h0 * (eta_xx / (h0 + eta) ** 2 - 2.0 * eta_x**2 / (h0 + eta) ** 3)
+    return eta, u, u_x, u_x**2 + (c - u) * u_xx
 
 
 def impose(scene, H, h0, bed, x_c, fill="rows"):
@@ -110,19 +111,21 @@ def impose(scene, H, h0, bed, x_c, fill="rows"):
         j = np.concatenate([np.arange(m) for m in n])
         dz = np.repeat(depth / n, n)
         new = dict(x=xc_, y=bed + (j + 0.5) * dz, kind=np.zeros(xc_.size, np.int8))
-        f = {name: np.concatenate([new.get(name, np.zeros(xc_.size, f[name].dtype)), f[name][~fluid]])
-             for name in FIELD_NAMES}
+        f = {
+            name: np.concatenate([new.get(name, np.zeros(xc_.size, f[name].dtype)), f[name][~fluid]])
+            for name in FIELD_NAMES
+        }
         f["id"] = np.arange(f["x"].size)
         fluid = f["kind"] == FLUID
         vol_fluid = np.concatenate([dz * d.dx, np.zeros((~fluid).sum())])
     else:
         stretch = np.where(fluid, 1.0 + H / np.cosh(rayleigh_k(H, h0) * (f["x"] - x_c)) ** 2 / h0, 1.0)
         f["y"] = np.where(fluid, bed + (f["y"] - bed) * stretch, f["y"])
-        vol_fluid = d.dx ** 2 * stretch
+        vol_fluid = d.dx**2 * stretch
     eta, u, u_x, A = _sgn_fields(f["x"], H, h0, x_c, d.g)
     z = f["y"] - bed
     zeta = h0 + eta
-    p = d.rho0 * d.g * (zeta - z) + d.rho0 * A * (zeta ** 2 - np.maximum(z, 0.0) ** 2) / 2.0
+    p = d.rho0 * d.g * (zeta - z) + d.rho0 * A * (zeta**2 - np.maximum(z, 0.0) ** 2) / 2.0
     rho = density_from_pressure(np.maximum(p, 0.0), d.rho0, d.B, d.gamma)
     f["y_ref"] = f["y"].copy()
     f["x_ref"] = f["x"].copy()
@@ -137,8 +140,9 @@ def impose(scene, H, h0, bed, x_c, fill="rows"):
 
 def _w1(q):
     """1D cubic spline of unit integral for q = |x| / hs (support 2 hs), times hs."""
-    return (2.0 / 3.0) * np.where(q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q ** 3,
-                                  np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0))
+    return (2.0 / 3.0) * np.where(
+        q < 1.0, 1.0 - 1.5 * q * q + 0.75 * q**3, np.where(q < 2.0, 0.25 * (2.0 - q) ** 3, 0.0)
+    )
 
 
 class Profile:
@@ -176,29 +180,39 @@ def _crest(x, e):
     return x[i], e[i]
 
 
-def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.02, stations=STATIONS, fill="rows",
-        length=None):
+def run(
+    deck_path=DECK,
+    height=0.2,
+    dx=None,
+    start="paddle",
+    sets=(),
+    sample=0.02,
+    stations=STATIONS,
+    fill="rows",
+    length=None,
+):
     sets = list(sets) + ([f"particles.dx={dx}"] if dx is not None else [])
     deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets, length)
     k = rayleigh_k(H, h0)
     scene = build(deck, Path(deck_path).parent)
     d = scene.derived
-    c_th = math.sqrt(d.g * (h0 + H))                        # the theory's celerity
+    c_th = math.sqrt(d.g * (h0 + H))  # the theory's celerity
     level = still_water_level(deck)
     bed = level - h0
     x_far = max(f.x[1] for f in deck.fluid)
     x_c0 = x_paddle + 4.0 / k if start == "initial" else None
-    lam = d.wavemaker.get("lam", 0.0)                       # the Goring crest starts lam behind the paddle
+    lam = d.wavemaker.get("lam", 0.0)  # the Goring crest starts lam behind the paddle
     x_start = x_c0 if start == "initial" else x_paddle - lam  # the theoretical crest at t = 0
     if start == "initial":
         impose(scene, H, h0, bed, x_c0, fill)
     # until the theoretical crest is 1 h0 past the last station (5 % slack for a slower wave); a paddle wave is
     # stopped first, with its crest 4/k short of the far wall (so its last station is 45 h0)
-    t_end = min((x_paddle + (stations[-1] + 1.0) * h0 - x_start) / c_th * 1.05,
-                (x_far - x_paddle - 4.0 / k + lam) / c_th)
+    t_end = min(
+        (x_paddle + (stations[-1] + 1.0) * h0 - x_start) / c_th * 1.05, (x_far - x_paddle - 4.0 / k + lam) / c_th
+    )
     prof = Profile(x_paddle - 0.5 * h0, x_far, max(0.1 * h0, 2.0 * d.dx))
     theory = prof.smooth(lambda xs: H / np.cosh(k * (xs - 0.5 * (prof.x[0] + prof.x[-1]))) ** 2)
-    H_seen = float(theory.max())                            # the theory's crest as the smoothing sees it
+    H_seen = float(theory.max())  # the theory's crest as the smoothing sees it
     solver = Solver(scene)
     x_min = x_paddle + (d.wavemaker.get("stroke", 0.0) if start == "paddle" else 0.0) + 2.0 * h0
     track, stop, wall0 = [], None, time.perf_counter()
@@ -207,11 +221,11 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
         if not track or solver.t >= track[-1][0] + sample - 1e-12:
             fl = s.kind == FLUID
             eta = prof.of(s.x[fl], s.m[fl] / s.rho[fl]) - h0
-            eta[prof.x < s.x[fl].min() + 2 * prof.hs] = np.nan   # the end wall or paddle: the kernel cut by it
+            eta[prof.x < s.x[fl].min() + 2 * prof.hs] = np.nan  # the end wall or paddle: the kernel cut by it
             x_th = x_c0 + c_th * solver.t if start == "initial" else x_paddle + c_th * solver.t - d.wavemaker["lam"]
             look = (prof.x > x_th - 0.2 * (x_th - x_paddle) - 3.0 / k) & (prof.x < x_th + 3.0 / k)
             xc, hc = _crest(prof.x, np.where(look, np.nan_to_num(eta, nan=-1.0), -1.0))
-            top = (np.abs(prof.x - xc) <= 2.0 / k) & (eta >= 0.5 * hc)     # the crest's upper half: its centroid
+            top = (np.abs(prof.x - xc) <= 2.0 / k) & (eta >= 0.5 * hc)  # the crest's upper half: its centroid
             xm = float(np.sum(prof.x[top] * eta[top]) / np.sum(eta[top])) if top.any() else xc
             under = np.abs(prof.x - xc) <= 4.0 / k
             behind = (prof.x >= max(xc - 14.0 / k, x_min)) & (prof.x <= xc - 6.0 / k)
@@ -229,7 +243,7 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
             break
     wall = time.perf_counter() - wall0
     tr = np.array(track)
-    tr = tr[tr[:, 2] > 0.3 * H]                                 # a wave has formed (the paddle's first moments)
+    tr = tr[tr[:, 2] > 0.3 * H]  # a wave has formed (the paddle's first moments)
     origin = x_c0 if start == "initial" else x_paddle
     rows = []
     for xs in stations:
@@ -244,18 +258,47 @@ def run(deck_path=DECK, height=0.2, dx=None, start="paddle", sets=(), sample=0.0
         near = np.abs(tr[:, 5] - x_s) <= 2.5 * h0
         both = near.any() and tr[near, 5].min() < x_s - 2.0 * h0 and tr[near, 5].max() > x_s + 2.0 * h0
         cel = float(np.polyfit(tr[near, 0], tr[near, 5], 1)[0]) if both else math.nan
-        rows.append(dict(x_over_h0=xs, travelled_over_h0=(x_s - origin) / h0, t=float(at[0]),
-                         crest=float(at[2] / H_seen), celerity=cel / c_th,
-                         celerity_own=cel / math.sqrt(d.g * (h0 + at[2])), volume=float(at[3] * k / (2.0 * H)),
-                         shelf_over_h0=float(at[4] / h0)))
-    return dict(deck=str(Path(deck_path).name), start=start, fill=fill if start == "initial" else None,
-                height=H / h0, h0=h0, dx=d.dx, h0_over_dx=h0 / d.dx, length_over_h0=(x_far - x_paddle) / h0,
-                sets=[s for s in sets if not s.startswith("particles.dx=")], k=k, celerity_theory=c_th,
-                crest_theory_smoothed=H_seen / H, smoothing_hs=prof.hs, n_particles=int(solver.state.n),
-                steps=int(solver.step_no), t_end=float(solver.t), wall_s=wall, stopped=stop, stations=rows,
-                track=dict(t=tr[:, 0].tolist(), x=tr[:, 1].tolist(), crest=(tr[:, 2] / H_seen).tolist(),
-                           volume=(tr[:, 3] * k / (2 * H)).tolist(), shelf=(tr[:, 4] / h0).tolist(),
-                           noise_ahead=(tr[:, 6] / c_th).tolist()))
+        rows.append(
+            dict(
+                x_over_h0=xs,
+                travelled_over_h0=(x_s - origin) / h0,
+                t=float(at[0]),
+                crest=float(at[2] / H_seen),
+                celerity=cel / c_th,
+                celerity_own=cel / math.sqrt(d.g * (h0 + at[2])),
+                volume=float(at[3] * k / (2.0 * H)),
+                shelf_over_h0=float(at[4] / h0),
+            )
+        )
+    return dict(
+        deck=str(Path(deck_path).name),
+        start=start,
+        fill=fill if start == "initial" else None,
+        height=H / h0,
+        h0=h0,
+        dx=d.dx,
+        h0_over_dx=h0 / d.dx,
+        length_over_h0=(x_far - x_paddle) / h0,
+        sets=[s for s in sets if not s.startswith("particles.dx=")],
+        k=k,
+        celerity_theory=c_th,
+        crest_theory_smoothed=H_seen / H,
+        smoothing_hs=prof.hs,
+        n_particles=int(solver.state.n),
+        steps=int(solver.step_no),
+        t_end=float(solver.t),
+        wall_s=wall,
+        stopped=stop,
+        stations=rows,
+        track=dict(
+            t=tr[:, 0].tolist(),
+            x=tr[:, 1].tolist(),
+            crest=(tr[:, 2] / H_seen).tolist(),
+            volume=(tr[:, 3] * k / (2 * H)).tolist(),
+            shelf=(tr[:, 4] / h0).tolist(),
+            noise_ahead=(tr[:, 6] / c_th).tolist(),
+        ),
+    )
 
 
 #: the flat-bed goals (issue 22): crest within 2 % of H0 and celerity within 1 % of sqrt(g (h0 + H0)) at every
@@ -269,22 +312,34 @@ def goals(res):
     crest = max((abs(s["crest"] - 1.0) for s in st), default=math.nan)
     cel = max((abs(s["celerity"] - 1.0) for s in st if s["celerity"] == s["celerity"]), default=math.nan)
     shelf = max((s["shelf_over_h0"] for s in st if s["shelf_over_h0"] == s["shelf_over_h0"]), default=math.nan)
-    return dict(worst_crest=crest, worst_celerity=cel, highest_shelf=shelf, crest_met=crest <= GOALS["crest"],
-                celerity_met=cel <= GOALS["celerity"], shelf_met=shelf <= GOALS["shelf"])
+    return dict(
+        worst_crest=crest,
+        worst_celerity=cel,
+        highest_shelf=shelf,
+        crest_met=crest <= GOALS["crest"],
+        celerity_met=cel <= GOALS["celerity"],
+        shelf_met=shelf <= GOALS["shelf"],
+    )
 
 
 def summary(res):
-    lines = [f"{res['start']} H0/h0 = {res['height']:g}, h0/dx = {res['h0_over_dx']:.0f}, {' '.join(res['sets'])}: "
-             f"{res['n_particles']} particles, {res['steps']} steps, {res['wall_s']:.0f} s"
-             + (f"; STOPPED: {res['stopped']}" if res["stopped"] else "")]
+    lines = [
+        f"{res['start']} H0/h0 = {res['height']:g}, h0/dx = {res['h0_over_dx']:.0f}, {' '.join(res['sets'])}: "
+        f"{res['n_particles']} particles, {res['steps']} steps, {res['wall_s']:.0f} s"
+        + (f"; STOPPED: {res['stopped']}" if res["stopped"] else "")
+    ]
     lines.append("   x/h0  travelled  crest/H0  c/c_th  c/c(own H)  volume  shelf/h0")
     for r in res["stations"]:
-        lines.append(f"  {r['x_over_h0']:5.0f}  {r['travelled_over_h0']:9.1f}  {r['crest']:8.4f}  {r['celerity']:6.4f}"
-                     f"  {r['celerity_own']:10.4f}  {r['volume']:6.3f}  {r['shelf_over_h0']:8.4f}")
+        lines.append(
+            f"  {r['x_over_h0']:5.0f}  {r['travelled_over_h0']:9.1f}  {r['crest']:8.4f}  {r['celerity']:6.4f}"
+            f"  {r['celerity_own']:10.4f}  {r['volume']:6.3f}  {r['shelf_over_h0']:8.4f}"
+        )
     g = res.get("goals") or goals(res)
-    lines.append(f"  goals: crest {100 * g['worst_crest']:.1f} % (2 %: {'met' if g['crest_met'] else 'NOT met'}), "
-                 f"celerity {100 * g['worst_celerity']:.1f} % (1 %: {'met' if g['celerity_met'] else 'NOT met'}), "
-                 f"shelf {g['highest_shelf']:.4f} h0 (0.005: {'met' if g['shelf_met'] else 'NOT met'})")
+    lines.append(
+        f"  goals: crest {100 * g['worst_crest']:.1f} % (2 %: {'met' if g['crest_met'] else 'NOT met'}), "
+        f"celerity {100 * g['worst_celerity']:.1f} % (1 %: {'met' if g['celerity_met'] else 'NOT met'}), "
+        f"shelf {g['highest_shelf']:.4f} h0 (0.005: {'met' if g['shelf_met'] else 'NOT met'})"
+    )
     return "\n".join(lines)
 
 
@@ -297,20 +352,30 @@ def main(argv=None):
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--sample", type=float, default=0.02, help="sampling interval [s]")
     ap.add_argument("--fill", choices=("rows", "stretch"), default="rows", help="how --start initial fills the wave")
-    ap.add_argument("--length", type=float, default=None, help="the flume's length in h0 (default: the deck's; "
-                    "the far wall reflects the wave's front into its last 10 h0)")
+    ap.add_argument(
+        "--length",
+        type=float,
+        default=None,
+        help="the flume's length in h0 (default: the deck's; "
+        "the far wall reflects the wave's front into its last 10 h0)",
+    )
     ap.add_argument("--tag", default=None, help="the JSON's name (default from the options)")
     ap.add_argument("--out", default=str(OUT))
-    ap.add_argument("--chart", action="store_true", help="only chart and tabulate the JSON already in --out "
-                    "(docs/waves.md's tables)")
+    ap.add_argument(
+        "--chart",
+        action="store_true",
+        help="only chart and tabulate the JSON already in --out (docs/waves.md's tables)",
+    )
     args = ap.parse_args(argv)
     if args.chart:
         from wcsph.tools.validation.travel_report import charts, render
+
         print(*charts(args.out), render(args.out))
         return
     try:
-        res = run(args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill,
-                  length=args.length)
+        res = run(
+            args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill, length=args.length
+        )
     except DeckError as e:
         sys.exit(f"deck error: {e}")
     res["goals"] = goals(res)

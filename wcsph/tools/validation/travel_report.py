@@ -6,6 +6,7 @@ between its ``<!-- travel:NAME -->`` and ``<!-- /travel:NAME -->`` markers, and 
 (``docs/validation/solitary_shoaling_*.json``) between ``<!-- shoaling -->`` and ``<!-- /shoaling -->``, so
 the page quotes the data.
 """
+
 import json
 import re
 from pathlib import Path
@@ -29,6 +30,7 @@ def _x(r, s):
 
 def chart(out_dir, path=None, only=None):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -39,11 +41,20 @@ def chart(out_dir, path=None, only=None):
         for name, r in results:
             if r["height"] != hh or not r["stations"]:
                 continue
-            ax.plot([_x(r, s) for s in r["stations"]], [s["crest"] for s in r["stations"]],
-                    "o-" if r["start"] == "initial" else "s--", ms=3, lw=1, label=name)
+            ax.plot(
+                [_x(r, s) for s in r["stations"]],
+                [s["crest"] for s in r["stations"]],
+                "o-" if r["start"] == "initial" else "s--",
+                ms=3,
+                lw=1,
+                label=name,
+            )
         ax.axhspan(0.98, 1.02, color="0.9", zorder=0)
-        ax.set(xlabel="distance travelled / h0 (paddle runs: from the paddle)", ylabel="crest / H0",
-               title=f"Solitary wave H0/h0 = {hh:g} over a flat bed")
+        ax.set(
+            xlabel="distance travelled / h0 (paddle runs: from the paddle)",
+            ylabel="crest / H0",
+            title=f"Solitary wave H0/h0 = {hh:g} over a flat bed",
+        )
         ax.legend(fontsize=6, ncol=3)
     fig.tight_layout()
     path = Path(path) if path else Path(out_dir) / "crest_against_distance.png"
@@ -57,11 +68,16 @@ def charts(out_dir):
     beside the shipped physics (opt_*, init_H0.2_d10), the cures in a flume 70 h0 long (cure_*), and every run's
     worst crest error against its cost."""
     out = Path(out_dir)
-    return [chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
-            chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10"),
-            chart(out, out / "crest_cures.png",
-                  lambda n: n.startswith("cure_") or n in ("init_H0.2_d10", "opt_kgc_xsph0_H0.2_d10")),
-            pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_"))]
+    return [
+        chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
+        chart(out, out / "crest_options.png", lambda n: n.startswith("opt_") or n == "init_H0.2_d10"),
+        chart(
+            out,
+            out / "crest_cures.png",
+            lambda n: n.startswith("cure_") or n in ("init_H0.2_d10", "opt_kgc_xsph0_H0.2_d10"),
+        ),
+        pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_")),
+    ]
 
 
 def _at(r, d, key):
@@ -84,6 +100,7 @@ def pareto(out_dir, path=None, only=None):
     """Each run's worst crest error to 50 h0 against its work (particle-steps): the flat bed's error-cost chart
     (work rather than wall time: the runs shared the machine with others, unevenly)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -96,8 +113,12 @@ def pareto(out_dir, path=None, only=None):
         ax.plot(work, e, "o" if r["start"] == "initial" else "s", ms=5)
         ax.annotate(name, (work, e), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.axhline(0.02, color="0.5", lw=0.8, ls="--")
-    ax.set(xscale="log", xlabel="work [M particle-steps]", ylabel="worst |crest / H0 - 1| to 50 h0",
-           title="Solitary wave over a flat bed: crest error against cost (goal 2 %, dashed)")
+    ax.set(
+        xscale="log",
+        xlabel="work [M particle-steps]",
+        ylabel="worst |crest / H0 - 1| to 50 h0",
+        title="Solitary wave over a flat bed: crest error against cost (goal 2 %, dashed)",
+    )
     fig.tight_layout()
     path = Path(path) if path else Path(out_dir) / "crest_pareto.png"
     fig.savefig(path, dpi=110)
@@ -106,38 +127,51 @@ def pareto(out_dir, path=None, only=None):
 
 
 def table(results, distances=(10, 20, 30, 40, 50)):
-    head = ("| run | start | H0/h0 | h0/dx | options | " + " | ".join(f"crest at {d} h0" for d in distances)
-            + " | worst crest error to 50 h0 | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |")
+    head = (
+        "| run | start | H0/h0 | h0/dx | options | "
+        + " | ".join(f"crest at {d} h0" for d in distances)
+        + " | worst crest error to 50 h0 | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |"
+    )
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for name, r in results:
         cel = sorted(s["celerity"] for s in r["stations"] if s["celerity"] == s["celerity"])
-        rows.append(f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
-                    f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
-                    + " | ".join(_f(_at(r, d, "crest")) for d in distances)
-                    + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | "
-                    f"{_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
-                    f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
-                    + (" (stopped)" if r.get("stopped") else "") + " |")
+        rows.append(
+            f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
+            f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
+            + " | ".join(_f(_at(r, d, "crest")) for d in distances)
+            + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | "
+            f"{_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
+            f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
+            + (" (stopped)" if r.get("stopped") else "")
+            + " |"
+        )
     return "\n".join(rows)
 
 
 def shoaling_table(paths):
     """Per gauge of each shoaling run (``wcsph.tools.validation.shoaling`` JSON): still depth, the SGN crest, both
     gauge readings against it and the kernel gauge's arrival lag."""
-    rows = ["| run | physics | gauge | still depth / h0 | SGN crest / h0 | kernel crest vs SGN | mass crest vs SGN "
-            "| arrival lag (kernel) [t sqrt(g/h0)] |", "|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| run | physics | gauge | still depth / h0 | SGN crest / h0 | kernel crest vs SGN | mass crest vs SGN "
+        "| arrival lag (kernel) [t sqrt(g/h0)] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for p in paths:
         r = json.loads(Path(p).read_text())
         ph = r.get("physics", {})
-        opts = (f"{ph.get('kernel')} h = {ph.get('h_over_dx')} dx, "
-                f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
-                f"{ph.get('viscosity')}, fill {ph.get('fill')}")
+        opts = (
+            f"{ph.get('kernel')} h = {ph.get('h_over_dx')} dx, "
+            f"gradient {'kgc' if ph.get('gradient_correction') == 'kgc' else 'plain'}, XSPH {ph.get('xsph')}, "
+            f"{ph.get('viscosity')}, fill {ph.get('fill')}"
+        )
         for g in r["gauges"]:
             k, m = g.get("kernel", {}), g.get("mass", {})
-            rows.append(f"| {Path(p).stem.replace('solitary_shoaling_', '')} (h0/{r['h0_over_dx']:.0f}) | {opts} | "
-                        f"{g['gauge']} | {g['depth_over_h0']:.3f} | {g['crest_sgn_over_h0']:.3f} | "
-                        f"{_f(k.get('crest_vs_sgn'), '{:+.1%}')} | {_f(m.get('crest_vs_sgn'), '{:+.1%}')} | "
-                        f"{_f(k.get('arrival_lag'), '{:+.2f}')} |")
+            rows.append(
+                f"| {Path(p).stem.replace('solitary_shoaling_', '')} (h0/{r['h0_over_dx']:.0f}) | {opts} | "
+                f"{g['gauge']} | {g['depth_over_h0']:.3f} | {g['crest_sgn_over_h0']:.3f} | "
+                f"{_f(k.get('crest_vs_sgn'), '{:+.1%}')} | {_f(m.get('crest_vs_sgn'), '{:+.1%}')} | "
+                f"{_f(k.get('arrival_lag'), '{:+.2f}')} |"
+            )
     return "\n".join(rows).replace("%", " %")
 
 
@@ -157,7 +191,11 @@ def render(out_dir, page=WAVES_MD):
 
     new = re.sub(r"<!-- travel:([\w.-]+) -->.*?<!-- /travel:\1 -->", fill, text, flags=re.S)
     shoal = sorted((page.parent / "validation").glob("solitary_shoaling_*.json"))
-    new = re.sub(r"<!-- shoaling -->.*?<!-- /shoaling -->",
-                 lambda m: f"<!-- shoaling -->\n{shoaling_table(shoal)}\n<!-- /shoaling -->", new, flags=re.S)
+    new = re.sub(
+        r"<!-- shoaling -->.*?<!-- /shoaling -->",
+        lambda m: f"<!-- shoaling -->\n{shoaling_table(shoal)}\n<!-- /shoaling -->",
+        new,
+        flags=re.S,
+    )
     page.write_text(new)
     return page

@@ -10,6 +10,7 @@ sorted in T (digitised points come unsorted).  Then, for both:
 
 Goals: |impact time - data's| <= impact_goal, |plateau / data's - 1| <= plateau_goal.
 """
+
 import numpy as np
 
 from wcsph.tools.reference import read_csv
@@ -60,11 +61,22 @@ def score_signal(t, p, ref, rho0, g):
     t_exp, plat_exp, peak_exp = measures(Te, Pe, ref)
     dt = t_run - t_exp
     plat_err = plat_run / plat_exp - 1.0
-    return dict(impact_T=t_run, impact_T_data=t_exp, impact_error=dt, impact_goal=ref.impact_goal,
-                impact_met="yes" if abs(dt) <= ref.impact_goal else "no",
-                plateau=plat_run, plateau_data=plat_exp, plateau_error=plat_err, plateau_goal=ref.plateau_goal,
-                plateau_met="yes" if abs(plat_err) <= ref.plateau_goal else "no",
-                peak=peak_run, peak_data=peak_exp, peak_ratio=peak_run / peak_exp, samples=int(len(t)))
+    return dict(
+        impact_T=t_run,
+        impact_T_data=t_exp,
+        impact_error=dt,
+        impact_goal=ref.impact_goal,
+        impact_met="yes" if abs(dt) <= ref.impact_goal else "no",
+        plateau=plat_run,
+        plateau_data=plat_exp,
+        plateau_error=plat_err,
+        plateau_goal=ref.plateau_goal,
+        plateau_met="yes" if abs(plat_err) <= ref.plateau_goal else "no",
+        peak=peak_run,
+        peak_data=peak_exp,
+        peak_ratio=peak_run / peak_exp,
+        samples=int(len(t)),
+    )
 
 
 def score(run_dir, deck, ref):
