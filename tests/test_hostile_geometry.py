@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from tests.cli_call import wcsph
 from tests.conftest import DECKS
 from tests.test_scene_checks import _clean
-from wcsph.deck.load import read_toml, validate
+from wcsph.deck.load import load_deck, read_toml, validate
 from wcsph.errors import DeckError
 from wcsph.scene.build import build
 
@@ -425,3 +425,31 @@ def test_moved_geometry_builds_clean_or_names_a_key(data):
     s, d = solver.state, scene.derived
     lo, hi = (r * d.rho0 for r in scene.deck.checks.rho_band)
     assert first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, *d.domain, lo, hi)[0] == 0
+
+
+ACUTE = (
+    'boundaries.walls=[{kind="tank", x=[0.0, 0.228], y=[0.0, 0.171]}, {kind="polyline", points=[[0.25, 0.0], '
+    "[0.37402470840366614, 0.015584341673153462], [0.24904191526845532, 0.01765832820182195]]}]"
+)
+
+
+def test_a_sharp_corners_wall_layers_stay_inside_the_default_domain():
+    """Found by the geometry mutations above: a polyline folding back at an acute angle pushes its wall layers
+    past the default domain's pad around the wall lines; the default domain grows to hold them, and the first
+    steps then find nothing out of the domain, while a deck's own domain that cuts a wall particle off is refused."""
+    from wcsph.driver.checks import first_bad
+    from wcsph.engine.solver import Solver
+
+    sets = ["particles.dx=0.0057", "output.enabled=false", ACUTE]
+    scene = build(load_deck(DECKS / "dam_break_martin_moyce.toml", sets))
+    s, d = scene.state, scene.derived
+    x0, x1, y0, y1 = d.domain
+    assert s.x.min() >= x0 and s.x.max() <= x1 and s.y.min() >= y0 and s.y.max() <= y1
+    solver = Solver(scene)
+    for _ in range(2):
+        solver.step()
+    s = solver.state
+    assert first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, *d.domain, 0.8 * d.rho0, 1.25 * d.rho0)[0] == 0
+    cut = [*sets, "domain={x = [-0.05, 0.416], y = [-0.05, 0.26]}"]
+    with pytest.raises(DeckError, match="must contain every particle: a wall particle"):
+        build(load_deck(DECKS / "dam_break_martin_moyce.toml", cut))

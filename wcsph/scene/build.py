@@ -212,6 +212,31 @@ def _domain(deck, h):
     return [x0 - pad, x1 + pad, y0 - pad, top + max(0.5 * (top - y0), 4 * h)]
 
 
+def _contain(deck, d, x, y, kind):
+    """Every particle inside the domain: the default box (padded around the wall lines) grows to hold the layers a
+    sharp corner pushes out farther; a deck's own ``domain`` that cuts a particle off is an error."""
+    x0, x1, y0, y1 = d.domain
+    out = (x < x0) | (x > x1) | (y < y0) | (y > y1)
+    if not out.any():
+        return
+    if deck.domain is None:
+        pad = 4.0 * d.h
+        d.domain = [min(x0, x.min() - pad), max(x1, x.max() + pad), min(y0, y.min() - pad), max(y1, y.max() + pad)]
+        return
+    i = int(np.argmax(out))
+    what = "fluid" if kind[i] == FLUID else "wall"
+    raise DeckError(
+        [
+            (
+                "domain",
+                d.domain,
+                f"must contain every particle: a {what} particle at ({x[i]:.4g}, "
+                f"{y[i]:.4g}) m lies outside (a wall's layers reach past its line, farthest at sharp corners)",
+            )
+        ]
+    )
+
+
 def _available_memory():
     try:
         return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
@@ -408,6 +433,7 @@ def build(deck: Deck, deck_dir=".") -> Scene:
     check_particles(regions, placed, dx)
     x, y, rho, vol = (np.concatenate(a) for a in (xs, ys, rhos, vols))
     kind = np.concatenate(kinds)
+    _contain(deck, d, x, y, kind)
     n = x.shape[0]
     state = State(x=x, y=y, u=np.zeros(n), v=np.zeros(n), rho=rho, m=rho * vol, kind=kind, id=np.arange(n))
     d.n_fluid = int(np.count_nonzero(kind == FLUID))
