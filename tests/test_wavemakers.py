@@ -108,7 +108,7 @@ def test_paddle_whose_foot_leaves_the_bed_is_refused():
 
 
 def test_a_checkpoint_with_the_motion_files_relative_path_still_resumes():
-    from wcsph.driver.simulation import _differences
+    from wcsph.driver.resume_check import differences as _differences
 
     old = {"wavemaker": {"path": "motion.csv"}, "derived": {"wavemaker": {"file": "decks/motion.csv"}}}
     now = {

@@ -25,13 +25,12 @@ import zipfile
 from pathlib import Path
 from types import SimpleNamespace
 
-import tomli_w
-
-from wcsph.driver.checks import QUANTITY, first_bad
+from wcsph.driver.checks import QUANTITY, band_advice, band_detail, first_bad, sound_advice
 from wcsph.driver.gauges import make_gauges
 from wcsph.driver.health import LEAK, Health
 from wcsph.driver.outflow import NAME as REMOVED
 from wcsph.driver.outflow import Outflow, out_of_band
+from wcsph.driver.resume_check import differences, resolved_text
 from wcsph.driver.warmup import warm_up
 from wcsph.engine import _jit
 from wcsph.engine.kinds import FLUID
@@ -45,44 +44,6 @@ from wcsph.scene.build import resolved, wall_lines
 
 #: files a run writes (anything else in the folder belongs to the user)
 OWN_FILES = ("resolved.toml", "particles.pvd", "run.json", checkpoint.NAME, REMOVED)
-#: deck keys a resumed run may change
-RESUMABLE = {("time", "t_end"), ("time", "max_steps"), ("derived", "steps_estimate")}
-#: where resolved.toml holds a wavemaker's motion file (absolute since 2026-12-18)
-MOTION_FILE = {("wavemaker", "path"), ("derived", "wavemaker", "file")}
-
-
-def resolved_text(scene):
-    return tomli_w.dumps(resolved(scene.deck, scene.derived))
-
-
-_NO_DEFAULT = object()
-
-
-def _default(deck, path):
-    """The schema's default for the deck key at ``path``, or _NO_DEFAULT (required, in a list, or derived)."""
-    from pydantic import BaseModel
-
-    obj = deck
-    for key in path[:-1]:
-        obj = getattr(obj, key, None)
-    field = type(obj).model_fields.get(path[-1]) if isinstance(obj, BaseModel) else None
-    return _NO_DEFAULT if field is None or field.is_required() else field.get_default(call_default_factory=True)
-
-
-def _differences(a, b, path=(), deck=None):
-    """(key, checkpointed, now) of each resolved-deck value that differs.  A key the checkpoint lacks (a
-    later version added it) is no difference when it holds its default, which is how the older run behaved."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        for k in sorted(set(a) | set(b)):
-            yield from _differences(a.get(k), b.get(k), path + (k,), deck)
-    elif a is None and deck is not None and b == _default(deck, path):
-        return
-    elif (
-        path in MOTION_FILE and isinstance(a, str) and not Path(a).is_absolute() and Path(a).name == Path(b or "").name
-    ):
-        return  # a checkpoint from before 2026-12-18 kept the motion file's path as given, relative to where it ran
-    elif a != b and path[-2:] not in RESUMABLE and path not in RESUMABLE:
-        yield ".".join(map(str, path)), a, b
 
 
 class Run:
@@ -187,7 +148,7 @@ class Run:
                     f"truncated ({type(e).__name__}: {e}); the run cannot continue from it",
                 )
             ) from None
-        diffs = list(_differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
+        diffs = list(differences(meta["resolved"], resolved(self.deck, self.d), deck=self.deck))
         if diffs:
             raise DeckError(
                 [
@@ -311,11 +272,11 @@ class Run:
                     s = solver.state
                     code, i, value = first_bad(s.x, s.y, s.u, s.v, s.rho, s.kind, xmin, xmax, ymin, ymax, lo, hi)
                 if code:
-                    detail = _band_detail(code, lo, hi, d.domain)
+                    detail = band_detail(code, lo, hi, d.domain)
                     if code == 5 and s.kind[i] == FLUID:
                         detail += '; checks.out_of_domain = "remove" would take such fluid out and go on'
                     if code == 4:
-                        detail += _band_advice(s, d, deck)
+                        detail += band_advice(s, d, deck)
                     if code == 5 and s.kind[i] == FLUID and self.health.through(s.x[i], s.y[i]):
                         detail += (
                             f"; it went through a wall first ({max(self.health.leaked, default=0)} fluid "
@@ -334,7 +295,7 @@ class Run:
                     sick = self.health.sample(solver)
                     if sick:
                         raise InstabilityError(
-                            solver.step_no, solver.t, *sick[:3], sick[3] + _sound_advice(solver.state, d, deck)
+                            solver.step_no, solver.t, *sick[:3], sick[3] + sound_advice(solver.state, d, deck)
                         )
                     self._frame(solver)
                     while self.next_frame <= solver.t + 1e-12:
@@ -409,47 +370,6 @@ class Run:
             f"compile {self.compile_s:.1f} s); dt limited by: {limits}; {self.frames} frames in {self.out}"
         )
         return info
-
-
-#: a Mach number speed / c0 above this (density varying by its square, 9 %) names c0 as a failure's cause
-MACH_TOO_HIGH = 0.3
-
-
-def _sound_advice(s, d, deck):
-    """Where c0 is under 10 sqrt(g H) (the set-up's warning) or the fluid moves faster than MACH_TOO_HIGH c0, the
-    sound speed is too low for the flow: say so ("" if not; a dam break's front at 2 sqrt(g H) is Mach 0.2 on the
-    shipped coef = 10)."""
-    import math
-
-    import numpy as np
-
-    fl = s.kind == FLUID
-    speed = float(np.sqrt(np.max(s.u[fl] ** 2 + s.v[fl] ** 2))) if fl.any() else 0.0
-    static = 10.0 * math.sqrt(abs(d.gy) * d.h_ref)
-    if speed > MACH_TOO_HIGH * d.c0:
-        why = f"the fluid moves at up to {speed:.4g} m/s, Mach {speed / d.c0:.2g} (over {MACH_TOO_HIGH:g})"
-    elif d.c0 < static * (1 - 1e-9):
-        why = f"c0 is under 10 sqrt(g H) = {static:.4g} m/s"
-    else:
-        return ""
-    return (
-        f"; {why}: c0 = {d.c0:.4g} m/s is too low for this flow, raise physics.eos.coef (now "
-        f"{deck.physics.eos.coef:g}) or physics.eos.v_max (now {d.v_max:.4g} m/s)"
-    )
-
-
-def _band_advice(s, d, deck):
-    """What to change when a fluid density leaves the band: a sound speed too low for the flow (removing the
-    particles would hide that), else removal is an option."""
-    return _sound_advice(s, d, deck) or '; checks.out_of_band = "remove" would take such fluid out and go on'
-
-
-def _band_detail(code, lo, hi, domain):
-    if code == 4:
-        return f"allowed [{lo:g}, {hi:g}] kg/m^3"
-    if code == 5:
-        return f"domain x {domain[0]:.4g}..{domain[1]:.4g}, y {domain[2]:.4g}..{domain[3]:.4g} m"
-    return ""
 
 
 def run(scene, out_dir, reporter, resume=False):
