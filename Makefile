@@ -9,7 +9,7 @@ PYTHON ?= python3
 ## PySPH 1.0b2, the Pareto chart's competitor, in its own environment (defined here, before any target names it)
 PYSPH_VENV ?= .pysph-venv
 
-.PHONY: venv run test test-fast test-validation docs docs-serve lint \
+.PHONY: bench-pairs venv run test test-fast test-validation docs docs-serve lint \
         bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper \
         validate-waves pareto stability schema clean
 
@@ -78,6 +78,11 @@ bench-viscosity: $(STAMP)
 ## against none (20k particles, one process)
 bench-diffusion: $(STAMP)
 	$(PY) -m wcsph.tools.bench --diffusion --out docs/performance
+
+## each pair once (symmetric) against each pair twice (gather), the probe's physics on one thread (writes
+## docs/performance/pairs.json)
+bench-pairs: $(STAMP)
+	NUMBA_NUM_THREADS=1 $(PY) -m wcsph.tools.probe_pairs --out docs/performance
 
 ## memory and file growth over 1e5 steps (a few minutes)
 bench-long: $(STAMP)

@@ -114,6 +114,29 @@ def _head_to_head():
     return out
 
 
+def _pairs(d):
+    """Each pair once against each pair twice (``make bench-pairs``): the lever the core does not use yet."""
+    if not d:
+        return []
+    out = [
+        "## Each pair once (`make bench-pairs`)",
+        "",
+        "The probe's pair physics as a serial gather loop (each pair evaluated from both ends, as the core does) and "
+        "as a serial symmetric loop (each pair once, its terms added to both particles), one thread, in one "
+        "process, alternating; both give the same rates. The symmetric loop writes to both particles of a pair, so "
+        "on more than one thread it needs a colouring of the cells or per-thread buffers, which the core does not "
+        "have yet.",
+        "",
+        "| case | particles | gather [ms] | symmetric [ms] | symmetric speed-up |",
+        "|---|---|---|---|---|",
+    ]
+    for name, r in d.items():
+        out.append(
+            f"| {name} | {r['n']:,} | {r['gather_ms']:.2f} | {r['symmetric_ms']:.2f} | {r['symmetric_speedup']:.2f} |"
+        )
+    return out + [""]
+
+
 def render():
     b = _j(DATA / "bench.json")
     out = [
@@ -161,6 +184,7 @@ def render():
         "hits every model alike; the ratio of median block times is reported.",
         "",
     ]
+    out += _pairs(_j(DATA / "pairs.json"))
     out += _costs(_j(DATA / "viscosity.json"), "Viscosity models at 20k particles", "make bench-viscosity")
     out += _costs(
         _j(DATA / "diffusion.json"),
