@@ -103,6 +103,7 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary_cures.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_beach.toml
 	$(PY) -m wcsph.tools.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.tools.stability decks/sweeps/stability_dam_break.toml
@@ -161,6 +162,7 @@ pareto: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_issa.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_flap.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary.toml
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_solitary_cures.toml
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_beach.toml
 	$(PY) -m wcsph.tools.docsgen --readme
 

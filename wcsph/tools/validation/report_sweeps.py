@@ -83,6 +83,7 @@ def _pareto_section():
         ("pareto_issa", "case 2, the square column"),
         ("pareto_flap", "case 3, the flap wavemaker"),
         ("pareto_solitary", "case 4, the solitary wave"),
+        ("pareto_solitary_cures", "case 4 with the cures of issue 22 (waves that travel)"),
         ("pareto_beach", "cases 5-7, the breaking solitary wave"),
     ):
         res = _load(f"{name}.json")
