@@ -45,6 +45,7 @@ class Solver:
         self.state = scene.state
         self.d = d
         self.terms, self.prm = t, p = scene.terms, scene.params
+        self.eos_step = (t.clamp, p.rho0, p.B, p.gamma, p.c0)  # what every integrator step passes its EOS
         self.rates = rates_for(t)
         self.h, self.kernel, self.period, self.xmin = p.h, p.kernel, p.period, p.xmin
         self.criterion = CRITERIA[t.criterion]
@@ -144,7 +145,7 @@ class Solver:
 
     def _advance(self, half_dt):
         """Every field from level n by half_dt times its current rate, then the EOS."""
-        s, p = self.state, self.prm
+        s = self.state
         advance(
             s.x0,
             s.y0,
@@ -158,11 +159,7 @@ class Solver:
             s.drho,
             half_dt,
             s.kind,
-            self.terms.clamp,
-            p.rho0,
-            p.B,
-            p.gamma,
-            p.c0,
+            *self.eos_step,
             s.x,
             s.y,
             s.u,
@@ -174,7 +171,7 @@ class Solver:
         )
 
     def _finish(self):
-        s, p = self.state, self.prm
+        s = self.state
         finish(
             s.x0,
             s.y0,
@@ -182,11 +179,7 @@ class Solver:
             s.v0,
             s.rho_n,
             s.kind,
-            self.terms.clamp,
-            p.rho0,
-            p.B,
-            p.gamma,
-            p.c0,
+            *self.eos_step,
             s.x,
             s.y,
             s.u,
@@ -362,11 +355,7 @@ class Solver:
                 dt,
                 self.step_no % p.verlet_every == 0,
                 s.kind,
-                self.terms.clamp,
-                p.rho0,
-                p.B,
-                p.gamma,
-                p.c0,
+                *self.eos_step,
                 s.p,
                 s.c,
                 s.pr2,
