@@ -11,7 +11,7 @@ PYSPH_VENV ?= .pysph-venv
 
 .PHONY: bench-pairs venv run test test-fast test-validation docs docs-serve lint \
         bench bench-long bench-viscosity bench-diffusion bench-pysph validate validate-beach validate-beach-paper \
-        validate-waves pareto stability schema clean
+        validate-waves validate-loads pareto stability schema clean
 
 ## the core install: what `wcsph run` needs (pyproject's [project] dependencies)
 $(CORE): pyproject.toml
@@ -108,8 +108,16 @@ validate: $(STAMP) $(PYSPH_VENV)/.installed
 	$(PY) -m wcsph.tools.pareto.headtohead --pysph-python $(PYSPH_VENV)/bin/python
 	$(PY) -m wcsph.tools.stability decks/sweeps/stability_dam_break.toml
 	$(MAKE) validate-waves
+	$(MAKE) validate-loads
 	$(PY) -m wcsph.tools.validation.report
 	$(PY) -m wcsph.tools.docsgen --readme
+
+## loads (docs/guide/loads.md): Buchner's dam break scored on the far-wall pressure at H/dx = 30, 45, 60 with each
+## density treatment (docs/validation/pareto_buchner.*, ~25 minutes on 2 cores), and a breaking solitary wave's
+## force on a wall at the shoreline at h0/10, h0/14, h0/20 (docs/validation/beach_wall_load.*, ~30 minutes)
+validate-loads: $(STAMP)
+	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_buchner.toml --workers 2
+	$(PY) -m wcsph.tools.validation.wall_load
 
 ## waves that travel (docs/waves.md): the solitary wave over a flat bed 60 h0 long, made by the paddle and put in
 ## from theory (H0/h0 = 0.2, h0/10), and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's

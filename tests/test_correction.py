@@ -6,7 +6,7 @@ import pytest
 
 from tests import twins
 from tests.conftest import perturbed_lattice, sorted_search
-from tests.engine_call import RHS_KERNELS, arrays, params
+from tests.engine_call import RHS_KERNELS, Terms, arrays, call_rates, params
 from tests.test_physics_twins import C0, DX, GAMMA, RHO0, B, _numba_rates
 from wcsph.engine.kernels import KERNELS
 from wcsph.engine.physics.correction import correction_matrix
@@ -113,3 +113,56 @@ def test_corrected_pressure_term_conserves_momentum(kernel):
     m = f["m"]
     assert abs(np.sum(m * got["ax"])) < 1e-12 * np.sum(m * np.abs(got["ax"]))
     assert abs(np.sum(m * got["ay"])) < 1e-12 * np.sum(m * np.abs(got["ay"]))
+
+
+def _corrected_rates(f, ns, h, kernel, L, continuity):
+    terms = Terms(kernel=kernel, viscosity="none", xsph=False, kgc=True, kgc_continuity=continuity)
+    return call_rates(f, ns, terms, params(h, kernel, c0=C0), kgc=L)
+
+
+@pytest.mark.parametrize("kernel", RHS_KERNELS)
+def test_corrected_continuity_matches_twin_and_makes_the_pair_conserve_energy(kernel):
+    # physics.gradient_correction.continuity: continuity takes the pressure term's L_ab grad_a W_ab, so that
+    # sum_a m_a u_a . a_a + sum_a m_a P_a / rho_a^2 d rho_a/dt (the power of the pressure forces against the
+    # rate of the Tait energy) is zero pair by pair, walls at rest included; with the plain continuity it is not
+    h = 1.3 * DX
+    f, ns = _setup(h, seed=5)
+    L = _matrix(f, ns, h, kernel)
+    got = _corrected_rates(f, ns, h, kernel, L, True)
+    plain = _corrected_rates(f, ns, h, kernel, L, False)
+    dx, dy, r, mask = twins.pairs(f["x"], f["y"], 2 * h)
+    F = np.where(mask, twins.kernel_dWdr(kernel, np.where(mask, r, 1.0), h) / np.where(mask, r, 1.0), 0.0)
+    cxx, cxy, cyy = (0.5 * (q[:, None] + q[None, :]) for q in L)
+    du, dv = f["u"][:, None] - f["u"][None, :], f["v"][:, None] - f["v"][None, :]
+    want = np.sum(f["m"][None, :] * (du * (cxx * dx + cxy * dy) + dv * (cxy * dx + cyy * dy)) * F, axis=1)
+    scale = np.abs(want).max()
+    assert np.abs(got["drho"] - want).max() <= 1e-10 * scale
+    assert np.abs(got["drho"] - plain["drho"]).max() > 1e-3 * scale  # the correction is in continuity
+    for key in ("ax", "ay"):
+        assert np.array_equal(got[key], plain[key]), key  # momentum is as before
+    m, pr2 = f["m"], got["p"] / f["rho"] ** 2
+    fluid = f["kind"] == 0
+
+    def power(r):
+        kinetic = np.sum((m * (f["u"] * r["ax"] + f["v"] * r["ay"]))[fluid])
+        internal = np.sum(m * pr2 * r["drho"])
+        return kinetic + internal, abs(kinetic) + abs(internal)
+
+    net, size = power(got)
+    assert abs(net) < 1e-11 * size
+    net_plain, size_plain = power(plain)
+    assert abs(net_plain) > 1e-3 * size_plain  # the plain continuity's mismatch: what the option removes
+
+
+def test_correction_in_continuity_without_the_correction_is_refused():
+    from tests.cli_call import wcsph
+    from wcsph.deck.load import load_deck
+    from wcsph.errors import DeckError
+    from wcsph.scene.build import build
+
+    sets = ["particles.dx=0.0057", "physics.gradient_correction.continuity=true"]
+    with pytest.raises(DeckError, match="physics.gradient_correction.continuity"):
+        build(load_deck("decks/dam_break_martin_moyce.toml", sets))
+    res = wcsph("check", "decks/dam_break_martin_moyce.toml", *sum((["--set", s] for s in sets), []))
+    assert res.returncode == 2 and "kgc" in res.stderr + res.stdout and "Traceback" not in res.stderr
+    build(load_deck("decks/dam_break_martin_moyce.toml", [*sets, 'physics.gradient_correction.kind="kgc"']))

@@ -68,7 +68,7 @@ def test_two_runs_started_together_with_a_cold_cache(tmp_path):
     loser = _winner_and_loser(res)
     winner = next(r for r in res if r[0] == 0)
     assert "compiled" in winner[1]  # the window is the whole compile
-    assert loser[2] < winner[2]
+    assert "kernels" not in loser[1]  # the loser stopped before compiling, not after waiting for the winner
     _one_run_in(out)
 
 
@@ -92,14 +92,14 @@ def test_a_run_resume_or_sweep_point_into_a_held_folder_exits_2_at_once_naming_t
     out = tmp_path / "run"
     r = wcsph("run", DAM, *SMALL, "--out", str(out))
     assert r.returncode == 0, r.stderr
+    assert "kernels" in r.stdout + r.stderr  # what a run that goes on says (the refusals below must not)
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     holder = _hold(out)
     try:
         for args in (["--out", str(out), "--force"], ["--resume", str(out), "--set", "time.t_end=0.05"]):
-            t0 = time.perf_counter()
             r = wcsph("run", DAM, *SMALL, *args)
             assert r.returncode == 2 and f"pid {holder.pid}" in r.stderr, r.stderr
-            assert time.perf_counter() - t0 < 30
+            assert "kernels" not in r.stdout + r.stderr  # refused before compiling or stepping, not after a wait
         row = run_point(
             {"folder": str(out), "sets": SMALL[1::2], "label": "p", "overrides": {}},
             DAM,

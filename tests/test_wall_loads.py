@@ -180,6 +180,22 @@ def test_scoring_a_late_low_step():
     assert s["impact_T"] == pytest.approx(2.6, abs=0.02) and s["impact_met"] == "no"
     assert 2.49 < s["impact_T_data"] < 2.53 and 0.5 < s["plateau_data"] < 0.6
     assert s["plateau"] == pytest.approx(0.5) and s["plateau_error"] == pytest.approx(0.5 / s["plateau_data"] - 1)
+    assert s["noise"] == pytest.approx(0.0, abs=1e-12)  # a step is no noise inside the plateau
+
+
+def test_rms_error_and_noise_of_a_flat_signal_that_flickers():
+    """P = 0.5 +- 0.1, alternating every step: its noise about the bin means is 0.1; its RMS error is that of the
+    constant 0.5 against the data points from 0.5 before the data's impact to the plateau's end."""
+    from wcsph.tools.validation.wall_pressure import score_signal
+
+    T = np.arange(0.0, 6.0, 1e-3)
+    P = 0.5 + 0.1 * np.where(np.arange(T.size) % 2 == 0, 1.0, -1.0)
+    s = score_signal(T / np.sqrt(9.81), P * RHO_G, _ref(), 1000.0, 9.81)
+    assert s["noise"] == pytest.approx(0.1, rel=2e-3)  # (a bin that holds an odd number of samples: not exact)
+    _, d = read_csv("buchner_2002_dambreak2d_wall_pressure.csv")
+    sel = (d["T"] >= s["impact_T_data"] - 0.5) & (d["T"] <= 5.2)
+    assert sel.sum() > 20
+    assert s["rms_error"] == pytest.approx(np.sqrt(np.mean((0.5 - d["P"][sel]) ** 2)), rel=1e-3)
 
 
 @pytest.mark.slow

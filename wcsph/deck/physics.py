@@ -116,6 +116,11 @@ class GradientCorrection(Model):
         description="kernel completeness sum_b V_b W_ab (1 inside the fluid, about 1/2 on the free "
         "surface) below lo: no correction; above hi: full; linear between",
     )
+    continuity: Bool = Field(
+        False,
+        description="true: continuity uses the same corrected gradient L_ab grad W_ab as the pressure term, so "
+        "that the pair of them conserves energy (false: continuity keeps the plain gradient)",
+    )
 
 
 class Riemann(Model):

@@ -63,14 +63,26 @@ class WallPressure:
         )
 
     def sample(self, t, state):
+        # only the fluid within 2h of the sample points can count: picked once per sample, in their order (the
+        # sums are those over every particle, bit for bit), so a long segment costs one pass, not one per point
+        r, box = 2.0 * self.h, np.asarray(self.samples, float).reshape(-1, 2)
+        s = state
+        near = np.flatnonzero(
+            (s.x > box[:, 0].min() - r)
+            & (s.x < box[:, 0].max() + r)
+            & (s.y > box[:, 1].min() - r)
+            & (s.y < box[:, 1].max() + r)
+            & (s.kind == FLUID)
+        )
+        x, y, kind, p, m, rho = (a[near] for a in (s.x, s.y, s.kind, s.p, s.m, s.rho))
         vals = [
             wall_sample(
-                state.x,
-                state.y,
-                state.kind,
-                state.p,
-                state.m,
-                state.rho,
+                x,
+                y,
+                kind,
+                p,
+                m,
+                rho,
                 xo,
                 yo,
                 xs,

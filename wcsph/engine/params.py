@@ -18,6 +18,7 @@ class Terms(NamedTuple):
     diffusion: str = "none"  # none | molteni | fourtakas | antuono (physics.density_diffusion)
     gradient: str = "lagged"  # antuono's renormalised density gradient: lagged | exact
     kgc: bool = False  # kernel gradient correction of the pressure term
+    kgc_continuity: bool = False  # ... and of continuity (the same L_ab grad W_ab: energy-conserving pair)
     riemann: bool = False  # Riemann-solver dissipation in continuity and momentum (physics.riemann)
     periodic: bool = False  # domain periodic in x
     filter: str = "none"  # none | shepard | mls (density filter every filter_every steps)

@@ -63,11 +63,12 @@ def rates_for(terms):
         terms.periodic,
         terms.viscosity == "morris",
         terms.riemann,
+        terms.kgc and terms.kgc_continuity,
     )
 
 
 @functools.cache
-def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN):
+def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN, KGC_RHO):
     def rates(st, nl, prm, out):
         """The RHS of every particle: reads ``st``, ``nl``, ``prm``, writes ``out`` (one thread launch)."""
         _loop(*st, *nl, prm, *out)
@@ -153,7 +154,13 @@ def _make(KERNEL, ART, LAM, SPS, XSPH, DDT, LAG, KGC, PERIODIC, MORRIS, RIEMANN)
                 duy = va - v[b]
                 vdotr = dux * dx + duy * dy
                 mb = m[b]
-                d_rho += continuity(mb, vdotr, f)
+                if KGC_RHO:  # the pressure term's corrected gradient L_ab r_ab F_ab, in continuity too
+                    cxx = 0.5 * (lxx[a] + lxx[b])
+                    cxy = 0.5 * (lxy[a] + lxy[b])
+                    cyy = 0.5 * (lyy[a] + lyy[b])
+                    d_rho += continuity(mb, dux * (cxx * dx + cxy * dy) + duy * (cxy * dx + cyy * dy), f)
+                else:
+                    d_rho += continuity(mb, vdotr, f)
                 if RIEMANN:
                     rb = rho[b]
                     cmean = 0.5 * (c[a] + c[b])

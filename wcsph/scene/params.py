@@ -41,6 +41,7 @@ def engine_records(deck, d):
         diffusion=dd.kind,
         gradient=dd.gradient if dd.kind == "antuono" else "lagged",
         kgc=gc.kind == "kgc",
+        kgc_continuity=gc.kind == "kgc" and gc.continuity,
         riemann=rs.kind != "none",
         periodic=periodic,
         filter=ph.density_filter.kind,

@@ -168,6 +168,15 @@ def physical(deck, d):
                 'must be "none" with physics.riemann: the Riemann solver\'s continuity dissipation replaces it',
             )
         )
+    gc = ph.gradient_correction
+    if gc.continuity and gc.kind != "kgc":
+        problems.append(
+            (
+                "physics.gradient_correction.continuity",
+                True,
+                'needs physics.gradient_correction.kind = "kgc" (it puts that correction into continuity too)',
+            )
+        )
     if deck.time.integrator == "verlet" and (rs.kind != "none" or ph.density_diffusion.kind != "none"):
         what = (
             "physics.riemann"

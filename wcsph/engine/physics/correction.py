@@ -13,7 +13,16 @@ and cure it with a gradient correction near the surface.  Here the corrected gra
 
 in the pressure term only, d u_a/dt = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) L_ab grad_a W_ab.
 The pair average keeps the pair forces equal and opposite, so linear momentum is conserved.
-Viscosity, SPS stress, continuity and XSPH keep the plain gradient.
+Viscosity, SPS stress and XSPH keep the plain gradient.  Continuity keeps it too unless
+``physics.gradient_correction.continuity`` is true; then it takes the same corrected gradient,
+
+    d rho_a/dt = sum_b m_b u_ab . L_ab grad_a W_ab,
+
+and the two are a pair that conserves energy: for any G_ab = -G_ba in both,
+sum_a m_a u_a . du_a/dt + sum_a m_a P_a/rho_a^2 d rho_a/dt = 0 (walls at rest included), so the
+pressure forces do no work that the Tait energy does not pay for.  With the plain gradient in
+continuity the two differ by sum_ab m_a m_b (P_a/rho_a^2 + P_b/rho_b^2) u_a . (L_ab - I) grad_a W_ab,
+a source or sink of energy wherever the particles are disordered.
 
 At the free surface the kernel is cut by the air, whose pressure is zero: the plain sum there
 already stands for that missing half, and the inverse of a half-empty moment would double the

@@ -6,7 +6,11 @@ sorted in T (digitised points come unsorted).  Then, for both:
 
 - impact time: the first T at which P reaches ``rise`` (linearly interpolated between the two samples);
 - plateau: the mean of P over T in ``plateau`` (after the impact, before the return wave);
-- peak: the largest P up to the plateau's end (reported beside the data's, no goal: a digitised figure's peak).
+- peak: the largest P up to the plateau's end (reported beside the data's, no goal: a digitised figure's peak);
+- RMS error: the root mean square of the binned signal minus the data, at the data's points from 0.5 before the
+  data's impact to the plateau's end (the whole loaded part of the record, impact included);
+- noise: the root mean square of the every-step signal about its own bin means over the plateau window (the
+  step-to-step scatter a density diffusion or a filter is there to remove; 0 for a smooth signal).
 
 Goals: |impact time - data's| <= impact_goal, |plateau / data's - 1| <= plateau_goal.
 """
@@ -48,10 +52,29 @@ def measures(T, P, ref):
     return impact_time(T, P, ref.rise), float(np.mean(P[window])), float(np.max(P[T <= t1]))
 
 
+def rms_error(T, P, Te, Pe, t0, t1):
+    """RMS of the run's P(T) (interpolated) minus the data's, at the data's points with t0 <= T <= t1."""
+    sel = (Te >= t0) & (Te <= t1)
+    return float(np.sqrt(np.mean((np.interp(Te[sel], T, P) - Pe[sel]) ** 2))) if sel.any() else float("nan")
+
+
+def noise(T, P, width, t0, t1):
+    """RMS of the finite samples of P(T) with t0 <= T <= t1 about the mean of their bin of ``width``."""
+    T, P = np.asarray(T, float), np.asarray(P, float)
+    ok = np.isfinite(T) & np.isfinite(P) & (T >= t0) & (T <= t1)
+    if ok.sum() < 2:
+        return float("nan")
+    k = np.floor(T[ok] / width).astype(int)
+    keys, inv = np.unique(k, return_inverse=True)
+    means = np.bincount(inv, P[ok]) / np.bincount(inv)
+    return float(np.sqrt(np.mean((P[ok] - means[inv]) ** 2)))
+
+
 def score_signal(t, p, ref, rho0, g):
     """The scores of a sensor's (t [s], p [Pa]) against ``ref`` (a WallPressureReference)."""
     scale = np.sqrt(g / ref.height)
-    T, P = binned(np.asarray(t) * scale, np.asarray(p) / (rho0 * g * ref.height), ref.bin)
+    T_raw, P_raw = np.asarray(t) * scale, np.asarray(p) / (rho0 * g * ref.height)
+    T, P = binned(T_raw, P_raw, ref.bin)
     if T.max() < ref.plateau[1]:
         raise ValueError(f"the run reaches T = {T.max():.3g}, short of the plateau's end {ref.plateau[1]:g}")
     _, d = read_csv(ref.file)
@@ -75,6 +98,8 @@ def score_signal(t, p, ref, rho0, g):
         peak=peak_run,
         peak_data=peak_exp,
         peak_ratio=peak_run / peak_exp,
+        rms_error=rms_error(T, P, Te, Pe, t_exp - 0.5, ref.plateau[1]),
+        noise=noise(T_raw, P_raw, ref.bin, *ref.plateau),
         samples=int(len(t)),
     )
 
