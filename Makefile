@@ -119,12 +119,15 @@ validate-loads: $(STAMP)
 	$(PY) -m wcsph.tools.pareto decks/sweeps/pareto_buchner.toml --workers 2
 	$(PY) -m wcsph.tools.validation.wall_load
 
-## waves that travel (docs/waves.md): the solitary wave over a flat bed 60 h0 long, made by the paddle and put in
-## from theory (H0/h0 = 0.2, h0/10), and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's
-## theoretical wave; then the charts and docs/waves.md's tables (~1 hour on 2 cores)
+## waves that travel (docs/waves.md): the solitary wave over a flat bed (H0/h0 = 0.2, h0/10), made by the paddle
+## and put in from theory, with the beach decks' physics in the diagnosis's 60 h0 flume and with the deck's own (the
+## cure) in its 75 h0 flume, and the 1:34.7 shoaling deck at h0/20 against SGN from the wavemaker's theoretical
+## wave; then the charts and docs/waves.md's tables (~1.5 hours on 2 cores)
 validate-waves: $(STAMP)
-	$(PY) -m wcsph.tools.validation.travel --start paddle --tag paddle_H0.2_d10
-	$(PY) -m wcsph.tools.validation.travel --start initial --tag init_H0.2_d10
+	$(PY) -m wcsph.tools.validation.travel --start paddle --variant beach_physics --length 60 --tag paddle_H0.2_d10
+	$(PY) -m wcsph.tools.validation.travel --start initial --variant beach_physics --length 60 --tag init_H0.2_d10
+	$(PY) -m wcsph.tools.validation.travel --start paddle --tag cure_paddle_w17_kgc_xsph0_L75_H0.2_d10
+	$(PY) -m wcsph.tools.validation.travel --start initial --tag cure_w17_kgc_xsph0_L75_H0.2_d10
 	$(PY) -m wcsph.tools.validation.shoaling
 	$(PY) -m wcsph.tools.validation.travel --chart
 

@@ -206,3 +206,22 @@ def test_a_longer_flume_moves_the_water_bed_and_far_wall_and_keeps_the_start(sta
         scene = build(deck, DECK.parent)
         fl = scene.state.kind == 0
         assert scene.state.x[fl].min() > x0 and scene.state.x[fl].max() < far
+
+
+@pytest.mark.slow
+def test_the_shipped_cure_keeps_the_wave_that_the_beach_physics_loses():
+    """The flat deck's physics (Wendland C2 at h = 1.7 dx, gradient correction, XSPH off, four layers) against its
+    beach_physics variant, the wave put in from theory at h0/5, 19 h0 of travel: the cure keeps the volume under
+    the wave within 2 % and its crest above 0.9 H0 (measured: 0.985, 0.915), the beach physics loses 7 % of the
+    volume and 15 % of the crest (measured: 0.900, 0.813)."""
+    from wcsph.deck.load import read_toml, variant_overrides
+    from wcsph.tools.validation.travel import run
+
+    beach = variant_overrides(read_toml(DECK), "beach_physics")
+    got = {}
+    for name, sets in (("cure", []), ("beach", beach)):
+        r = run(DECK, 0.2, 0.04, "initial", sets, 0.02, stations=(15.0, 20.0, 25.0, 30.0), length=45)
+        assert r["stopped"] is None and len(r["stations"]) == 4, r["stopped"]
+        got[name] = r["stations"][-1]
+    assert got["cure"]["volume"] > 0.98 and got["cure"]["crest"] > 0.9, got["cure"]
+    assert got["beach"]["volume"] < 0.93 and got["beach"]["crest"] < got["cure"]["crest"] - 0.05, got["beach"]

@@ -85,6 +85,7 @@ def _pareto_section():
         ("pareto_solitary", "case 4, the solitary wave"),
         ("pareto_solitary_cures", "case 4 with the cures of issue 22 (waves that travel)"),
         ("pareto_beach", "cases 5-7, the breaking solitary wave"),
+        ("pareto_buchner", "Buchner's dam break, the far-wall pressure (loads)"),
     ):
         res = _load(f"{name}.json")
         if not res:
@@ -133,7 +134,9 @@ def _pareto_section():
         for panel in res["panels"]:
             c = panel["cheapest_within_goal"]
             out += [
-                f"**{panel['label']}** (goal {_pct(panel['goal'])}): the front is "
+                f"**{panel['label']}**"
+                + (f" (goal {_pct(panel['goal'])})" if panel.get("goal") is not None else " (no goal)")
+                + ": the front is "
                 + ", ".join(
                     f"`{p['point'].rsplit('-', 1)[0]}` ({p['step_wall_s']:.2f} s, {_pct(p['error'])})"
                     for p in panel["front"]
@@ -144,7 +147,7 @@ def _pareto_section():
                     f"Cheapest point within the goal: `{c['point'].rsplit('-', 1)[0]}`, {c['step_wall_s']:.2f} s, "
                     f"{_pct(c['error'])}."
                     if c
-                    else "No point meets the goal."
+                    else ("No point meets the goal." if panel.get("goal") is not None else "")
                 ),
                 "",
             ]

@@ -1,7 +1,8 @@
 """Does a solitary wave keep its height? Crest, celerity, volume and trailing shelf every 5 h0 over a flat bed.
 
     python -m wcsph.tools.validation.travel [--deck decks/solitary_flat.toml] [--height 0.2] [--dx 0.02]
-        [--start paddle|initial] [--set KEY=VALUE ...] [--tag NAME] [--out docs/validation/travel]
+        [--start paddle|initial] [--variant NAME] [--set KEY=VALUE ...] [--length L] [--tag NAME]
+        [--out docs/validation/travel]
     python -m wcsph.tools.validation.travel --chart [--out DIR]      # every JSON in DIR: chart, docs/waves.md tables
 
 Over a flat bed the Rayleigh / Serre solitary wave, eta = H0 sech^2(k (x - c t)), k = sqrt(3 H0 / (4 h0^2
@@ -18,7 +19,8 @@ What is measured comes from the fluid's volume, not from where its surface parti
 the flume is sum_i (m_i / rho_i) W(x - x_i) with a 1D cubic spline W of smoothing length 0.1 h0 (at least 2 dx),
 sampled every ``--sample`` s. At each sample the crest is its highest point (a parabola through three grid
 points), the volume under the wave its integral within 4/k of the crest, and the shelf its mean from 14/k to 6/k
-behind the crest (where the wave's own sech^2 is below 1e-4 H0). Every 5 h0 of the crest's path: its height over
+behind the crest (where the wave's own sech^2 is below 1e-4 H0). Every 5 h0 of the crest's path (to 10 h0 short of
+the far wall): its height over
 the theory's (the theoretical profile smoothed by the same W), its celerity over sqrt(g (h0 + H0)) (a line
 through the positions of the crest's centroid, that of its part above half its height, within 2.5 h0 of the
 station; NaN where they do not reach 2 h0 on both sides), the volume over 2 H0 / k and the shelf over h0. The
@@ -45,7 +47,6 @@ from wcsph.scene.build import build, still_water_level
 
 DECK = Path(__file__).resolve().parents[3] / "decks" / "solitary_flat.toml"
 OUT = Path(__file__).resolve().parents[3] / "docs" / "validation" / "travel"
-STATIONS = tuple(5.0 * i for i in range(1, 11))  # x / h0 at which the crest is reported
 
 
 def rayleigh_k(H, h0):
@@ -180,6 +181,29 @@ def _crest(x, e):
     return x[i], e[i]
 
 
+def physics_of(deck):
+    """The physics a run used, in short: kernel, h/dx, pressure gradient, XSPH, wall layers, viscosity, filter."""
+    ph = deck.physics
+    return dict(
+        kernel=ph.kernel.kind,
+        h_over_dx=deck.particles.h_over_dx,
+        gradient=ph.gradient_correction.kind,
+        xsph=ph.xsph.epsilon,
+        layers=deck.boundaries.layers,
+        layout=deck.boundaries.layout,
+        viscosity=ph.viscosity.kind,
+        filter=ph.density_filter.kind,
+    )
+
+
+def physics_label(p):
+    """``physics_of``'s record as a table cell."""
+    return (
+        f"{p['kernel']} h={p['h_over_dx']:g}dx, {'KGC' if p['gradient'] == 'kgc' else 'plain'}, XSPH {p['xsph']:g}, "
+        f"{p['layers']} {p['layout']} layers"
+    )
+
+
 def run(
     deck_path=DECK,
     height=0.2,
@@ -187,10 +211,12 @@ def run(
     start="paddle",
     sets=(),
     sample=0.02,
-    stations=STATIONS,
+    stations=None,
     fill="rows",
     length=None,
 ):
+    """One run (module docstring). ``stations``: x / h0 from the paddle; default every 5 h0 up to 10 h0 short of
+    the far wall (a 75 h0 flume takes a wave started from theory 50 h0 on)."""
     sets = list(sets) + ([f"particles.dx={dx}"] if dx is not None else [])
     deck, h0, H, x_paddle = flume_deck(deck_path, height, start, sets, length)
     k = rayleigh_k(H, h0)
@@ -200,6 +226,8 @@ def run(
     level = still_water_level(deck)
     bed = level - h0
     x_far = max(f.x[1] for f in deck.fluid)
+    if stations is None:
+        stations = tuple(np.arange(5.0, 5.0 * math.floor((x_far - x_paddle) / h0 / 5.0 - 2.0) + 1e-9, 5.0))
     x_c0 = x_paddle + 4.0 / k if start == "initial" else None
     lam = d.wavemaker.get("lam", 0.0)  # the Goring crest starts lam behind the paddle
     x_start = x_c0 if start == "initial" else x_paddle - lam  # the theoretical crest at t = 0
@@ -280,6 +308,7 @@ def run(
         h0_over_dx=h0 / d.dx,
         length_over_h0=(x_far - x_paddle) / h0,
         sets=[s for s in sets if not s.startswith("particles.dx=")],
+        physics=physics_of(deck),
         k=k,
         celerity_theory=c_th,
         crest_theory_smoothed=H_seen / H,
@@ -349,6 +378,7 @@ def main(argv=None):
     ap.add_argument("--height", type=float, default=0.2, help="H0 / h0")
     ap.add_argument("--dx", type=float, default=None, help="particle spacing [m] (default: the deck's)")
     ap.add_argument("--start", choices=("paddle", "initial"), default="paddle")
+    ap.add_argument("--variant", default=None, help="the deck's [variants.NAME] (before any --set)")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--sample", type=float, default=0.02, help="sampling interval [s]")
     ap.add_argument("--fill", choices=("rows", "stretch"), default="rows", help="how --start initial fills the wave")
@@ -373,9 +403,12 @@ def main(argv=None):
         print(*charts(args.out), render(args.out))
         return
     try:
-        res = run(
-            args.deck, args.height, args.dx, args.start, args.sets, args.sample, fill=args.fill, length=args.length
-        )
+        sets = list(args.sets)
+        if args.variant:
+            from wcsph.deck.load import variant_overrides
+
+            sets = variant_overrides(read_toml(args.deck), args.variant) + sets
+        res = run(args.deck, args.height, args.dx, args.start, sets, args.sample, fill=args.fill, length=args.length)
     except DeckError as e:
         sys.exit(f"deck error: {e}")
     res["goals"] = goals(res)

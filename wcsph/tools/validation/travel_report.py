@@ -11,6 +11,8 @@ import json
 import re
 from pathlib import Path
 
+from wcsph.tools.validation.travel import physics_label
+
 WAVES_MD = Path(__file__).resolve().parents[3] / "docs" / "waves.md"
 
 
@@ -65,8 +67,8 @@ def chart(out_dir, path=None, only=None):
 
 def charts(out_dir):
     """The charts docs/waves.md shows: generation and resolution (runs init_*, paddle_*), the options at h0/10
-    beside the shipped physics (opt_*, init_H0.2_d10), the cures in a flume 70 h0 long (cure_*), and every run's
-    worst crest error against its cost."""
+    beside the beach physics (opt_*, init_H0.2_d10), the cures (cure_*), the shipped cure beside its parts
+    (cure_w17*), and every run's worst crest error against its cost."""
     out = Path(out_dir)
     return [
         chart(out, out / "crest_resolution.png", lambda n: n.startswith(("init_", "paddle_"))),
@@ -75,6 +77,14 @@ def charts(out_dir):
             out,
             out / "crest_cures.png",
             lambda n: n.startswith("cure_") or n in ("init_H0.2_d10", "opt_kgc_xsph0_H0.2_d10"),
+        ),
+        chart(
+            out,
+            out / "crest_cure.png",
+            lambda n: (
+                n.startswith("cure_w17")
+                or n in ("init_H0.2_d10", "init_H0.4_d10", "opt_kgc_xsph0_H0.2_d10", "opt_wendland17_H0.2_d10")
+            ),
         ),
         pareto(out, out / "crest_pareto.png", lambda n: not n.startswith("stretch_")),
     ]
@@ -126,22 +136,44 @@ def pareto(out_dir, path=None, only=None):
     return path
 
 
+def celerity_long(r, half=5.0, to=50.0):
+    """The crest's celerity over c_th from a straight line through its track within ``half`` h0 of each station
+    (a 10 h0 baseline: the 5 h0 of the stations' own ``celerity`` leaves the crest's particle-scale jitter in it);
+    the worst deviation from 1 over the stations up to ``to`` h0 of travel, or None."""
+    import numpy as np
+
+    t, x = np.asarray(r["track"]["t"]), np.asarray(r["track"]["x"])
+    h0, c = r["h0"], r["celerity_theory"]
+    worst = None
+    for s in r["stations"]:
+        if _x(r, s) > to + 1e-9:
+            continue
+        xs = s["x_over_h0"] * h0
+        w = np.abs(x - xs) <= half * h0
+        if w.sum() > 5 and x[w].min() < xs - 0.8 * half * h0 and x[w].max() > xs + 0.8 * half * h0:
+            dev = abs(float(np.polyfit(t[w], x[w], 1)[0]) / c - 1.0)
+            worst = dev if worst is None else max(worst, dev)
+    return worst
+
+
 def table(results, distances=(10, 20, 30, 40, 50)):
     head = (
-        "| run | start | H0/h0 | h0/dx | options | "
+        "| run | start | H0/h0 | h0/dx | physics | options | "
         + " | ".join(f"crest at {d} h0" for d in distances)
-        + " | worst crest error to 50 h0 | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) | wall [s] |"
+        + " | worst crest error to 50 h0 | volume at 40 h0 | shelf at 40 h0 [h0] | c/c_th (median) "
+        "| worst celerity error, 10 h0 baseline | wall [s] |"
     )
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for name, r in results:
         cel = sorted(s["celerity"] for s in r["stations"] if s["celerity"] == s["celerity"])
         rows.append(
             f"| {name} | {r['start']}{'' if r['start'] == 'paddle' else ' (' + (r.get('fill') or 'rows') + ')'}"
-            f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {' '.join(r['sets']) or 'shipped'} | "
+            f" | {r['height']:g} | {r['h0_over_dx']:.0f} | {physics_label(r['physics']) if 'physics' in r else ''}"
+            f" | {' '.join(r['sets']) or 'none'} | "
             + " | ".join(_f(_at(r, d, "crest")) for d in distances)
             + f" | {_f(worst_crest(r), '{:.3f}')} | {_f(_at(r, 40, 'volume'))} | "
             f"{_f(_at(r, 40, 'shelf_over_h0'), '{:.4f}')}"
-            f" | {_f(cel[len(cel) // 2] if cel else None)} | {r['wall_s']:.0f}"
+            f" | {_f(cel[len(cel) // 2] if cel else None)} | {_f(celerity_long(r), '{:.3f}')} | {r['wall_s']:.0f}"
             + (" (stopped)" if r.get("stopped") else "")
             + " |"
         )
