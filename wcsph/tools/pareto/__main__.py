@@ -18,6 +18,7 @@ import io
 import math
 from pathlib import Path
 
+from wcsph.deck.load import read_toml
 from wcsph.io import atomic
 
 DOCS = Path("docs/validation")
@@ -207,6 +208,29 @@ def write_csv(rows, path):
     atomic.write_text(path, buf.getvalue())
 
 
+def by_case(rows, labels, columns):
+    """{case label: [its points, coarsest first]}, each point its dx, class, solve time and ``columns``: what a
+    page quotes point by point (``{{ n:validation/NAME.json:by_case.LABEL.0.m_plateau_error }}``)."""
+    out = {}
+    for r in rows:
+        if r.get("code", "wcsph") != "wcsph" or r.get("status") != "done":
+            continue
+        label = max((lb for lb in labels if r["point"].startswith(f"{lb}_")), key=len, default=None)
+        if label is None:
+            continue
+        out.setdefault(label, []).append(
+            {
+                "dx": _num(r.get("particles.dx")),
+                "class": r.get("class"),
+                "step_wall_s": _num(r.get("step_wall_s")),
+                **{c: _num(r.get(c)) for c in columns},
+            }
+        )
+    for pts in out.values():
+        pts.sort(key=lambda q: -(q["dx"] or 0.0))
+    return out
+
+
 def main(argv=None):
     from wcsph.tools.pareto.tasks import pysph_point
     from wcsph.tools.sweep.execute import execute
@@ -241,6 +265,11 @@ def main(argv=None):
         "requirement": requirement,
         "cheapest_meeting_requirement": cheapest_meeting(rows, requirement),
         "same_resolution": same_resolution(rows, plan.report.get("like_for_like", ["base"])),
+        "by_case": by_case(
+            rows,
+            [c.get("label") for c in read_toml(args.sweep).get("cases", []) if c.get("label")],
+            [s["column"] for s in specs],
+        ),
     }
     atomic.write_json(docs / f"{plan.name}.json", summary)
     print(

@@ -6,6 +6,22 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[3]
 
 
+def physics_of(deck):
+    """The physics a run used, in short (its JSON's ``physics``): kernel, h/dx, pressure gradient, XSPH, wall
+    layers, viscosity, density filter."""
+    ph = deck.physics
+    return dict(
+        kernel=ph.kernel.kind,
+        h_over_dx=deck.particles.h_over_dx,
+        gradient_correction=ph.gradient_correction.kind,
+        xsph=ph.xsph.epsilon,
+        layers=deck.boundaries.layers,
+        layout=deck.boundaries.layout,
+        viscosity=ph.viscosity.kind,
+        density_filter=ph.density_filter.kind,
+    )
+
+
 def case_args(doc, argv=None, extra=None):
     """--out (figures, JSON), --runs (run folders), --set (deck overrides) of a validation case."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])

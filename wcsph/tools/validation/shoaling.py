@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from wcsph.tools.reference import read_csv
-from wcsph.tools.validation.common import ROOT
+from wcsph.tools.validation.common import ROOT, physics_of
 from wcsph.tools.validation.solitary import peak_time
 
 DECK = ROOT / "decks" / "solitary_shoaling_1to34.7.toml"
@@ -107,14 +107,8 @@ def score(run_dir, deck, derived):
             )
         rows.append(row)
     slope_rows = [r for r in rows if r["gauge"] in SLOPE_GAUGES]
-    ph = deck.physics
     physics = dict(
-        kernel=ph.kernel.kind,
-        h_over_dx=deck.particles.h_over_dx,
-        gradient_correction=ph.gradient_correction.kind,
-        xsph=ph.xsph.epsilon,
-        viscosity=ph.viscosity.kind,
-        density_filter=ph.density_filter.kind,
+        physics_of(deck),
         fill=getattr(deck.fluid[0], "fill", None),
         mass_width=float(specs["g1"].width or 4.0 * derived.h) if "g1" in specs else None,
     )

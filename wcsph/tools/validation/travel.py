@@ -44,6 +44,7 @@ from wcsph.engine.solver import Solver
 from wcsph.engine.state import FIELD_NAMES, State
 from wcsph.errors import DeckError, InstabilityError
 from wcsph.scene.build import build, still_water_level
+from wcsph.tools.validation.common import physics_of
 
 DECK = Path(__file__).resolve().parents[3] / "decks" / "solitary_flat.toml"
 OUT = Path(__file__).resolve().parents[3] / "docs" / "validation" / "travel"
@@ -181,25 +182,11 @@ def _crest(x, e):
     return x[i], e[i]
 
 
-def physics_of(deck):
-    """The physics a run used, in short: kernel, h/dx, pressure gradient, XSPH, wall layers, viscosity, filter."""
-    ph = deck.physics
-    return dict(
-        kernel=ph.kernel.kind,
-        h_over_dx=deck.particles.h_over_dx,
-        gradient=ph.gradient_correction.kind,
-        xsph=ph.xsph.epsilon,
-        layers=deck.boundaries.layers,
-        layout=deck.boundaries.layout,
-        viscosity=ph.viscosity.kind,
-        filter=ph.density_filter.kind,
-    )
-
-
 def physics_label(p):
     """``physics_of``'s record as a table cell."""
     return (
-        f"{p['kernel']} h={p['h_over_dx']:g}dx, {'KGC' if p['gradient'] == 'kgc' else 'plain'}, XSPH {p['xsph']:g}, "
+        f"{p['kernel']} h={p['h_over_dx']:g}dx, {'KGC' if p['gradient_correction'] == 'kgc' else 'plain'}, "
+        f"XSPH {p['xsph']:g}, "
         f"{p['layers']} {p['layout']} layers"
     )
 
