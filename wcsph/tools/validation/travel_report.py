@@ -82,7 +82,7 @@ def charts(out_dir):
             out,
             out / "crest_cure.png",
             lambda n: (
-                n.startswith("cure_w17")
+                n.startswith(("cure_w17", "cure_paddle_w17"))
                 or n in ("init_H0.2_d10", "init_H0.4_d10", "opt_kgc_xsph0_H0.2_d10", "opt_wendland17_H0.2_d10")
             ),
         ),
