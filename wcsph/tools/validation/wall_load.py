@@ -85,7 +85,12 @@ def score(run_dir, deck):
         impulse_ratio=impulse_p / impulse if impulse else math.nan,
         impact_rms_over_peak=float(np.sqrt(np.mean((b[impact] - a[impact]) ** 2)) / peak) if impact.any() else None,
         sensors=sensors,
-        series=dict(t=tf.tolist(), fn=(fn / f_scale).tolist(), t_p=tp.tolist(), fp=(fp / f_scale).tolist()),
+        series=dict(  # the binned signals for the chart, to 4 decimals (a fraction of a per cent of the peak)
+            t=np.round(tf, 4).tolist(),
+            fn=np.round(fn / f_scale, 4).tolist(),
+            t_p=np.round(tp, 4).tolist(),
+            fp=np.round(fp / f_scale, 4).tolist(),
+        ),
     )
 
 
