@@ -27,11 +27,19 @@ import numba  # noqa: E402
 _OPTIONS = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
 
-def njit(fn=None, *, parallel=False, inline="never"):
-    """``numba.njit`` with the project's options; ``parallel`` for prange kernels."""
+#: the fast-math flags that let LLVM vectorise a sum (reassociation, the sign of zero, fused multiply-add) without
+#: the approximate functions or the no-NaN assumption of ``fastmath=True``
+REASSOC = frozenset({"reassoc", "nsz", "contract"})
+
+
+def njit(fn=None, *, parallel=False, inline="never", reassoc=False):
+    """``numba.njit`` with the project's options; ``parallel`` for prange kernels; ``reassoc`` lets a loop's sums be
+    reordered (``REASSOC``: deterministic for one binary, so for any thread count, but not the unflagged sums'
+    last bits)."""
 
     def wrap(f):
-        return numba.njit(parallel=parallel, inline=inline, **_OPTIONS)(f)
+        extra = {"fastmath": set(REASSOC)} if reassoc else {}
+        return numba.njit(parallel=parallel, inline=inline, **_OPTIONS, **extra)(f)
 
     return wrap(fn) if fn is not None else wrap
 

@@ -125,14 +125,20 @@ def _pairs(d):
         "as a serial symmetric loop (each pair once, its terms added to both particles), one thread, in one "
         "process, alternating; both give the same rates. The symmetric loop writes to both particles of a pair, so "
         "on more than one thread it needs a colouring of the cells or per-thread buffers, which the core does not "
-        "have yet.",
+        "have yet. The third loop is the gather loop without a branch in its pair loop (the kernel's pieces as "
+        "max(1 - q, 0) and max(2 - q, 0), zero beyond the support) and with its sums free to be reordered (numba's "
+        "fast-math flags reassoc, nsz, contract only): LLVM vectorises it. Its rates equal the gather loop's to "
+        "1e-9; it is deterministic for any thread count but not bit-identical to the unflagged loop.",
         "",
-        "| case | particles | gather [ms] | symmetric [ms] | symmetric speed-up |",
-        "|---|---|---|---|---|",
+        "| case | particles | gather [ms] | symmetric [ms] | symmetric speed-up | branch-free reassociated [ms] "
+        "| its speed-up |",
+        "|---|---|---|---|---|---|---|",
     ]
     for name, r in d.items():
+        vec = f" {r['vector_ms']:.2f} | {r['vector_speedup']:.2f} |" if "vector_ms" in r else " not measured | |"
         out.append(
             f"| {name} | {r['n']:,} | {r['gather_ms']:.2f} | {r['symmetric_ms']:.2f} | {r['symmetric_speedup']:.2f} |"
+            + vec
         )
     return out + [""]
 
